@@ -1,0 +1,132 @@
+"""Analysis of a force history F(t): smoothing, peaks, contact time, classification.
+
+One rule for peaks is used by every command (run, models, sweep, convergence):
+
+* F(t) is first put on a uniform grid (linear interpolation, step = the smallest sample
+  spacing, capped at 1/4000 of the record) and smoothed by a centred moving average of width
+  ``window`` (the scene's ``analysis.smoothing``, in tau_c; F = 0 outside the record, which is
+  true before and after contact).
+* A *peak* is a local maximum of the smoothed curve whose topographic prominence
+  (scipy.signal.find_peaks) is at least ``PEAK_PROMINENCE`` = 1 % of the largest value of the
+  smoothed curve.  Peaks are returned in time order.
+
+The 1 % bar is a resolution statement, not a fit to the paper: a dip shallower than 1 % of the
+peak is not called a second peak. The affine model's dip grows from zero at V*/Vc = 0.650
+(0.24 % at 0.68, 0.64 % at 0.70, 1.2 % at 0.72), so by this rule the affine F(s) shows two peaks
+from V/Vc ~ 0.715 on; the exact critical state is computed separately (reduced.critical_state).
+``classify`` adds the ``shoulder`` class (see its docstring).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.ndimage import uniform_filter1d
+from scipy.signal import find_peaks
+
+#: Minimum prominence of a peak, as a fraction of the maximum of the smoothed F.
+PEAK_PROMINENCE = 0.01
+#: A shoulder: after the first peak the descending slope of the smoothed F falls to less than
+#: this fraction of its steepest value, and rises again, without a second peak.
+SHOULDER_SLOPE_FRACTION = 0.25
+
+
+@dataclass(frozen=True)
+class Peaks:
+    """Peaks of a force curve: ``times`` and ``values`` in the units of the input, time order."""
+
+    times: np.ndarray
+    values: np.ndarray
+
+    @property
+    def count(self) -> int:
+        return int(len(self.times))
+
+
+def uniform_grid(t: np.ndarray, f: np.ndarray, max_points: int = 20000) -> tuple[np.ndarray, np.ndarray]:
+    """Resample (t, f) onto a uniform grid (the smallest positive spacing, at most ``max_points``)."""
+    t = np.asarray(t, dtype=float)
+    f = np.asarray(f, dtype=float)
+    if len(t) < 2:
+        return t.copy(), f.copy()
+    span = t[-1] - t[0]
+    dts = np.diff(t)
+    dts = dts[dts > 0]
+    step = max(dts.min() if len(dts) else span, span / (max_points - 1))
+    n = int(np.floor(span / step + 1e-9)) + 1
+    tu = t[0] + step * np.arange(n)
+    return tu, np.interp(tu, t, f)
+
+
+def smooth(t: np.ndarray, f: np.ndarray, window: float) -> tuple[np.ndarray, np.ndarray]:
+    """Centred moving average of width ``window`` (same unit as t) on a uniform grid.
+
+    Returns (t_uniform, f_smoothed). Outside the record F is taken as 0 (before/after contact).
+    """
+    tu, fu = uniform_grid(t, f)
+    if window <= 0 or len(tu) < 3:
+        return tu, fu
+    step = tu[1] - tu[0]
+    size = max(1, int(round(window / step)))
+    if size % 2 == 0:
+        size += 1
+    return tu, uniform_filter1d(fu, size=size, mode="constant", cval=0.0)
+
+
+def find_force_peaks(t: np.ndarray, f: np.ndarray, prominence: float = PEAK_PROMINENCE) -> Peaks:
+    """Peaks of an (already smoothed) curve by the project's prominence rule.
+
+    A sample at either end of the record counts as a peak candidate too (the affine model's F is
+    not zero at alpha = 1, and a curve may end while still rising): the curve is padded with a zero
+    on each side, which is what F is outside the contact.
+    """
+    f = np.asarray(f, dtype=float)
+    t = np.asarray(t, dtype=float)
+    if len(f) == 0 or not np.isfinite(f).all() or f.max() <= 0:
+        return Peaks(np.array([]), np.array([]))
+    padded = np.concatenate([[0.0], f, [0.0]])
+    idx, _ = find_peaks(padded, prominence=prominence * f.max())
+    idx = idx - 1
+    return Peaks(t[idx], f[idx])
+
+
+def contact_interval(t: np.ndarray, f: np.ndarray, threshold: float = 0.0) -> tuple[float, float]:
+    """(first, last) time where F > threshold; (nan, nan) if never."""
+    on = np.nonzero(np.asarray(f) > threshold)[0]
+    if len(on) == 0:
+        return float("nan"), float("nan")
+    return float(t[on[0]]), float(t[on[-1]])
+
+
+def classify(t: np.ndarray, f_smooth: np.ndarray, prominence: float = PEAK_PROMINENCE,
+             slope_fraction: float = SHOULDER_SLOPE_FRACTION) -> str:
+    """Classify a smoothed F(t) as ``double``, ``shoulder`` or ``single``.
+
+    * ``double``: two or more peaks by the peak rule (``find_force_peaks``).
+    * ``shoulder``: one peak, and on the rising or on the falling branch (either side of the
+      maximum) the steepness |dF/dt| has an interior local minimum below ``slope_fraction``
+      (25 %) of that branch's steepest value while being at least that steep both before and
+      after it: the curve nearly flattens, then climbs or falls steeply again.
+    * ``single``: otherwise (a flat top with a dip below the peak bar is ``single``).
+    """
+    peaks = find_force_peaks(t, f_smooth, prominence)
+    if peaks.count >= 2:
+        return "double"
+    t = np.asarray(t, dtype=float)
+    f = np.asarray(f_smooth, dtype=float)
+    if peaks.count == 0 or len(f) < 5:
+        return "single"
+    i_max = int(np.argmax(f))
+    slope = np.gradient(f, t)
+    for branch in (slope[: i_max + 1][::-1], -slope[i_max:]):
+        # branch: steepness walking away from the maximum
+        if len(branch) < 3 or branch.max() <= 0:
+            continue
+        bar = slope_fraction * branch.max()
+        before = np.maximum.accumulate(branch)
+        after = np.maximum.accumulate(branch[::-1])[::-1]
+        inner = branch[1:-1]
+        is_min = (inner <= branch[:-2]) & (inner <= branch[2:])
+        if np.any(is_min & (inner < bar) & (before[1:-1] >= bar) & (after[1:-1] >= bar)):
+            return "shoulder"
+    return "single"

@@ -1,0 +1,156 @@
+"""The ``gelparticles`` command line: parse, call the library, print.
+
+Every subcommand that reports figures has ``--json`` (one JSON object on stdout). Bad input gives
+one line on stderr and exit status 2.
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+
+from . import jsonout
+from .scene import Scene, SceneError
+
+EXIT_USAGE = 2
+
+
+class CLIError(Exception):
+    """A one-line user error (exit status 2)."""
+
+
+def _parse_velocities(text: str) -> list[float]:
+    """``a,b,c`` or ``start:stop:count`` (count geometrically spaced values)."""
+    import numpy as np
+
+    text = text.strip()
+    try:
+        if ":" in text:
+            parts = text.split(":")
+            if len(parts) != 3:
+                raise ValueError
+            a, b, n = float(parts[0]), float(parts[1]), int(parts[2])
+            if not (a > 0 and b > 0 and n >= 1):
+                raise ValueError
+            return [float(x) for x in np.geomspace(a, b, n)]
+        vals = [float(x) for x in text.split(",") if x.strip()]
+    except ValueError:
+        raise CLIError(f"--velocity {text!r}: expected a comma list of V/Vc > 0 or start:stop:count") from None
+    if not vals or any(not v > 0 for v in vals):
+        raise CLIError(f"--velocity {text!r}: every V/Vc must be > 0")
+    return vals
+
+
+def _load_scene(path, overrides) -> Scene:
+    return Scene.from_toml(path, overrides or [])
+
+
+# ---- models ---------------------------------------------------------------------------------
+def cmd_models(args) -> int:
+    from .reduced import affine_impact, critical_state, hertz_impact
+
+    scene = _load_scene(args.scene, args.set) if args.scene else None
+    if args.velocity:
+        vels = _parse_velocities(args.velocity)
+    elif scene is not None:
+        vels = [scene.velocity_nd]
+    else:
+        raise CLIError("models: give --velocity V1,V2,... (V/Vc) or a SCENE")
+    crit = critical_state()
+    results = []
+    for v in vels:
+        h = hertz_impact(v)
+        a = affine_impact(v)
+        results.append({"velocity_nd": v, "hertz": h.summary(), "affine": a.summary()})
+    out = {"results": results, "critical": {"alpha": crit.alpha, "velocity_nd": crit.velocity_nd}}
+    if scene is not None:
+        sc = scene.scales
+        out["scene"] = {"name": scene.name, "Vc": sc.velocity, "Fc": sc.force, "tau_c": sc.time}
+    if args.plot:
+        from .plotting import plot_models
+
+        plot_models(vels, args.plot)
+        out["plot"] = args.plot
+    if args.json:
+        print(jsonout.dumps(out))
+        return 0
+    print(f"critical state (affine): alpha* = {crit.alpha:.4f}, V*/Vc = {crit.velocity_nd:.4f}")
+    print(f"{'V/Vc':>8} | {'Hertz F_m/Fc':>12} {'Y_m/R':>7} {'tau_m':>7} {'t_c':>7} {'ok':>3} | "
+          f"{'affine F_m/Fc':>13} {'peaks':>5} {'t_c':>7} {'alpha_min':>9}")
+    for r in results:
+        h, a = r["hertz"], r["affine"]
+        print(f"{r['velocity_nd']:8.4g} | {h['peak_force_nd']:12.4g} {h['max_indentation_nd']:7.3g} "
+              f"{h['deformation_time_nd']:7.3g} {h['contact_time_nd']:7.3g} "
+              f"{'yes' if h['valid'] else 'no':>3} | {a['peak_force_nd']:13.4g} {a['n_peaks']:5d} "
+              f"{a['contact_time_nd']:7.3g} {a['alpha_min']:9.4g}")
+    print("(nondimensional: F/(E R^2), lengths/R, times/tau_c; 'ok' = Y_m/R within Hertz's "
+          "small-strain bound 0.2)")
+    if args.plot:
+        print(f"plot written to {args.plot}")
+    return 0
+
+
+# ---- info -----------------------------------------------------------------------------------
+def cmd_info(args) -> int:
+    from .io import read_result
+
+    res = read_result(args.file)
+    out = {"file": str(res.path), "format": res.format, "status": res.status,
+           "status_message": res.status_message,
+           "observables": {k: {"samples": int(len(v["time"])), "unit": v["unit"]}
+                           for k, v in res.observables.items()},
+           "parameters": res.parameters, "summary": res.summary}
+    if args.json:
+        print(jsonout.dumps(out))
+        return 0
+    print(f"{res.path}: gelparticles result, format {res.format}, status {res.status}"
+          + (f" ({res.status_message})" if res.status_message else ""))
+    p = res.parameters
+    for k in ("gel", "radius", "youngs_modulus", "density", "poissons_ratio", "velocity",
+              "velocity_nd", "resolution", "material", "particles", "bonds"):
+        if k in p and p[k] != "":
+            print(f"  {k:24s} {p[k]}")
+    for k, v in out["observables"].items():
+        print(f"  observable {k:18s} {v['samples']} samples [{v['unit']}]")
+    if res.summary:
+        print("  summary:")
+        for k, v in res.summary.items():
+            print(f"    {k:26s} {v}")
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="gelparticles", description=__doc__.splitlines()[0])
+    sub = p.add_subparsers(dest="command", required=True)
+
+    m = sub.add_parser("models", help="Hertz and affine reduced models (nondimensional)")
+    m.add_argument("scene", nargs="?", help="optional scene TOML (its V/Vc if --velocity is not given)")
+    m.add_argument("--velocity", help="V/Vc values: a,b,c or start:stop:count (geometric)")
+    m.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a scene value")
+    m.add_argument("--plot", metavar="FILE.png", help="draw F(t) of both models")
+    m.add_argument("--json", action="store_true", help="print one JSON object")
+    m.set_defaults(func=cmd_models)
+
+    i = sub.add_parser("info", help="summarise a result file")
+    i.add_argument("file")
+    i.add_argument("--json", action="store_true")
+    i.set_defaults(func=cmd_info)
+    return p
+
+
+def main(argv=None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    from .io import ResultFileError
+
+    try:
+        return int(args.func(args) or 0)
+    except (SceneError, CLIError, ResultFileError) as err:
+        print(f"gelparticles {args.command}: error: {err}", file=sys.stderr)
+        return EXIT_USAGE
+    except KeyboardInterrupt:
+        print(f"gelparticles {args.command}: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,296 @@
+"""Scene files: schema, validation with one-line messages, ``--set`` overrides.
+
+A scene is a TOML file (see README.md, "Scene keys"). Values are SI unless the key says otherwise.
+Everything is checked on load; a bad value raises ``SceneError`` whose message is one line naming
+the key, the value and what is allowed.
+"""
+from __future__ import annotations
+
+import copy
+import math
+import tomllib
+from pathlib import Path
+from typing import Any, Literal, Optional
+
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+
+from .materials import GELS, Scales, lame_parameters, wave_speeds
+
+#: Default Poisson ratio of the neo-Hookean gel (see README "Near incompressibility").
+DEFAULT_POISSON_NEO_HOOKEAN = 0.49
+#: Bond-based springs on a lattice have a fixed Poisson ratio of 1/4 (Cauchy relation).
+SPRING_POISSON = 0.25
+
+
+class SceneError(ValueError):
+    """A scene could not be accepted; ``str(err)`` is one line naming key, value and the rule."""
+
+
+class _Section(BaseModel):
+    model_config = ConfigDict(extra="forbid", strict=True, validate_assignment=True)
+
+
+class Ball(_Section):
+    radius: float = Field(0.025, gt=0, description="R [m]")
+    gel: Optional[Literal["A6B6", "A10B4", "A10B15", "A10B30"]] = Field(
+        None, description="a gel of Table I (sets E and rho)")
+    youngs_modulus: Optional[float] = Field(None, gt=0, description="E [Pa]")
+    density: Optional[float] = Field(None, gt=0, description="rho [kg/m^3]")
+    poissons_ratio: Optional[float] = Field(None, gt=0, lt=0.5, description="nu (0, 0.5)")
+
+
+class Impact(_Section):
+    velocity: Optional[float] = Field(None, gt=0, description="V [m/s]")
+    velocity_ratio: Optional[float] = Field(None, gt=0, description="V/Vc")
+
+
+class Lattice(_Section):
+    resolution: int = Field(8, ge=2, le=200, description="particles per radius, R/h")
+    horizon: float = Field(2.0, gt=1.0, le=4.0, description="bond horizon in lattice spacings h")
+
+
+class Material(_Section):
+    model: Literal["neo-hookean", "spring"] = "neo-hookean"
+    stabilization: float = Field(0.1, ge=0, le=10, description="zero-energy-mode control G (Silling 2017)")
+    viscosity: float = Field(0.0, ge=0, description="Kelvin-Voigt viscosity eta [Pa s] (0 = no damping)")
+
+
+class Ground(_Section):
+    friction: float = Field(0.0, ge=0, description="Coulomb coefficient (0 = frictionless)")
+    stiffness: float = Field(10.0, gt=0, description="penalty stiffness in units of E h [N/m]")
+    ramp: float = Field(1.0, ge=0, le=4.0, description="width of the force ramp-in, in h")
+
+
+class Analysis(_Section):
+    smoothing: float = Field(0.33, gt=0, description="moving-average window of F(t) [tau_c]")
+    smoothing_s: Optional[float] = Field(None, gt=0, description="moving-average window [s]")
+
+
+class Run(_Section):
+    safety: float = Field(0.7, gt=0, le=10, description="time step = safety x stable limit")
+    dt: Optional[float] = Field(None, gt=0, description="fixed time step [s] (overrides safety)")
+    adaptive: bool = Field(True, description="re-estimate the stable step during the run")
+    duration: Optional[float] = Field(None, gt=0, description="simulated time [s] (default: until take-off)")
+    max_duration_nd: float = Field(30.0, gt=0, description="safety cap on simulated time [tau_c]")
+    precision: Literal["float32", "float64"] = "float32"
+    device: str = Field("cpu", description="warp device: cpu or cuda[:N]")
+    observe_every: int = Field(4, ge=1, description="record energies, alpha, R_m every k steps")
+    save_every: int = Field(0, ge=0, description="save positions every k steps (0 = never)")
+    energy_tolerance: float = Field(0.05, gt=0, description="guard: relative growth of total energy")
+
+
+class Scene(_Section):
+    """A validated scene. Build with ``Scene.from_toml(path)``, ``Scene.from_dict(d)`` or keywords."""
+
+    name: str = "scene"
+    description: str = ""
+    gravity: float = Field(0.0, ge=0, description="g [m/s^2], pointing down (0 = off)")
+    ball: Ball = Field(default_factory=Ball)
+    impact: Impact = Field(default_factory=Impact)
+    lattice: Lattice = Field(default_factory=Lattice)
+    material: Material = Field(default_factory=Material)
+    ground: Ground = Field(default_factory=Ground)
+    analysis: Analysis = Field(default_factory=Analysis)
+    run: Run = Field(default_factory=Run)
+    source_text: str = Field("", exclude=True, repr=False)
+
+    @model_validator(mode="after")
+    def _exclusive(self):
+        b, i = self.ball, self.impact
+        if b.gel is not None and b.youngs_modulus is not None:
+            raise ValueError("ball.gel and ball.youngs_modulus are both given: give one")
+        if b.gel is not None and b.density is not None:
+            raise ValueError("ball.gel and ball.density are both given: give one")
+        if b.gel is None and (b.youngs_modulus is None or b.density is None):
+            raise ValueError("ball: give ball.gel (one of %s) or both ball.youngs_modulus and "
+                             "ball.density" % ", ".join(GELS))
+        if i.velocity is not None and i.velocity_ratio is not None:
+            raise ValueError("impact.velocity and impact.velocity_ratio are both given: give one")
+        if i.velocity is None and i.velocity_ratio is None:
+            raise ValueError("impact: give impact.velocity [m/s] or impact.velocity_ratio (V/Vc)")
+        if self.material.model == "spring" and b.poissons_ratio is not None \
+                and not math.isclose(b.poissons_ratio, SPRING_POISSON):
+            raise ValueError(f"ball.poissons_ratio = {b.poissons_ratio}: material.model = 'spring' "
+                             f"fixes it at {SPRING_POISSON} (bond-based limit)")
+        if self.analysis.smoothing_s is not None and "smoothing" in self.analysis.model_fields_set:
+            raise ValueError("analysis.smoothing and analysis.smoothing_s are both given: give one")
+        return self
+
+    # ---- construction ---------------------------------------------------------------------
+    @classmethod
+    def from_dict(cls, data: dict, source_text: str = "") -> "Scene":
+        if not isinstance(data, dict):
+            raise SceneError(f"scene must be a table of sections, got {type(data).__name__}")
+        try:
+            scene = cls.model_validate(data)
+        except ValidationError as err:
+            raise SceneError(_one_line(err, data)) from None
+        scene.source_text = source_text
+        return scene
+
+    @classmethod
+    def from_toml(cls, path: str | Path, overrides: list[str] | None = None) -> "Scene":
+        path = Path(path)
+        try:
+            text = path.read_text()
+        except OSError as err:
+            raise SceneError(f"scene file {str(path)!r}: {err.strerror or err}") from None
+        return cls.from_toml_text(text, overrides, origin=str(path))
+
+    @classmethod
+    def from_toml_text(cls, text: str, overrides: list[str] | None = None, origin: str = "scene") -> "Scene":
+        try:
+            data = tomllib.loads(text)
+        except tomllib.TOMLDecodeError as err:
+            raise SceneError(f"{origin}: not valid TOML: {err}") from None
+        data = apply_overrides(data, overrides or [])
+        return cls.from_dict(data, source_text=text)
+
+    def with_overrides(self, overrides: list[str]) -> "Scene":
+        data = apply_overrides(self.model_dump(exclude_none=True, exclude_unset=True), overrides)
+        return Scene.from_dict(data, source_text=self.source_text)
+
+    def to_dict(self) -> dict:
+        return self.model_dump(exclude_none=True)
+
+    # ---- resolved physical parameters ------------------------------------------------------
+    @property
+    def youngs_modulus(self) -> float:
+        return GELS[self.ball.gel].youngs_modulus if self.ball.gel else float(self.ball.youngs_modulus)
+
+    @property
+    def density(self) -> float:
+        return GELS[self.ball.gel].density if self.ball.gel else float(self.ball.density)
+
+    @property
+    def poissons_ratio(self) -> float:
+        if self.ball.poissons_ratio is not None:
+            return float(self.ball.poissons_ratio)
+        return SPRING_POISSON if self.material.model == "spring" else DEFAULT_POISSON_NEO_HOOKEAN
+
+    @property
+    def scales(self) -> Scales:
+        return Scales(self.ball.radius, self.youngs_modulus, self.density)
+
+    @property
+    def velocity(self) -> float:
+        """Impact speed V [m/s]."""
+        if self.impact.velocity is not None:
+            return float(self.impact.velocity)
+        return float(self.impact.velocity_ratio) * self.scales.velocity
+
+    @property
+    def velocity_nd(self) -> float:
+        return self.velocity / self.scales.velocity
+
+    @property
+    def smoothing_nd(self) -> float:
+        """Moving-average window in tau_c."""
+        if self.analysis.smoothing_s is not None:
+            return self.analysis.smoothing_s / self.scales.time
+        return self.analysis.smoothing
+
+    @property
+    def lattice_spacing(self) -> float:
+        """h = R / resolution [m]."""
+        return self.ball.radius / self.lattice.resolution
+
+    def resolved(self) -> dict[str, Any]:
+        """Resolved SI parameters and scales (for --dry-run, result files and summaries)."""
+        sc = self.scales
+        lam, mu = lame_parameters(self.youngs_modulus, self.poissons_ratio)
+        cd, cs = wave_speeds(self.youngs_modulus, self.density, self.poissons_ratio)
+        return {
+            "radius": self.ball.radius, "youngs_modulus": self.youngs_modulus,
+            "density": self.density, "poissons_ratio": self.poissons_ratio,
+            "shear_modulus": mu, "lame_lambda": lam, "velocity": self.velocity,
+            "velocity_nd": self.velocity_nd, "Vc": sc.velocity, "Fc": sc.force, "tau_c": sc.time,
+            "mass": sc.mass, "dilatational_wave_speed": cd, "shear_wave_speed": cs,
+            "velocity_over_wave_speed": self.velocity / cd, "lattice_spacing": self.lattice_spacing,
+            "smoothing_nd": self.smoothing_nd, "gel": self.ball.gel or "",
+        }
+
+
+def _format_value(v: Any) -> str:
+    return repr(v) if isinstance(v, str) else str(v)
+
+
+def _lookup(data: Any, loc: tuple) -> Any:
+    for k in loc:
+        if isinstance(data, dict) and k in data:
+            data = data[k]
+        else:
+            return None
+    return data
+
+
+def _one_line(err: ValidationError, data: dict) -> str:
+    e = err.errors(include_url=False)[0]
+    loc = tuple(str(x) for x in e.get("loc", ()))
+    key = ".".join(loc)
+    typ = e.get("type", "")
+    if typ == "extra_forbidden":
+        parent = Scene
+        for part in loc[:-1]:
+            ann = parent.model_fields.get(part)
+            parent = ann.annotation if ann is not None else None
+            if not (isinstance(parent, type) and issubclass(parent, BaseModel)):
+                parent = None
+                break
+        allowed = ", ".join(k for k in parent.model_fields if k != "source_text") if parent else "?"
+        return f"{key} = {_format_value(e.get('input'))}: unknown key (allowed here: {allowed})"
+    if typ == "value_error":
+        msg = str(e.get("msg", "")).removeprefix("Value error, ")
+        return msg
+    value = _lookup(data, loc) if loc else e.get("input")
+    msg = str(e.get("msg", "invalid"))
+    if typ == "literal_error":
+        msg = msg.replace("Input should be", "allowed:")
+    else:
+        msg = msg.replace("Input should be", "must be")
+    return f"{key} = {_format_value(value)}: {msg}"
+
+
+def parse_override(item: str) -> tuple[list[str], Any]:
+    """``key.path=value`` -> (["key", "path"], value), value parsed as a TOML value (a bare word
+    that is not valid TOML is taken as a string)."""
+    if "=" not in item:
+        raise SceneError(f"--set {item!r}: expected key.path=value")
+    key, raw = item.split("=", 1)
+    key = key.strip()
+    if not key or any(not p for p in key.split(".")):
+        raise SceneError(f"--set {item!r}: empty key")
+    raw = raw.strip()
+    try:
+        value = tomllib.loads(f"v = {raw}")["v"]
+    except tomllib.TOMLDecodeError:
+        if raw and all(c.isalnum() or c in "-_:" for c in raw):
+            value = raw
+        else:
+            raise SceneError(f"--set {key} = {raw!r}: not a TOML value") from None
+    return key.split("."), value
+
+
+def apply_overrides(data: dict, overrides: list[str]) -> dict:
+    """Return a copy of ``data`` with each ``key.path=value`` applied."""
+    data = copy.deepcopy(data)
+    for item in overrides:
+        path, value = parse_override(item)
+        node = data
+        for part in path[:-1]:
+            nxt = node.setdefault(part, {})
+            if not isinstance(nxt, dict):
+                raise SceneError(f"--set {'.'.join(path)}: {part} is a value, not a section")
+            node = nxt
+        node[path[-1]] = value
+        # an override of one of a pair of exclusive keys replaces the other
+        _EXCL = {("ball", "youngs_modulus"): [("ball", "gel")], ("ball", "density"): [("ball", "gel")],
+                 ("ball", "gel"): [("ball", "youngs_modulus"), ("ball", "density")],
+                 ("impact", "velocity"): [("impact", "velocity_ratio")],
+                 ("impact", "velocity_ratio"): [("impact", "velocity")],
+                 ("analysis", "smoothing"): [("analysis", "smoothing_s")],
+                 ("analysis", "smoothing_s"): [("analysis", "smoothing")]}
+        for sec, k in _EXCL.get(tuple(path), []):
+            if isinstance(data.get(sec), dict):
+                data[sec].pop(k, None)
+    return data

@@ -1,0 +1,62 @@
+"""Peak rule and classification on synthetic curves and on the affine model's curves."""
+import numpy as np
+import pytest
+
+from gelparticles import analysis
+from gelparticles.reduced import affine_impact
+
+
+def bump(t, t0, w, a=1.0):
+    return a * np.exp(-((t - t0) / w) ** 2)
+
+
+T = np.linspace(0, 4, 4001)
+
+
+def test_single_and_double_synthetic():
+    assert analysis.find_force_peaks(T, bump(T, 2, 0.5)).count == 1
+    f = bump(T, 1.3, 0.35) + bump(T, 2.7, 0.35, 0.8)
+    p = analysis.find_force_peaks(T, f)
+    assert p.count == 2
+    assert p.times[0] < p.times[1]
+    assert analysis.classify(T, f) == "double"
+
+
+def test_prominence_bar():
+    base = bump(T, 2, 0.6)
+    # a wiggle of 0.5 % of the peak is not a peak; one of 3 % is
+    small = base + 0.005 * np.sin(2 * np.pi * T / 0.2) * (T > 2.5) * (T < 3.3)
+    assert analysis.find_force_peaks(T, small).count == 1
+    dip = bump(T, 1.5, 0.4) + bump(T, 2.5, 0.4)   # clearly two
+    assert analysis.find_force_peaks(T, dip).count == 2
+
+
+def test_shoulder_synthetic():
+    # a peak followed by a plateau-like shoulder, then the fall
+    f = bump(T, 1.2, 0.35) + 0.45 * (np.tanh((2.6 - T) / 0.12) + 1) / 2 * (T > 1.2) \
+        + 0.45 * (T <= 1.2) * bump(T, 1.2, 0.35) / bump(np.array([1.2]), 1.2, 0.35)
+    f = analysis.smooth(T, f, 0.1)[1]
+    assert analysis.find_force_peaks(T, f).count == 1
+    assert analysis.classify(T, f) == "shoulder"
+    assert analysis.classify(T, bump(T, 2, 0.5)) == "single"
+
+
+def test_smoothing_preserves_area_and_uniform_grid():
+    t = np.sort(np.concatenate([np.linspace(0, 4, 300), np.linspace(1, 2, 700)]))
+    f = bump(t, 2, 0.5)
+    tu, fs = analysis.smooth(t, f, 0.33)
+    assert np.allclose(np.diff(tu), tu[1] - tu[0])
+    # moving average conserves the integral (F = 0 outside the record) to the interpolation error
+    assert np.trapezoid(fs, tu) == pytest.approx(np.trapezoid(f, t), rel=2e-3)
+
+
+@pytest.mark.parametrize("v,expected", [(0.3, "single"), (0.6, "single"), (1.0, "double"), (2.56, "double")])
+def test_classify_affine(v, expected):
+    a = affine_impact(v)
+    assert analysis.classify(a.s, a.force_nd) == expected
+
+
+def test_contact_interval():
+    f = np.where((T > 1) & (T < 3), 1.0, 0.0)
+    t0, t1 = analysis.contact_interval(T, f)
+    assert t0 == pytest.approx(1.0, abs=2e-3) and t1 == pytest.approx(3.0, abs=2e-3)

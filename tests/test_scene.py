@@ -1,0 +1,85 @@
+"""Scene validation: one-line errors naming the key; resolution of gels and speeds."""
+import glob
+import math
+
+import pytest
+
+from gelparticles.materials import GELS
+from gelparticles.scene import Scene, SceneError
+
+BASE = '[ball]\ngel = "A10B4"\n[impact]\nvelocity_ratio = 0.5\n'
+
+
+def load(text, overrides=None):
+    return Scene.from_toml_text(text, overrides)
+
+
+def test_table_one_gels():
+    # rho = E / Vc^2 ~ 1060 kg/m^3 for all four gels of Table I
+    for g in GELS.values():
+        assert 1040 < g.density < 1080
+    s = load(BASE)
+    assert s.scales.velocity == pytest.approx(3.42, rel=1e-12)
+    assert s.velocity == pytest.approx(0.5 * 3.42)
+
+
+@pytest.mark.parametrize("text,needle", [
+    ('[ball]\ngel = "A10B4"\nyoungs_modulus = 1e4\n[impact]\nvelocity = 1.0', "ball.gel and ball.youngs_modulus"),
+    ('[ball]\ngel = "A10B4"\n[impact]\nvelocity = 1.0\nvelocity_ratio = 0.3', "impact.velocity and impact.velocity_ratio"),
+    (BASE + "[ball2]\nx = 1", "ball2"),
+    ('[ball]\nyoungs_modulus = -3\ndensity = 1000\n[impact]\nvelocity = 1', "ball.youngs_modulus = -3"),
+    ('[ball]\nradius = 0\ngel = "A6B6"\n[impact]\nvelocity = 1', "ball.radius = 0"),
+    ('[ball]\nyoungs_modulus = 1e4\ndensity = 0\n[impact]\nvelocity = 1', "ball.density = 0"),
+    ('[ball]\ngel = "A6B6"\npoissons_ratio = 0.5\n[impact]\nvelocity = 1', "ball.poissons_ratio = 0.5"),
+    ('[ball]\ngel = "A6B6"\npoissons_ratio = 0.0\n[impact]\nvelocity = 1', "ball.poissons_ratio = 0.0"),
+    (BASE + "[lattice]\nresolution = 1", "lattice.resolution = 1"),
+    (BASE + '[lattice]\nresolution = "8"', "lattice.resolution = '8'"),
+    (BASE + '[material]\nmodel = "linear"', "material.model = 'linear'"),
+    ('[material]\nmodel = "spring"\n' + BASE.replace('gel = "A10B4"', 'gel = "A10B4"\npoissons_ratio = 0.45'), "0.25"),
+    (BASE + "[ball]\n", "not valid TOML"),
+    ('[ball]\ngel = "B1"\n[impact]\nvelocity = 1', "ball.gel = 'B1'"),
+    ('[ball]\ngel = "A6B6"', "impact"),
+])
+def test_rejections_are_one_line(text, needle):
+    with pytest.raises(SceneError) as e:
+        load(text)
+    msg = str(e.value)
+    assert needle in msg
+    assert "\n" not in msg
+
+
+def test_spring_default_poisson_is_its_fixed_value():
+    s = load('[material]\nmodel = "spring"\n' + BASE)
+    assert s.poissons_ratio == 0.25
+
+
+def test_overrides_parse_toml_values():
+    s = load(BASE, ["lattice.resolution=12", "impact.velocity=2.5", "material.model=spring",
+                    "ground.friction=0.5", "run.adaptive=false"])
+    assert s.lattice.resolution == 12 and isinstance(s.lattice.resolution, int)
+    assert s.velocity == 2.5 and s.impact.velocity_ratio is None
+    assert s.material.model == "spring" and s.ground.friction == 0.5 and s.run.adaptive is False
+    with pytest.raises(SceneError, match="lattice.resolution = 0"):
+        load(BASE, ["lattice.resolution=0"])
+    with pytest.raises(SceneError, match="expected key.path=value"):
+        load(BASE, ["lattice.resolution"])
+
+
+def test_keyword_construction_validates():
+    s = Scene(ball={"gel": "A6B6"}, impact={"velocity": 6.0})
+    assert s.velocity_nd == pytest.approx(2.5)  # Table I Vc: 6.0 / 2.40 = 2.50 (caption says 2.56)
+    with pytest.raises(Exception):
+        Scene(ball={"gel": "A6B6"})
+
+
+def test_smoothing_in_seconds():
+    s = load(BASE + "[analysis]\nsmoothing_s = 0.0024")
+    assert s.smoothing_nd == pytest.approx(0.0024 / s.scales.time)
+    # the default 0.33 tau_c is the paper's 2.4 ms for A10B4 with R = 2.5 cm
+    assert 0.0024 / load(BASE).scales.time == pytest.approx(0.33, abs=0.005)
+
+
+@pytest.mark.parametrize("path", sorted(glob.glob("scenes/*.toml")))
+def test_shipped_scenes_load(path):
+    s = Scene.from_toml(path)
+    assert s.velocity > 0 and math.isfinite(s.velocity_nd)
