@@ -57,8 +57,8 @@ class Material(_Section):
 
 class Ground(_Section):
     friction: float = Field(0.0, ge=0, description="Coulomb coefficient (0 = frictionless)")
-    stiffness: float = Field(10.0, gt=0, description="penalty stiffness in units of E h [N/m]")
-    ramp: float = Field(1.0, ge=0, le=4.0, description="width of the force ramp-in, in h")
+    stiffness: float = Field(4.0, gt=0, description="barrier stiffness: the contact pressure, in E, that holds a particle centre at h/2")
+    ramp: float = Field(1.0, gt=0, le=4.0, description="activation distance of the ground barrier, in h")
 
 
 class Analysis(_Section):

@@ -1,0 +1,107 @@
+"""Model (fixed during a run) and State (time-varying) on a warp device.
+
+``Model`` holds the reference lattice, bond lists and material constants as device arrays;
+``State`` holds positions, velocities and forces. Terms and the integrator read both and never keep
+host-side copies updated per step.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import warp as wp
+
+from .lattice import Lattice
+from .materials import lame_parameters
+
+PRECISIONS = {"float32": wp.float32, "float64": wp.float64}
+
+
+def shape_tensors(lat: Lattice) -> np.ndarray:
+    """K_i = sum_j V_j xi_ij (x) xi_ij [m^5], (N, 3, 3) float64 (influence omega = 1)."""
+    rows = np.repeat(np.arange(lat.count), np.diff(lat.offsets))
+    xi = lat.positions[lat.neighbors] - lat.positions[rows]
+    w = lat.volumes[lat.neighbors][:, None, None] * xi[:, :, None] * xi[:, None, :]
+    K = np.zeros((lat.count, 3, 3))
+    np.add.at(K, rows, w)
+    return K
+
+
+@dataclass
+class Model:
+    """Reference configuration and constants (SI).
+
+    Device arrays (N particles, nnz = 2 x bonds):
+        X: (N,) vec3 [m] reference positions (ball centre at the origin);
+        offsets: (N+1,) int32, nbrs: (nnz,) int32 CSR neighbour lists;
+        vol: (N,) [m^3]; mass, inv_mass: (N,) [kg], [1/kg]; Kinv: (N,) mat33 [m^-5].
+    """
+
+    lattice: Lattice
+    device: str
+    scalar: object
+    youngs_modulus: float
+    density: float
+    poissons_ratio: float
+    X: wp.array
+    offsets: wp.array
+    nbrs: wp.array
+    vol: wp.array
+    mass: wp.array
+    inv_mass: wp.array
+    Kinv: wp.array
+    K_host: np.ndarray
+
+    @property
+    def count(self) -> int:
+        return self.lattice.count
+
+    @property
+    def spacing(self) -> float:
+        return self.lattice.spacing
+
+    @property
+    def lame(self) -> tuple[float, float]:
+        return lame_parameters(self.youngs_modulus, self.poissons_ratio)
+
+    @property
+    def particle_mass(self) -> float:
+        return float(self.density * self.lattice.volumes[0])
+
+
+def build_model(lat: Lattice, youngs_modulus: float, density: float, poissons_ratio: float,
+                device: str = "cpu", precision: str = "float32") -> Model:
+    scalar = PRECISIONS[precision]
+    vec3 = wp.types.vector(3, scalar)
+    mat33 = wp.types.matrix((3, 3), scalar)
+    K = shape_tensors(lat)
+    det = np.linalg.det(K)
+    if np.any(det <= 0):
+        raise ValueError("degenerate shape tensor (a particle with coplanar neighbours): raise lattice.horizon")
+    Kinv = np.linalg.inv(K)
+    m = density * lat.volumes
+    arr = lambda a, dt: wp.array(a, dtype=dt, device=device)  # noqa: E731
+    return Model(
+        lattice=lat, device=device, scalar=scalar, youngs_modulus=youngs_modulus, density=density,
+        poissons_ratio=poissons_ratio, X=arr(lat.positions, vec3), offsets=arr(lat.offsets, wp.int32),
+        nbrs=arr(lat.neighbors, wp.int32), vol=arr(lat.volumes, scalar), mass=arr(m, scalar),
+        inv_mass=arr(1.0 / m, scalar), Kinv=arr(Kinv, mat33), K_host=K,
+    )
+
+
+@dataclass
+class State:
+    """x: (N,) vec3 [m] positions; v: (N,) vec3 [m/s] velocities; f: (N,) vec3 [N] total forces."""
+
+    x: wp.array
+    v: wp.array
+    f: wp.array
+
+    @classmethod
+    def at_rest(cls, model: Model, offset=(0.0, 0.0, 0.0), velocity=(0.0, 0.0, 0.0)) -> "State":
+        vec3 = wp.types.vector(3, model.scalar)
+        x = model.lattice.positions + np.asarray(offset)[None, :]
+        v = np.tile(np.asarray(velocity, dtype=float), (model.count, 1))
+        d = model.device
+        return cls(wp.array(x, dtype=vec3, device=d), wp.array(v, dtype=vec3, device=d),
+                   wp.zeros(model.count, dtype=vec3, device=d))

@@ -1,0 +1,249 @@
+"""The result of a run: F(t) raw and smoothed, peaks, energies, alpha(t), R_m(t), the summary.
+
+SI arrays with nondimensional views; ``summary()`` is the dict printed by ``run --json``.
+Times are measured from first contact (the first step with a non-zero ground force).
+"""
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from . import analysis
+from .scene import Scene
+
+#: contact time threshold: F > CONTACT_THRESHOLD x max(F) on the raw curve (see README)
+CONTACT_THRESHOLD = 0.01
+
+
+@dataclass
+class Result:
+    """Arrays (SI):
+        t (n,) [s], force (n,) [N], dt (n,) [s]: per step (t from first contact);
+        t_obs (m,) [s]; k_vertical, k_lateral, elastic, contact, gravity (m,) [J];
+        z_cm (m,) [m] mass-centre height above the ground; vz_cm (m,) [m/s];
+        spreading_radius (m,) [m] (outermost particle centre from the axis + h/2); min_J (m,).
+    """
+
+    scene: Scene
+    params: dict
+    t: np.ndarray
+    force: np.ndarray
+    dt: np.ndarray
+    steps: np.ndarray
+    t_obs: np.ndarray
+    step_obs: np.ndarray
+    k_vertical: np.ndarray
+    k_lateral: np.ndarray
+    elastic: np.ndarray
+    contact: np.ndarray
+    gravity: np.ndarray
+    z_cm: np.ndarray
+    vz_cm: np.ndarray
+    spreading_radius: np.ndarray
+    min_J: np.ndarray
+    status: str = "completed"
+    status_message: str = ""
+    wall_time_s: float = float("nan")
+    extra: dict = field(default_factory=dict)
+
+    # ---- nondimensional views --------------------------------------------------------------
+    @property
+    def s(self) -> np.ndarray:
+        return self.t / self.scene.scales.time
+
+    @property
+    def force_nd(self) -> np.ndarray:
+        return self.force / self.scene.scales.force
+
+    @property
+    def total_energy(self) -> np.ndarray:
+        return self.k_vertical + self.k_lateral + self.elastic + self.contact + self.gravity
+
+    @property
+    def alpha(self) -> np.ndarray:
+        """alpha(t) = mass-centre height / R."""
+        return self.z_cm / self.scene.ball.radius
+
+    def smoothed_nd(self) -> tuple[np.ndarray, np.ndarray]:
+        """(s, F/Fc) smoothed by the scene's moving average on a uniform grid."""
+        return analysis.smooth(self.s, self.force_nd, self.scene.smoothing_nd)
+
+    def peaks_nd(self) -> analysis.Peaks:
+        s, f = self.smoothed_nd()
+        return analysis.find_force_peaks(s, f)
+
+    def classification(self) -> str:
+        return analysis.classify(*self.smoothed_nd())
+
+    def impulse(self) -> float:
+        """int F dt [N s] (trapezoid over the steps: exactly the impulse the kicks applied)."""
+        return float(np.sum(0.5 * (self.force[1:] + self.force[:-1]) * np.diff(self.t))) if len(self.t) > 1 else 0.0
+
+    def contact_time_nd(self) -> float:
+        if len(self.force) == 0 or self.force.max() <= 0:
+            return float("nan")
+        t0, t1 = analysis.contact_interval(self.s, self.force_nd, CONTACT_THRESHOLD * self.force_nd.max())
+        return t1 - t0
+
+    def summary(self) -> dict:
+        sc = self.scene.scales
+        R = self.scene.ball.radius
+        V = self.scene.velocity
+        peaks = self.peaks_nd()
+        s_sm, f_sm = self.smoothed_nd()
+        has = len(self.force) > 0 and self.force.max() > 0
+        i_low = int(np.argmin(self.z_cm)) if len(self.z_cm) else 0
+        e = self.total_energy
+        e_ref = 0.5 * sc.mass * V**2
+        out = {
+            "status": self.status,
+            "velocity_nd": self.scene.velocity_nd,
+            "peak_force_nd": float(peaks.values.max()) if peaks.count else (float(f_sm.max()) if len(f_sm) else 0.0),
+            "peak_force_raw_nd": float(self.force_nd.max()) if has else 0.0,
+            "n_peaks": int(peaks.count),
+            "peak_times_nd": [float(x) for x in peaks.times],
+            "peak_forces_nd": [float(x) for x in peaks.values],
+            "classification": analysis.classify(s_sm, f_sm) if has else "none",
+            "contact_time_nd": self.contact_time_nd(),
+            "deformation_time_nd": float(self.t_obs[i_low] / sc.time) if len(self.t_obs) else float("nan"),
+            "restitution": float(self.vz_cm[-1] / V) if len(self.vz_cm) else float("nan"),
+            "alpha_min": float(self.alpha.min()) if len(self.z_cm) else float("nan"),
+            "spreading_radius_max_nd": float(self.spreading_radius.max() / R) if len(self.z_cm) else float("nan"),
+            "velocity_over_wave_speed": self.params["velocity_over_wave_speed"],
+            "impulse_nd": self.impulse() / (sc.mass * V),
+            "energy_error": float(np.max(np.abs(e - e_ref)) / e_ref) if len(e) else float("nan"),
+            "min_J": float(self.min_J.min()) if len(self.min_J) else float("nan"),
+            "particles": int(self.params["particles"]),
+            "bonds": int(self.params["bonds"]),
+            "steps": int(len(self.t)),
+            "dt": float(self.dt.min()) if len(self.dt) else float("nan"),
+            "dt_initial": float(self.params["dt"]),
+            "resolution": int(self.scene.lattice.resolution),
+            "wall_time_s": float(self.wall_time_s),
+        }
+        if self.status_message:
+            out["status_message"] = self.status_message
+        out.update(self.extra)
+        return out
+
+    # ---- files ------------------------------------------------------------------------------
+    def save(self, path) -> Path:
+        from .io import ResultWriter
+
+        w = ResultWriter(path, self.params, self.scene.source_text or json.dumps(self.scene.to_dict()))
+        write_into(w, self)
+        return w.close(self.status, self.status_message)
+
+    @classmethod
+    def load(cls, path) -> "Result":
+        from .io import read_result
+
+        rf = read_result(path)
+        scene = Scene.from_toml_text(rf.scene_text) if rf.scene_text.strip().startswith(("[", "#", "name")) \
+            else Scene.from_dict(json.loads(rf.scene_text))
+        o = rf.observables
+        g = lambda k: o[k]["value"] if k in o else np.zeros(0)  # noqa: E731
+        sc = scene.scales
+        return cls(scene=scene, params=rf.parameters, t=o["ground_force"]["time"], force=g("ground_force"),
+                   dt=g("time_step"), steps=o["ground_force"]["step"], t_obs=o["alpha"]["time"],
+                   step_obs=o["alpha"]["step"], k_vertical=g("kinetic_energy_vertical"),
+                   k_lateral=g("kinetic_energy_lateral"), elastic=g("elastic_energy"),
+                   contact=g("contact_energy"), gravity=g("gravity_energy") if "gravity_energy" in o else np.zeros_like(g("alpha")),
+                   z_cm=g("alpha") * scene.ball.radius, vz_cm=g("center_of_mass_velocity"),
+                   spreading_radius=g("spreading_radius"), min_J=g("min_J"), status=rf.status,
+                   status_message=rf.status_message,
+                   wall_time_s=float(rf.summary.get("wall_time_s", float("nan"))))
+
+    def plot(self, path=None, ax=None):
+        from .plotting import plot_result
+
+        return plot_result(self, path, ax)
+
+
+def write_into(w, res: Result):
+    """Write the observables of ``res`` into an open ResultWriter."""
+    w.write_series("ground_force", res.steps, res.t, res.force, "N")
+    w.write_series("time_step", res.steps, res.t, res.dt, "s")
+    so, to = res.step_obs, res.t_obs
+    for name, val, unit in (("kinetic_energy_vertical", res.k_vertical, "J"),
+                            ("kinetic_energy_lateral", res.k_lateral, "J"),
+                            ("elastic_energy", res.elastic, "J"), ("contact_energy", res.contact, "J"),
+                            ("gravity_energy", res.gravity, "J"),
+                            ("total_energy", res.total_energy, "J"), ("alpha", res.alpha, "1"),
+                            ("center_of_mass_height", res.z_cm, "m"),
+                            ("center_of_mass_velocity", res.vz_cm, "m/s"),
+                            ("spreading_radius", res.spreading_radius, "m"), ("min_J", res.min_J, "1")):
+        w.write_series(name, so, to, val, unit)
+    s = res.summary()
+    w.set_summary(s)
+
+
+def from_record(sim, record, status, message, wall) -> Result:
+    """Assemble a Result from the host records of a run (time 0 at first contact)."""
+    scene = sim.scene
+    M = scene.scales.mass
+    R = scene.ball.radius
+    cat = lambda xs: np.concatenate(xs) if xs else np.zeros(0)  # noqa: E731
+    t = cat(record.t)
+    force = cat(record.force)
+    dt = cat(record.dt)
+    steps = cat(record.steps).astype(np.int64)
+    obs = np.concatenate(record.obs) if record.obs else np.zeros((0, 11))
+    t_obs = cat(record.t_obs)
+    on = np.nonzero(force > 0)[0]
+    t_first = float(t[on[0]]) if len(on) else 0.0
+    params = dict(scene.resolved())
+    d = sim.describe()
+    params.update({"particles": d["particles"], "bonds": d["bonds"], "dt": d["dt"],
+                   "dt_critical": d["dt_critical"], "resolution": d["resolution"], "horizon": d["horizon"],
+                   "material": d["material"], "active_terms": ",".join(d["active_terms"]),
+                   "precision": d["precision"], "device": d["device"], "ground_kappa": sim.ground.kappa,
+                   "ground_activation_distance": sim.ground.g_hat, "contact_radius": sim.ground.contact_radius})
+    h = sim.model.spacing
+    return Result(
+        scene=scene, params=params, t=t - t_first, force=force, dt=dt, steps=steps,
+        t_obs=t_obs - t_first, step_obs=np.asarray(record.step_obs[:len(t_obs)], dtype=np.int64),
+        k_vertical=obs[:, 0], k_lateral=obs[:, 1], elastic=obs[:, 2], contact=obs[:, 3],
+        gravity=obs[:, 10], z_cm=obs[:, 4] / M, vz_cm=obs[:, 5] / M, spreading_radius=obs[:, 6] + 0.5 * h,
+        min_J=obs[:, 7], status=status, status_message=message, wall_time_s=wall,
+    )
+
+
+def simulate(scene: Scene, progress: bool = False, out=None) -> Result:
+    """Build and run ``scene``; optionally write the H5MD result to ``out``. Ctrl-C or a guard ends
+    the run early with everything computed so far (status ``interrupted`` / ``stopped_by_guard``)."""
+    import time
+
+    from .simulate import RawRecord, build, run_loop
+
+    t0 = time.perf_counter()
+    sim = build(scene)
+    record = RawRecord()
+    bar = None
+    cb = None
+    if progress:
+        from tqdm import tqdm
+
+        bar = tqdm(total=100, unit="%", desc=scene.name, leave=False, mininterval=0.5)
+
+        def cb(t_now, t_cap):
+            tc = scene.scales.time
+            est = 3.0 * tc
+            bar.n = min(99, int(100 * t_now / est))
+            bar.refresh()
+    status, message = "completed", ""
+    try:
+        status, message = run_loop(sim, record, progress=cb)
+    except KeyboardInterrupt:
+        status, message = "interrupted", "interrupted by the user (SIGINT)"
+    finally:
+        if bar is not None:
+            bar.close()
+    res = from_record(sim, record, status, message, time.perf_counter() - t0)
+    if out is not None:
+        res.save(out)
+    return res

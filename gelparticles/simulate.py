@@ -1,0 +1,276 @@
+"""Build a scene into Model + State + terms, and run the velocity-Verlet loop.
+
+The loop runs in chunks of ``CHUNK`` steps. Inside a chunk there is no host<->device traffic: the
+time step lives in a device array (re-estimated there every ``ADAPT_EVERY`` steps), F(t) is summed
+by the contact kernel into a chunk buffer, and the observables are reduced into preallocated rows.
+Between chunks the buffers are copied to the host once, the guards are checked and the stop
+condition (ball has left the ground) is evaluated.
+"""
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+import warp as wp
+
+from . import kernels_loader
+from .lattice import build_lattice
+from .model import Model, State, build_model
+from .scene import Scene
+from .terms import NeoHookeanTerm, build_terms, stable_frequency_sq
+
+CHUNK = 256
+ADAPT_EVERY = 4
+#: V/c_d above which the run warns: the impact is then no longer "slow" compared with the
+#: gel's dilatational waves (the gels of the paper have V/c_d < 0.1; see README).
+WAVE_SPEED_WARN = 0.3
+OBS_NAMES = ["kinetic_energy_vertical", "kinetic_energy_lateral", "elastic_energy", "contact_energy",
+             "mass_moment_z", "momentum_z", "radial_extent", "min_J", "min_z", "nonfinite",
+             "gravity_energy"]
+
+
+class GuardStop(Exception):
+    """Raised inside the loop when a guard stops the run; ``.guard`` names it."""
+
+    def __init__(self, guard: str, message: str):
+        super().__init__(message)
+        self.guard = guard
+
+
+@dataclass
+class Simulation:
+    """A built scene: everything needed to step it."""
+
+    scene: Scene
+    model: Model
+    state: State
+    terms: list
+    elastic: object
+    ground: object
+    dt_array: wp.array
+    dt0: float
+    dt_crit: float
+    omega_max: float
+    fixed_dt: float
+    lam_el: float
+    t_device: wp.array
+    t_buf: wp.array
+    dt_buf: wp.array
+    obs: wp.array
+    obs_init: wp.array
+    build_time_s: float
+    kernels: object = field(repr=False, default=None)
+
+    @property
+    def active_terms(self) -> list[str]:
+        return [t.name for t in self.terms]
+
+    @property
+    def adaptive(self) -> bool:
+        return self.scene.run.adaptive and self.fixed_dt <= 0
+
+    def describe(self) -> dict:
+        s = self.scene
+        r = s.resolved()
+        tau = s.scales.time
+        t_end = s.run.duration if s.run.duration else None
+        est_steps = None
+        if t_end:
+            est_steps = int(math.ceil(t_end / self.dt0))
+        else:
+            from .reduced import affine_impact, hertz_impact
+
+            v = s.velocity_nd
+            tc = min(hertz_impact(v).contact_time_nd, affine_impact(v).contact_time_nd) if v < 5 else 2.5
+            est_steps = int(math.ceil(1.3 * tc * tau / self.dt0))
+        return {
+            "scene": s.name, "resolved": r, "material": s.material.model,
+            "resolution": s.lattice.resolution, "horizon": s.lattice.horizon,
+            "particles": self.model.count, "bonds": self.model.lattice.bond_count,
+            "dt": self.dt0, "dt_critical": self.dt_crit, "dt_nd": self.dt0 / tau,
+            "safety": s.run.safety, "adaptive": self.adaptive, "estimated_steps": est_steps,
+            "active_terms": self.active_terms, "observables": OBS_NAMES_PUBLIC,
+            "trajectory_buffer": bool(s.run.save_every > 0), "precision": s.run.precision,
+            "device": self.model.device,
+        }
+
+
+OBS_NAMES_PUBLIC = ["ground_force", "time_step", "kinetic_energy_vertical", "kinetic_energy_lateral",
+                    "elastic_energy", "contact_energy", "total_energy", "alpha", "spreading_radius", "min_J"]
+
+
+def build(scene: Scene) -> Simulation:
+    """Lattice, model, terms and the stable time step for ``scene`` (no stepping)."""
+    t0 = time.perf_counter()
+    run = scene.run
+    device = run.device
+    if device != "cpu":
+        if not any(str(d).startswith("cuda") for d in wp.get_devices()):
+            from .scene import SceneError
+
+            raise SceneError(f"run.device = {device!r}: no CUDA device available (use \"cpu\")")
+    lat = build_lattice(scene.ball.radius, scene.lattice.resolution, scene.lattice.horizon)
+    model = build_model(lat, scene.youngs_modulus, scene.density, scene.poissons_ratio, device, run.precision)
+    k = kernels_loader.get(model.scalar)
+    dt_array = wp.zeros(1, dtype=model.scalar, device=device)
+    elastic, ground, terms = build_terms(scene, model, CHUNK, dt_array)
+    elastic_terms = [elastic]
+    lam_max = stable_frequency_sq(model, elastic_terms)
+    # contact adds at most k_c/m to the spectrum (Weyl); Verlet is stable for omega dt < 2
+    omega2 = lam_max + ground.max_stiffness / model.particle_mass
+    omega = math.sqrt(omega2)
+    dt_crit = 2.0 / omega
+    fixed = float(run.dt) if run.dt else 0.0
+    dt0 = fixed if fixed > 0 else run.safety * dt_crit
+    dt_array.assign(np.array([dt0]))
+    # place the ball just above the activation height: lowest particle at g_hat + 1e-3 h
+    zmin = lat.positions[:, 2].min()
+    z_c = ground.g_hat + 1e-3 * model.spacing - zmin
+    state = State.at_rest(model, offset=(0.0, 0.0, z_c), velocity=(0.0, 0.0, -scene.velocity))
+    n_rows = CHUNK // run.observe_every + 2
+    init = np.zeros((n_rows, len(OBS_NAMES)))
+    init[:, 7] = np.inf
+    init[:, 8] = np.inf
+    obs_init = wp.array(init, dtype=wp.float64, device=device)
+    sim = Simulation(
+        scene=scene, model=model, state=state, terms=terms, elastic=elastic, ground=ground,
+        dt_array=dt_array, dt0=dt0, dt_crit=dt_crit, omega_max=omega, fixed_dt=fixed, lam_el=lam_max,
+        t_device=wp.zeros(1, dtype=wp.float64, device=device),
+        t_buf=wp.zeros(CHUNK, dtype=wp.float64, device=device),
+        dt_buf=wp.zeros(CHUNK, dtype=model.scalar, device=device),
+        obs=wp.zeros((n_rows, len(OBS_NAMES)), dtype=wp.float64, device=device), obs_init=obs_init,
+        build_time_s=time.perf_counter() - t0, kernels=k,
+    )
+    return sim
+
+
+def _forces(sim: Simulation, slot: int):
+    st, m = sim.state, sim.model
+    st.f.zero_()
+    for t in sim.terms:
+        t.apply(m, st, slot)
+
+
+def _observe(sim: Simulation, row: int):
+    m, st, el, g = sim.model, sim.state, sim.elastic, sim.ground
+    wp.launch(sim.kernels.observe, m.count, device=m.device,
+              inputs=[st.x, st.v, m.mass, m.vol, el.psi, el.e_extra, g.e_c, el.J,
+                      m.scalar(sim.scene.gravity), int(row)], outputs=[sim.obs])
+
+
+@dataclass
+class RawRecord:
+    """Host-side records of a run (SI). Per step: t, dt, F. Per observation: t_obs, obs (n, 11)."""
+
+    t: list = field(default_factory=list)
+    dt: list = field(default_factory=list)
+    force: list = field(default_factory=list)
+    steps: list = field(default_factory=list)
+    t_obs: list = field(default_factory=list)
+    step_obs: list = field(default_factory=list)
+    obs: list = field(default_factory=list)
+
+
+def run_loop(sim: Simulation, record: RawRecord, progress=None, on_chunk=None) -> tuple[str, str]:
+    """Step until the ball has left the ground (or the duration / the cap is reached).
+
+    Returns (status, message). Raises nothing for guards (status ``stopped_by_guard``);
+    KeyboardInterrupt propagates after the current chunk's data were appended to ``record``.
+    """
+    scene = sim.scene
+    run = scene.run
+    k = sim.kernels
+    m, st = sim.model, sim.state
+    tau = scene.scales.time
+    t_cap = run.duration if run.duration else run.max_duration_nd * tau
+    every = run.observe_every
+    h = m.spacing
+    e0 = None
+    step = 0
+    contact_seen = False
+    last_contact_t = None
+    after_window = 0.05 * tau
+    s_max = sim.elastic.s_max
+    dt_fixed = m.scalar(sim.fixed_dt if sim.fixed_dt > 0 else (0.0 if sim.adaptive else sim.dt0))
+    adapt_args = [s_max, m.scalar(sim.lam_el), m.scalar(sim.ground.max_stiffness / m.particle_mass),
+                  m.scalar(run.safety), dt_fixed]
+    wp.launch(k.adapt_dt, 1, device=m.device, inputs=adapt_args, outputs=[sim.dt_array])
+    _forces(sim, 0)
+    sim.ground.ground_force.zero_()
+    status, message = "completed", ""
+    while True:
+        sim.ground.ground_force.zero_()
+        wp.copy(sim.obs, sim.obs_init)
+        rows = 0
+        obs_slots = []
+        slot = -1
+        done = 0
+        try:
+            for slot in range(CHUNK):
+                if sim.adaptive and step % ADAPT_EVERY == 0:
+                    sim.elastic.stiffening(m)
+                    wp.launch(k.adapt_dt, 1, device=m.device, inputs=adapt_args, outputs=[sim.dt_array])
+                wp.launch(k.kick_drift, m.count, device=m.device, inputs=[st.f, m.inv_mass, sim.dt_array],
+                          outputs=[st.v, st.x])
+                _forces(sim, slot)
+                wp.launch(k.kick, m.count, device=m.device, inputs=[st.f, m.inv_mass, sim.dt_array],
+                          outputs=[st.v])
+                wp.launch(k.clock, 1, device=m.device, inputs=[sim.dt_array, slot],
+                          outputs=[sim.t_device, sim.t_buf, sim.dt_buf])
+                step += 1
+                done = slot + 1
+                if step % every == 0:
+                    _observe(sim, rows)
+                    record.step_obs.append(step)
+                    obs_slots.append(slot)
+                    rows += 1
+        finally:
+            n = done
+            t_chunk = sim.t_buf.numpy()[:n].copy()
+            record.t.append(t_chunk)
+            record.dt.append(sim.dt_buf.numpy()[:n].astype(np.float64))
+            record.force.append(sim.ground.ground_force.numpy()[:n].astype(np.float64))
+            record.steps.append(np.arange(step - n + 1, step + 1))
+            obs = sim.obs.numpy()[:rows].copy()
+            record.obs.append(obs)
+            record.t_obs.append(t_chunk[obs_slots[:rows]])
+        if progress is not None:
+            progress(float(t_chunk[-1]), t_cap)
+        if on_chunk is not None:
+            on_chunk(record)
+        # ---- guards ----
+        if rows:
+            if np.any(obs[:, 9] > 0) or not np.all(np.isfinite(obs[:, :9])):
+                return "stopped_by_guard", f"non-finite positions or velocities at t = {t_chunk[-1]:.4g} s"
+            zmin = obs[:, 8].min()
+            if zmin < 0.0:
+                return ("stopped_by_guard",
+                        f"particle passed through the ground (z = {zmin / h:.3g} h) at t = {t_chunk[-1]:.4g} s; "
+                        "lower run.safety or run.dt")
+            etot = obs[:, 0] + obs[:, 1] + obs[:, 2] + obs[:, 3] + obs[:, 10]
+            if e0 is None:
+                e0 = float(etot[0])
+            if np.max(etot) > e0 * (1.0 + run.energy_tolerance):
+                return ("stopped_by_guard",
+                        f"total energy grew by {np.max(etot) / e0 - 1:.3g} (> run.energy_tolerance = "
+                        f"{run.energy_tolerance}) at t = {t_chunk[-1]:.4g} s: time step too large?")
+        fz = record.force[-1]
+        on = np.nonzero(fz > 0)[0]
+        if len(on):
+            contact_seen = True
+            last_contact_t = float(t_chunk[on[-1]])
+        t_now = float(t_chunk[-1])
+        if run.duration:
+            if t_now >= run.duration:
+                break
+        elif contact_seen and last_contact_t is not None and t_now - last_contact_t > after_window:
+            vz = obs[-1, 5] if rows else 0.0
+            if vz > 0:
+                break
+        if t_now >= t_cap:
+            if not run.duration:
+                status, message = "completed", f"reached the cap run.max_duration_nd = {run.max_duration_nd} tau_c"
+            break
+    return status, message

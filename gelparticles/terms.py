@@ -1,0 +1,237 @@
+"""Physical terms: one class per term, each with its kernel launches and its own buffers.
+
+Every term has ``name`` and ``apply(model, state, slot)``, which adds its force to ``state.f``.
+``build_terms(scene, model)`` makes only the terms a scene enables.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import warp as wp
+
+from . import kernels_loader
+
+
+class Term:
+    name = "term"
+
+    def apply(self, model, state, slot: int = 0):  # pragma: no cover - interface
+        raise NotImplementedError
+
+
+def interior_moment(model) -> float:
+    """m_omega = tr K of a full (interior) neighbourhood [m^5]."""
+    counts = model.lattice.neighbor_counts()
+    return float(np.trace(model.K_host[int(np.argmax(counts))]))
+
+
+class NeoHookeanTerm(Term):
+    """Correspondence neo-Hookean solid with bond-level stabilisation (kernels/neohookean.py).
+
+    Buffers: F, A (N,) mat33 [1], [Pa m^-5]; psi (N,) [Pa]; J (N,) [1]; e_extra (N,) [J] (E_s).
+    Stabilisation constant c_s = G 6 mu / m_omega [Pa m^-5] (G = material.stabilization), so that
+    E_s = G mu |grad u|^2 / 2 per volume for a non-affine displacement field of gradient ~ grad u.
+    """
+
+    name = "neo-hookean"
+
+    def __init__(self, model, stabilization: float):
+        self.k = kernels_loader.get(model.scalar)
+        n, d = model.count, model.device
+        lam, mu = model.lame
+        self.mu = mu
+        self.lam_p = lam + mu
+        self.a_rest = 1.0 + mu / self.lam_p
+        self.c_s = stabilization * 6.0 * mu / interior_moment(model)
+        self.F = wp.zeros(n, dtype=self.k.mat33, device=d)
+        self.A = wp.zeros(n, dtype=self.k.mat33, device=d)
+        self.psi = wp.zeros(n, dtype=model.scalar, device=d)
+        self.J = wp.ones(n, dtype=model.scalar, device=d)
+        self.e_extra = wp.zeros(n, dtype=model.scalar, device=d)
+        self.s_max = wp.zeros(1, dtype=model.scalar, device=d)
+
+    def apply(self, model, state, slot=0):
+        S = model.scalar
+        wp.launch(self.k.nh_deformation, model.count, device=model.device,
+                  inputs=[state.x, model.X, model.offsets, model.nbrs, model.vol, model.Kinv,
+                          S(self.mu), S(self.lam_p), S(self.a_rest)],
+                  outputs=[self.F, self.A, self.psi, self.J])
+        wp.launch(self.k.nh_force, model.count, device=model.device,
+                  inputs=[state.x, model.X, model.offsets, model.nbrs, model.vol, self.F, self.A, S(self.c_s)],
+                  outputs=[state.f, self.e_extra])
+
+    def stiffening(self, model):
+        """Launch the stiffening reduction (max sigma_1 sigma_2 of F) into ``s_max``."""
+        wp.launch(self.k.stiffening, model.count, device=model.device, inputs=[self.F], outputs=[self.s_max])
+        return self.s_max
+
+
+class SpringTerm(Term):
+    """Bond-based springs, c = 2 mu / sum_j V_j |xi| xhat_x^2 xhat_y^2 (interior particle), so the
+    lattice's shear modulus C_1212 equals mu = E/2.5 (nu = 1/4)."""
+
+    name = "spring"
+
+    def __init__(self, model):
+        self.k = kernels_loader.get(model.scalar)
+        lat = model.lattice
+        i = int(np.argmax(lat.neighbor_counts()))
+        nb = lat.neighbors[lat.offsets[i]:lat.offsets[i + 1]]
+        xi = lat.positions[nb] - lat.positions[i]
+        L = np.linalg.norm(xi, axis=1)
+        hat = xi / L[:, None]
+        mu = model.youngs_modulus / 2.5
+        self.c = 2.0 * mu / float(np.sum(lat.volumes[nb] * L * hat[:, 0] ** 2 * hat[:, 1] ** 2))
+        n, d = model.count, model.device
+        self.psi = wp.zeros(n, dtype=model.scalar, device=d)
+        self.J = wp.ones(n, dtype=model.scalar, device=d)
+        self.e_extra = wp.zeros(n, dtype=model.scalar, device=d)
+        self.s_max = wp.zeros(1, dtype=model.scalar, device=d)
+
+    def stiffening(self, model):
+        """Central springs do not stiffen in compression: s_max stays 0 (factor 1)."""
+        return self.s_max
+
+    def apply(self, model, state, slot=0):
+        wp.launch(self.k.spring_force, model.count, device=model.device,
+                  inputs=[state.x, model.X, model.offsets, model.nbrs, model.vol, model.scalar(self.c)],
+                  outputs=[state.f, self.e_extra])
+
+
+class ViscosityTerm(Term):
+    """Kelvin-Voigt viscosity eta_v [Pa s] (kernels/damping.py); needs the F of the neo-Hookean term."""
+
+    name = "viscosity"
+
+    def __init__(self, model, eta_v: float, elastic: NeoHookeanTerm, velocity_of):
+        self.k = kernels_loader.get(model.scalar)
+        self.eta = eta_v
+        self.elastic = elastic
+        self.Av = wp.zeros(model.count, dtype=self.k.mat33, device=model.device)
+
+    def apply(self, model, state, slot=0):
+        wp.launch(self.k.visc_stress, model.count, device=model.device,
+                  inputs=[state.v, model.X, model.offsets, model.nbrs, model.vol, model.Kinv,
+                          self.elastic.F, model.scalar(self.eta)], outputs=[self.Av])
+        wp.launch(self.k.visc_force, model.count, device=model.device,
+                  inputs=[model.X, model.offsets, model.nbrs, model.vol, self.Av], outputs=[state.f])
+
+
+class GroundContactTerm(Term):
+    """Barrier ground at z = 0 (kernels/contact.py).
+
+    kappa = ground.stiffness x E h / 1.19 [N/m] (a pressure ground.stiffness x E holds a particle
+    centre at h/2, the nominal surface); activation distance g_hat = ground.ramp x h [m].
+    Buffers: fn (N,) [N] normal force per particle, e_c (N,) [J]; ground_force (C,) [N] the summed
+    reaction per step of the current chunk.
+    """
+
+    name = "ground"
+
+    def __init__(self, model, stiffness_factor: float, ramp_factor: float, chunk: int):
+        self.k = kernels_loader.get(model.scalar)
+        h = model.spacing
+        self.kappa = stiffness_factor * model.youngs_modulus * h / 1.19
+        self.g_hat = ramp_factor * h
+        self.contact_radius = 0.5 * h
+        n, d = model.count, model.device
+        self.fn = wp.zeros(n, dtype=model.scalar, device=d)
+        self.e_c = wp.zeros(n, dtype=model.scalar, device=d)
+        self.ground_force = wp.zeros(chunk, dtype=model.scalar, device=d)
+
+    @property
+    def max_stiffness(self) -> float:
+        """k_cap = kappa b''(x_min g_hat), x_min = 0.1 [N/m]: the largest df_n/dg of the barrier."""
+        x = 0.1
+        return self.kappa * (-2.0 * math.log(x) + 4.0 * (1 - x) / x + (1 - x) ** 2 / x**2)
+
+    def apply(self, model, state, slot=0):
+        S = model.scalar
+        wp.launch(self.k.ground_contact, model.count, device=model.device,
+                  inputs=[state.x, S(self.kappa), S(self.g_hat), int(slot)],
+                  outputs=[state.f, self.fn, self.e_c, self.ground_force])
+
+
+class FrictionTerm(Term):
+    """Coulomb friction coefficient mu_f on the ground (only built when ground.friction > 0)."""
+
+    name = "friction"
+
+    def __init__(self, model, mu_f: float, ground: GroundContactTerm, dt_array):
+        self.k = kernels_loader.get(model.scalar)
+        self.mu_f = mu_f
+        self.ground = ground
+        self.dt = dt_array
+
+    def apply(self, model, state, slot=0):
+        wp.launch(self.k.ground_friction, model.count, device=model.device,
+                  inputs=[state.v, self.ground.fn, model.mass, model.scalar(self.mu_f), self.dt],
+                  outputs=[state.f])
+
+
+class GravityTerm(Term):
+    """Weight m g pointing down (only built when gravity > 0)."""
+
+    name = "gravity"
+
+    def __init__(self, model, g: float):
+        self.k = kernels_loader.get(model.scalar)
+        self.g = g
+
+    def apply(self, model, state, slot=0):
+        wp.launch(self.k.gravity, model.count, device=model.device,
+                  inputs=[model.mass, model.scalar(self.g)], outputs=[state.f])
+
+
+def stable_frequency_sq(model, elastic_terms, iterations: int = 60, seed: int = 0) -> float:
+    """Largest eigenvalue of M^{-1} K [1/s^2] of the elastic operator at the reference state, by
+    power iteration on finite differences of the force (K u ~ -(f(X + eps u) - f(X)) / eps).
+
+    Power iteration approaches the largest eigenvalue from below; the returned value is the
+    Rayleigh quotient of the last iterate (a lower bound; see README on the safety factor).
+    """
+    from .model import State
+
+    lat = model.lattice
+    eps = 1e-3 * model.spacing
+    rng = np.random.default_rng(seed)
+    u = rng.choice([-1.0, 1.0], size=(model.count, 3))
+    st = State.at_rest(model)
+    vec3 = wp.types.vector(3, model.scalar)
+
+    def force(xpos):
+        st.x.assign(wp.array(xpos, dtype=vec3, device=model.device))
+        st.f.zero_()
+        for t in elastic_terms:
+            t.apply(model, st)
+        return st.f.numpy().astype(np.float64)
+
+    f0 = force(lat.positions)
+    m = model.density * lat.volumes[:, None]
+    lam = 0.0
+    for _ in range(iterations):
+        u /= np.sqrt((u * u).sum())
+        Ku = -(force(lat.positions + eps * u) - f0) / eps
+        lam = float((u * Ku).sum() / (u * m * u).sum())
+        u = Ku / m
+    return lam
+
+
+def build_terms(scene, model, chunk: int, dt_array):
+    """The terms a scene enables, in application order: elastic, viscosity, ground, friction, gravity."""
+    terms = []
+    if scene.material.model == "neo-hookean":
+        elastic = NeoHookeanTerm(model, scene.material.stabilization)
+    else:
+        elastic = SpringTerm(model)
+    terms.append(elastic)
+    if scene.material.viscosity > 0:
+        terms.append(ViscosityTerm(model, scene.material.viscosity, elastic, None))
+    ground = GroundContactTerm(model, scene.ground.stiffness, scene.ground.ramp, chunk)
+    terms.append(ground)
+    if scene.ground.friction > 0:
+        terms.append(FrictionTerm(model, scene.ground.friction, ground, dt_array))
+    if scene.gravity > 0:
+        terms.append(GravityTerm(model, scene.gravity))
+    return elastic, ground, terms

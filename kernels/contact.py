@@ -1,0 +1,68 @@
+"""Rigid ground z = 0: a smooth barrier normal force, and regularised Coulomb friction.
+
+Normal force: the IPC-style log barrier (Li et al. 2020) on the height g = z_i of a particle
+centre, active below the activation distance g_hat = ramp x h:
+    b(g) = -(g - g_hat)^2 ln(g / g_hat),  U_i = kappa b(g),  x = g / g_hat,
+    f_n = -kappa db/dg = kappa g_hat [ (1 - x)^2 / x - 2 (1 - x) ln x ]   for 0 < x < 1
+It ramps in smoothly (C2 at g = g_hat) over a distance of order h, so a lattice touching down
+gives a smooth summed F(t), and it grows without bound as g -> 0: no particle can pass through the
+ground with a stable step. With kappa = E h / 1.19 a contact pressure E holds a particle at
+x = 1/2, i.e. the ball's surface (particle centres + h/2) sits on the ground.
+Below x_min = 0.1 (pressures above ~10 E) the barrier continues linearly (C1) with its stiffness
+at x_min, k_cap = kappa b''(x_min g_hat) = kappa (-2 ln x + 4 (1-x)/x + (1-x)^2/x^2) = 121.6 kappa,
+so the contact's contribution to the stable step is known in advance (k_cap / m); a particle
+reaching z < 0 is then caught by the solver's guard.
+"""
+import warp as wp
+
+
+def make(scalar, vec3, mat33):
+    half = scalar(0.5)
+    zero = scalar(0.0)
+    one = scalar(1.0)
+    two = scalar(2.0)
+    x_min = scalar(0.1)
+
+    @wp.kernel(module="unique")
+    def ground_contact(x: wp.array(dtype=vec3), kappa: scalar, g_hat: scalar, slot: int,
+                       f: wp.array(dtype=vec3), fn: wp.array(dtype=scalar), e_c: wp.array(dtype=scalar),
+                       ground_force: wp.array(dtype=scalar)):
+        """Add the normal ground force [N] to f; write f_n [N] and U [J] per particle; sum f_n into
+        ground_force[slot] (the ground reaction of this step)."""
+        i = wp.tid()
+        g = x[i][2]
+        fz = zero
+        u = zero
+        if g < g_hat:
+            r = wp.max(g / g_hat, x_min)
+            om = one - r
+            lr = wp.log(r)
+            fz = kappa * g_hat * (om * om / r - two * om * lr)
+            u = -kappa * g_hat * g_hat * om * om * lr
+            if g < x_min * g_hat:
+                # linear continuation with the stiffness at x_min: k = kappa b''
+                k = kappa * (scalar(4.0) * om / r + om * om / (r * r) - two * lr)
+                dg = x_min * g_hat - g
+                u = u + fz * dg + half * k * dg * dg
+                fz = fz + k * dg
+            f[i] = f[i] + vec3(zero, zero, fz)
+            wp.atomic_add(ground_force, slot, fz)
+        fn[i] = fz
+        e_c[i] = u
+
+    @wp.kernel(module="unique")
+    def ground_friction(v: wp.array(dtype=vec3), fn: wp.array(dtype=scalar), mass: wp.array(dtype=scalar),
+                        mu_f: scalar, dt: wp.array(dtype=scalar), f: wp.array(dtype=vec3)):
+        """Coulomb friction |f_t| <= mu_f f_n opposing the sliding velocity; capped at the force
+        that stops the particle's sliding within half a step (stick; keeps the explicit step stable).
+        A huge mu_f is the no-slip limit."""
+        i = wp.tid()
+        if fn[i] > zero:
+            vt = vec3(v[i][0], v[i][1], zero)
+            s = wp.length(vt)
+            if s > zero:
+                cap = half * mass[i] * s / dt[0]
+                ft = wp.min(mu_f * fn[i], cap)
+                f[i] = f[i] - ft * vt / s
+
+    return {"ground_contact": ground_contact, "ground_friction": ground_friction}
