@@ -7,13 +7,16 @@ One rule for peaks is used by every command (run, models, sweep, convergence):
   ``window`` (the scene's ``analysis.smoothing``, in tau_c; F = 0 outside the record, which is
   true before and after contact).
 * A *peak* is a local maximum of the smoothed curve whose topographic prominence
-  (scipy.signal.find_peaks) is at least ``PEAK_PROMINENCE`` = 1 % of the largest value of the
+  (scipy.signal.find_peaks) is at least ``PEAK_PROMINENCE`` = 5 % of the largest value of the
   smoothed curve.  Peaks are returned in time order.
 
-The 1 % bar is a resolution statement, not a fit to the paper: a dip shallower than 1 % of the
-peak is not called a second peak. The affine model's dip grows from zero at V*/Vc = 0.650
-(0.24 % at 0.68, 0.64 % at 0.70, 1.2 % at 0.72), so by this rule the affine F(s) shows two peaks
-from V/Vc ~ 0.715 on; the exact critical state is computed separately (reduced.critical_state).
+The 5 % bar is a resolution statement, not a fit to the paper: the smoothed F(t) of the particle
+model keeps a ripple of 1-3 % of its peak at the resolutions this machine runs (contact of discrete
+surface particles, dilatational reverberation), and a dip shallower than 5 % is not called a second
+peak. The affine model's dip grows from zero at V*/Vc = 0.650 (0.6 % at 0.70, 2.5 % at 0.75,
+5 % at 0.795, 9 % at 0.85), so by this rule the affine F(s) shows two peaks from V/Vc = 0.795 on;
+the exact critical state is computed separately (reduced.critical_state). A dip between 0 and 5 %
+is a flat top, and ``classify`` calls it ``single`` or ``shoulder``.
 ``classify`` adds the ``shoulder`` class (see its docstring).
 """
 from __future__ import annotations
@@ -25,7 +28,7 @@ from scipy.ndimage import uniform_filter1d
 from scipy.signal import find_peaks
 
 #: Minimum prominence of a peak, as a fraction of the maximum of the smoothed F.
-PEAK_PROMINENCE = 0.01
+PEAK_PROMINENCE = 0.05
 #: A shoulder: after the first peak the descending slope of the smoothed F falls to less than
 #: this fraction of its steepest value, and rises again, without a second peak.
 SHOULDER_SLOPE_FRACTION = 0.25

@@ -89,6 +89,63 @@ def cmd_models(args) -> int:
     return 0
 
 
+# ---- run ------------------------------------------------------------------------------------
+SUMMARY_ORDER = ["status", "velocity_nd", "peak_force_nd", "peak_force_raw_nd", "n_peaks", "peak_times_nd",
+                 "peak_forces_nd", "classification", "contact_time_nd", "deformation_time_nd", "restitution",
+                 "alpha_min", "spreading_radius_max_nd", "velocity_over_wave_speed", "impulse_nd",
+                 "energy_error", "min_J", "particles", "bonds", "steps", "dt", "wall_time_s"]
+
+
+def cmd_run(args) -> int:
+    from pathlib import Path
+
+    from .simulate import WAVE_SPEED_WARN, build
+
+    scene = _load_scene(args.scene, args.set)
+    r = scene.resolved()
+    if r["velocity_over_wave_speed"] > WAVE_SPEED_WARN:
+        print(f"gelparticles run: warning: V/c_d = {r['velocity_over_wave_speed']:.3g} > {WAVE_SPEED_WARN}: "
+              "the impact compresses the gel's volume (shock), which nearly incompressible gels do not "
+              "show; raise ball.poissons_ratio", file=sys.stderr)
+    if args.dry_run:
+        sim = build(scene)
+        d = sim.describe()
+        if args.json:
+            print(jsonout.dumps(d))
+        else:
+            for k, v in d.items():
+                if k == "resolved":
+                    for kk, vv in v.items():
+                        print(f"  {kk:26s} {vv}")
+                else:
+                    print(f"{k:28s} {v}")
+        return 0
+    from .result import simulate
+
+    out = args.out or str(Path("out") / f"{scene.name}.h5")
+    res = simulate(scene, progress=not args.json and sys.stderr.isatty(), out=out)
+    summary = res.summary()
+    summary["file"] = out
+    if args.plot:
+        res.plot(args.plot)
+        summary["plot"] = args.plot
+    if args.json:
+        print(jsonout.dumps(summary))
+    else:
+        print(f"{scene.name}: {summary['status']}" + (f" ({res.status_message})" if res.status_message else ""))
+        for k in SUMMARY_ORDER:
+            v = summary.get(k)
+            if isinstance(v, float):
+                v = f"{v:.5g}"
+            elif isinstance(v, list):
+                v = "[" + ", ".join(f"{x:.4g}" for x in v) + "]"
+            print(f"  {k:26s} {v}")
+        print(f"  result file                {out}")
+        if args.plot:
+            print(f"  plot                       {args.plot}")
+    return 0 if res.status in ("completed", "interrupted") else 1
+
+
 # ---- info -----------------------------------------------------------------------------------
 def cmd_info(args) -> int:
     from .io import read_result
@@ -129,6 +186,15 @@ def build_parser() -> argparse.ArgumentParser:
     m.add_argument("--plot", metavar="FILE.png", help="draw F(t) of both models")
     m.add_argument("--json", action="store_true", help="print one JSON object")
     m.set_defaults(func=cmd_models)
+
+    r = sub.add_parser("run", help="run a scene: F(t) of the bonded-particle ball")
+    r.add_argument("scene", help="scene TOML file")
+    r.add_argument("--out", metavar="FILE.h5", help="result file (default out/<scene name>.h5)")
+    r.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a scene value (TOML value)")
+    r.add_argument("--json", action="store_true", help="print the summary as one JSON object")
+    r.add_argument("--plot", metavar="FILE.png", help="F(t) with the Hertz and affine predictions")
+    r.add_argument("--dry-run", action="store_true", help="build only: parameters, counts, time step, terms")
+    r.set_defaults(func=cmd_run)
 
     i = sub.add_parser("info", help="summarise a result file")
     i.add_argument("file")

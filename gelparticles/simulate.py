@@ -119,7 +119,7 @@ def build(scene: Scene) -> Simulation:
     elastic_terms = [elastic]
     lam_max = stable_frequency_sq(model, elastic_terms)
     # contact adds at most k_c/m to the spectrum (Weyl); Verlet is stable for omega dt < 2
-    omega2 = lam_max + ground.max_stiffness / model.particle_mass
+    omega2 = lam_max + ground.nominal_stiffness / model.particle_mass
     omega = math.sqrt(omega2)
     dt_crit = 2.0 / omega
     fixed = float(run.dt) if run.dt else 0.0
@@ -194,9 +194,10 @@ def run_loop(sim: Simulation, record: RawRecord, progress=None, on_chunk=None) -
     after_window = 0.05 * tau
     s_max = sim.elastic.s_max
     dt_fixed = m.scalar(sim.fixed_dt if sim.fixed_dt > 0 else (0.0 if sim.adaptive else sim.dt0))
-    adapt_args = [s_max, m.scalar(sim.lam_el), m.scalar(sim.ground.max_stiffness / m.particle_mass),
-                  m.scalar(run.safety), dt_fixed]
-    wp.launch(k.adapt_dt, 1, device=m.device, inputs=adapt_args, outputs=[sim.dt_array])
+    adapt_args = [s_max, m.scalar(sim.lam_el), m.scalar(1.0 / m.particle_mass),
+                  m.scalar(sim.ground.nominal_stiffness), m.scalar(run.safety), dt_fixed]
+    adapt_out = [sim.ground.k_max, sim.dt_array]
+    wp.launch(k.adapt_dt, 1, device=m.device, inputs=adapt_args, outputs=adapt_out)
     _forces(sim, 0)
     sim.ground.ground_force.zero_()
     status, message = "completed", ""
@@ -211,7 +212,6 @@ def run_loop(sim: Simulation, record: RawRecord, progress=None, on_chunk=None) -
             for slot in range(CHUNK):
                 if sim.adaptive and step % ADAPT_EVERY == 0:
                     sim.elastic.stiffening(m)
-                    wp.launch(k.adapt_dt, 1, device=m.device, inputs=adapt_args, outputs=[sim.dt_array])
                 wp.launch(k.kick_drift, m.count, device=m.device, inputs=[st.f, m.inv_mass, sim.dt_array],
                           outputs=[st.v, st.x])
                 _forces(sim, slot)
@@ -219,6 +219,7 @@ def run_loop(sim: Simulation, record: RawRecord, progress=None, on_chunk=None) -
                           outputs=[st.v])
                 wp.launch(k.clock, 1, device=m.device, inputs=[sim.dt_array, slot],
                           outputs=[sim.t_device, sim.t_buf, sim.dt_buf])
+                wp.launch(k.adapt_dt, 1, device=m.device, inputs=adapt_args, outputs=adapt_out)
                 step += 1
                 done = slot + 1
                 if step % every == 0:

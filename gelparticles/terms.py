@@ -63,6 +63,7 @@ class NeoHookeanTerm(Term):
 
     def stiffening(self, model):
         """Launch the stiffening reduction (max sigma_1 sigma_2 of F) into ``s_max``."""
+        self.s_max.zero_()
         wp.launch(self.k.stiffening, model.count, device=model.device, inputs=[self.F], outputs=[self.s_max])
         return self.s_max
 
@@ -124,7 +125,7 @@ class GroundContactTerm(Term):
     kappa = ground.stiffness x E h / 1.19 [N/m] (a pressure ground.stiffness x E holds a particle
     centre at h/2, the nominal surface); activation distance g_hat = ground.ramp x h [m].
     Buffers: fn (N,) [N] normal force per particle, e_c (N,) [J]; ground_force (C,) [N] the summed
-    reaction per step of the current chunk.
+    reaction per step of the current chunk; k_max (1,) [N/m] stiffness met ahead (adaptive step).
     """
 
     name = "ground"
@@ -139,18 +140,23 @@ class GroundContactTerm(Term):
         self.fn = wp.zeros(n, dtype=model.scalar, device=d)
         self.e_c = wp.zeros(n, dtype=model.scalar, device=d)
         self.ground_force = wp.zeros(chunk, dtype=model.scalar, device=d)
+        self.k_max = wp.zeros(1, dtype=model.scalar, device=d)
+        self.dt = None  # set by the integrator (device array of the current step)
+
+    def stiffness_at(self, x: float) -> float:
+        """df_n/d(-g) = kappa b''(x g_hat) [N/m] at relative height x = g / g_hat."""
+        return self.kappa * (-2.0 * math.log(x) + 4.0 * (1 - x) / x + (1 - x) ** 2 / x**2)
 
     @property
-    def max_stiffness(self) -> float:
-        """k_cap = kappa b''(x_min g_hat), x_min = 0.1 [N/m]: the largest df_n/dg of the barrier."""
-        x = 0.1
-        return self.kappa * (-2.0 * math.log(x) + 4.0 * (1 - x) / x + (1 - x) ** 2 / x**2)
+    def nominal_stiffness(self) -> float:
+        """Barrier stiffness at x = 1/2 (a contact pressure ground.stiffness x E) [N/m]."""
+        return self.stiffness_at(0.5)
 
     def apply(self, model, state, slot=0):
         S = model.scalar
         wp.launch(self.k.ground_contact, model.count, device=model.device,
-                  inputs=[state.x, S(self.kappa), S(self.g_hat), int(slot)],
-                  outputs=[state.f, self.fn, self.e_c, self.ground_force])
+                  inputs=[state.x, state.v, self.dt, S(self.kappa), S(self.g_hat), int(slot)],
+                  outputs=[state.f, self.fn, self.e_c, self.ground_force, self.k_max])
 
 
 class FrictionTerm(Term):
@@ -229,6 +235,7 @@ def build_terms(scene, model, chunk: int, dt_array):
     if scene.material.viscosity > 0:
         terms.append(ViscosityTerm(model, scene.material.viscosity, elastic, None))
     ground = GroundContactTerm(model, scene.ground.stiffness, scene.ground.ramp, chunk)
+    ground.dt = dt_array
     terms.append(ground)
     if scene.ground.friction > 0:
         terms.append(FrictionTerm(model, scene.ground.friction, ground, dt_array))

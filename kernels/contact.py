@@ -8,10 +8,11 @@ It ramps in smoothly (C2 at g = g_hat) over a distance of order h, so a lattice 
 gives a smooth summed F(t), and it grows without bound as g -> 0: no particle can pass through the
 ground with a stable step. With kappa = E h / 1.19 a contact pressure E holds a particle at
 x = 1/2, i.e. the ball's surface (particle centres + h/2) sits on the ground.
-Below x_min = 0.1 (pressures above ~10 E) the barrier continues linearly (C1) with its stiffness
-at x_min, k_cap = kappa b''(x_min g_hat) = kappa (-2 ln x + 4 (1-x)/x + (1-x)^2/x^2) = 121.6 kappa,
-so the contact's contribution to the stable step is known in advance (k_cap / m); a particle
-reaching z < 0 is then caught by the solver's guard.
+The barrier stiffness k = kappa b''(g) = kappa (-2 ln x + 4 (1-x)/x + (1-x)^2/x^2) grows without
+bound too, so the kernel reports the largest stiffness it will meet in the next step (evaluated at
+the height the particle reaches moving on at twice its current approach speed) into ``k_max``; the
+integrator sets the next step from it (``adapt_dt``). Below x_min = 1e-3 the barrier continues
+linearly (only to keep the arithmetic finite; the guard stops a run whose particles get there).
 """
 import warp as wp
 
@@ -21,16 +22,22 @@ def make(scalar, vec3, mat33):
     zero = scalar(0.0)
     one = scalar(1.0)
     two = scalar(2.0)
-    x_min = scalar(0.1)
+    x_min = scalar(1e-3)
 
     @wp.kernel(module="unique")
-    def ground_contact(x: wp.array(dtype=vec3), kappa: scalar, g_hat: scalar, slot: int,
+    def ground_contact(x: wp.array(dtype=vec3), v: wp.array(dtype=vec3), dt: wp.array(dtype=scalar),
+                       kappa: scalar, g_hat: scalar, slot: int,
                        f: wp.array(dtype=vec3), fn: wp.array(dtype=scalar), e_c: wp.array(dtype=scalar),
-                       ground_force: wp.array(dtype=scalar)):
+                       ground_force: wp.array(dtype=scalar), k_max: wp.array(dtype=scalar)):
         """Add the normal ground force [N] to f; write f_n [N] and U [J] per particle; sum f_n into
-        ground_force[slot] (the ground reaction of this step)."""
+        ground_force[slot] (the ground reaction of this step); the stiffness ahead into k_max."""
         i = wp.tid()
         g = x[i][2]
+        g_ahead = wp.max(g + two * wp.min(v[i][2], zero) * dt[0], x_min * g_hat)
+        if g_ahead < g_hat:
+            ra = g_ahead / g_hat
+            oma = one - ra
+            wp.atomic_max(k_max, 0, kappa * (scalar(4.0) * oma / ra + oma * oma / (ra * ra) - two * wp.log(ra)))
         fz = zero
         u = zero
         if g < g_hat:

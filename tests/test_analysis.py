@@ -24,8 +24,8 @@ def test_single_and_double_synthetic():
 
 def test_prominence_bar():
     base = bump(T, 2, 0.6)
-    # a wiggle of 0.5 % of the peak is not a peak; one of 3 % is
-    small = base + 0.005 * np.sin(2 * np.pi * T / 0.2) * (T > 2.5) * (T < 3.3)
+    # a wiggle of 2 % of the peak is not a peak
+    small = base + 0.02 * np.sin(2 * np.pi * T / 0.2) * (T > 2.5) * (T < 3.3)
     assert analysis.find_force_peaks(T, small).count == 1
     dip = bump(T, 1.5, 0.4) + bump(T, 2.5, 0.4)   # clearly two
     assert analysis.find_force_peaks(T, dip).count == 2

@@ -109,8 +109,10 @@ def test_affine_one_peak_below_and_two_above_critical():
         return len(find_peaks(f)[0])
     assert maxima(vstar * 0.98) == 1
     assert maxima(vstar * 1.02) == 2
-    # the project's peak rule (1 % prominence): single well below, double well above
+    # the project's peak rule (5 % prominence): single below 0.795, double above
     assert affine_impact(0.5).peaks.count == 1
+    assert affine_impact(0.78).peaks.count == 1
+    assert affine_impact(0.81).peaks.count == 2
     assert affine_impact(1.0).peaks.count == 2
     assert affine_impact(2.56).peaks.count == 2
 

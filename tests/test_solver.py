@@ -1,0 +1,130 @@
+"""Impact physics at CI size: conservation laws, Hertz at low speed, scale invariance, guards,
+and that a scene builds only the terms it uses."""
+import math
+
+import numpy as np
+import pytest
+
+from conftest import make_scene
+from gelparticles import analysis
+from gelparticles.reduced import hertz_impact
+from gelparticles.result import CONTACT_THRESHOLD, simulate
+from gelparticles.simulate import build
+
+
+@pytest.fixture(scope="module")
+def impact_05():
+    return simulate(make_scene(impact__velocity_ratio=0.5, lattice__resolution=6, ball__poissons_ratio=0.49))
+
+
+def test_impulse_balance(impact_05):
+    r = impact_05
+    sc = r.scene.scales
+    V_in = r.scene.velocity
+    V_out = r.vz_cm[-1]
+    # int F dt = M (V_in + V_out) (no other external force); F is summed exactly as the kicks apply it,
+    # the 1 % bar is the issue's; we see ~1e-6 (float32 sums)
+    assert r.impulse() == pytest.approx(sc.mass * (V_in + V_out), rel=0.01)
+    assert r.summary()["impulse_nd"] == pytest.approx(1 + r.summary()["restitution"], rel=0.01)
+
+
+def test_energy_conservation_without_damping(impact_05):
+    r = impact_05
+    E0 = 0.5 * r.scene.scales.mass * r.scene.velocity**2
+    # kinetic + elastic (neo-Hookean + stabilisation) + barrier energy is conserved by the
+    # (variational) forces; velocity Verlet keeps it to O(dt^2): 1 % bar
+    assert np.max(np.abs(r.total_energy - E0)) / E0 < 0.01
+    assert r.status == "completed"
+    assert r.vz_cm[-1] > 0   # it left the ground
+
+
+def test_observables_consistent(impact_05):
+    r = impact_05
+    s = r.summary()
+    assert s["alpha_min"] < 1 and s["spreading_radius_max_nd"] > 1
+    assert 0 < s["deformation_time_nd"] < s["contact_time_nd"]
+    assert s["n_peaks"] == len(s["peak_times_nd"]) == len(s["peak_forces_nd"])
+    assert s["peak_force_raw_nd"] >= s["peak_force_nd"] * 0.99
+    assert s["velocity_over_wave_speed"] == pytest.approx(r.scene.velocity / r.params["dilatational_wave_speed"])
+    # K_alpha + K_beta at the start is the impact energy; lateral share grows during spreading
+    assert r.k_lateral.max() > 0.05 * r.k_vertical[0]
+
+
+def test_hertz_at_low_speed():
+    # V/Vc = 0.05 at resolution 10 (CI size; README records 8-16): peak force and contact time within
+    # 15 % of Hertz, Eq. (1) at Y_m of Eq. (3) and Eq. (5). The contact time of both is taken with the
+    # same 1 % threshold of the peak (gelparticles.result.CONTACT_THRESHOLD).
+    r = simulate(make_scene(impact__velocity_ratio=0.05, lattice__resolution=10, ball__poissons_ratio=0.499))
+    h = hertz_impact(0.05)
+    s = r.summary()
+    assert s["peak_force_nd"] == pytest.approx(h.peak_force_nd, rel=0.15)
+    t0, t1 = analysis.contact_interval(h.s, h.force_nd, CONTACT_THRESHOLD * h.force_nd.max())
+    assert s["contact_time_nd"] == pytest.approx(t1 - t0, rel=0.15)
+    assert s["n_peaks"] == 1
+
+
+def test_scale_invariance():
+    # same V/Vc and nu, different gel and radius: F/Fc (t/tau_c) must be the same curve
+    a = simulate(make_scene(ball__gel="A6B6", ball__radius=0.01, impact__velocity_ratio=0.8, lattice__resolution=5,
+                            run__precision="float64"))
+    b = simulate(make_scene(ball__gel="A10B30", ball__radius=0.03, impact__velocity_ratio=0.8, lattice__resolution=5,
+                            run__precision="float64"))
+    assert len(a.s) == len(b.s)
+    np.testing.assert_allclose(a.s, b.s, rtol=1e-6, atol=1e-9)
+    np.testing.assert_allclose(a.force_nd, b.force_nd, rtol=1e-6, atol=1e-7 * a.force_nd.max())
+
+
+def test_deterministic_on_cpu():
+    a = simulate(make_scene(lattice__resolution=4))
+    b = simulate(make_scene(lattice__resolution=4))
+    np.testing.assert_array_equal(a.force, b.force)
+
+
+def test_only_the_terms_a_scene_needs():
+    sim = build(make_scene(lattice__resolution=3))
+    d = sim.describe()
+    assert d["active_terms"] == ["neo-hookean", "ground"]     # no friction, gravity or damping
+    assert d["trajectory_buffer"] is False
+    sim = build(make_scene(lattice__resolution=3, ground__friction=0.5, gravity=9.8, material__viscosity=0.1))
+    assert sim.describe()["active_terms"] == ["neo-hookean", "viscosity", "ground", "friction", "gravity"]
+    sim = build(make_scene(lattice__resolution=3, material__model="spring"))
+    assert sim.describe()["active_terms"] == ["spring", "ground"]
+
+
+def test_spring_material_runs_and_conserves_energy():
+    r = simulate(make_scene(lattice__resolution=5, material__model="spring", impact__velocity_ratio=0.3))
+    E0 = 0.5 * r.scene.scales.mass * r.scene.velocity**2
+    assert r.status == "completed"
+    assert np.max(np.abs(r.total_energy - E0)) / E0 < 0.01
+
+
+def test_friction_and_damping_dissipate():
+    base = dict(lattice__resolution=5, impact__velocity_ratio=0.8)
+    e_free = simulate(make_scene(**base)).summary()["restitution"]
+    r_fric = simulate(make_scene(ground__friction=0.5, **base))
+    r_visc = simulate(make_scene(material__viscosity=5.0, **base))
+    for r in (r_fric, r_visc):
+        assert r.status == "completed"
+        E0 = 0.5 * r.scene.scales.mass * r.scene.velocity**2
+        assert r.total_energy[-1] < E0          # energy only leaves the ball
+    assert r_visc.summary()["restitution"] < e_free
+
+
+def test_guard_stops_an_unstable_step(tmp_path):
+    # a time step 3x beyond the stable limit must be stopped by a guard, never give NaN silently
+    out = tmp_path / "bad.h5"
+    r = simulate(make_scene(lattice__resolution=4, run__safety=3.0, run__adaptive=False), out=out)
+    assert r.status == "stopped_by_guard"
+    assert r.status_message
+    from gelparticles.io import read_result
+    rf = read_result(out)
+    assert rf.status == "stopped_by_guard" and len(rf.observables["ground_force"]["time"]) > 0
+
+
+def test_nearly_incompressible_pancake_is_stable():
+    # nu = 0.499 at V/Vc = 3: no NaN, guards silent, the ball flattens and leaves
+    r = simulate(make_scene(lattice__resolution=5, ball__poissons_ratio=0.499, impact__velocity_ratio=3.0))
+    s = r.summary()
+    assert s["status"] == "completed", s.get("status_message")
+    assert math.isfinite(s["peak_force_nd"]) and s["alpha_min"] < 0.5
+    assert s["energy_error"] < 0.02
