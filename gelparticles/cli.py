@@ -146,6 +146,61 @@ def cmd_run(args) -> int:
     return 0 if res.status in ("completed", "interrupted") else 1
 
 
+# ---- convergence ----------------------------------------------------------------------------
+def _list(text, conv, key):
+    if text is None:
+        return [None]
+    try:
+        vals = [conv(x) for x in text.split(",") if x.strip()]
+    except ValueError:
+        raise CLIError(f"{key} {text!r}: expected a comma list") from None
+    if not vals:
+        raise CLIError(f"{key} {text!r}: empty list")
+    return vals
+
+
+def cmd_convergence(args) -> int:
+    from pathlib import Path
+
+    from .convergence import convergence_study, plot_work_precision
+
+    try:
+        text = Path(args.scene).read_text()
+    except OSError as err:
+        raise CLIError(f"scene file {args.scene!r}: {err.strerror}") from None
+    Scene.from_toml_text(text, args.set or [], origin=args.scene)
+    res = _list(args.resolution, int, "--resolution")
+    if any(r is None or r < 2 for r in res):
+        raise CLIError(f"--resolution {args.resolution!r}: every resolution must be >= 2")
+    prog = None
+    if not args.json:
+        def prog(i, n):
+            print(f"  run {i}/{n} done", file=sys.stderr, flush=True)
+    study = convergence_study(text, res, _list(args.horizon, float, "--horizon"),
+                              _list(args.material, str, "--material"), _list(args.safety, float, "--safety"),
+                              args.set or [], workers=args.workers, progress=prog)
+    if args.plot:
+        plot_work_precision(study, args.plot)
+        study["plot"] = args.plot
+    if args.json:
+        print(jsonout.dumps(study))
+        return 0
+    ref = study["reference"]
+    print(f"{study['scene']}: V/Vc = {study['velocity_nd']:.4g}; reference: {ref['method']} "
+          f"(resolution {ref['resolution']}, {ref['material']}, horizon {ref['horizon']:g})")
+    print(f"{'material':>11} {'hor':>4} {'safety':>6} {'res':>4} {'particles':>9} {'steps':>6} {'wall[s]':>8} "
+          f"{'F_m/Fc':>8} {'t_c':>6} {'err F_m':>8} {'err t_c':>8} {'err L2':>8}")
+    for r in study["rows"]:
+        print(f"{r['material']:>11} {r['horizon']:4.2g} {r['safety']:6.3g} {r['resolution']:4d} {r['particles']:9d} "
+              f"{r['steps']:6d} {r['wall_time_s']:8.3g} {r['peak_force_nd']:8.4g} {r['contact_time_nd']:6.3g} "
+              f"{r['peak_force_error']:8.2e} {r['contact_time_error']:8.2e} {r['force_l2_error']:8.2e}")
+    for m in study["reduced_models"]:
+        print(f"{m['model']:>11} {'':>4} {'':>6} {'':>4} {'':>9} {'':>6} {m['wall_time_s']:8.2g} {'':>8} {'':>6} "
+              f"{m['peak_force_error']:8.2e} {m['contact_time_error']:8.2e} {m['force_l2_error']:8.2e}")
+    print(f"observed order of the peak-force error: {study['observed_order']}")
+    return 0
+
+
 # ---- info -----------------------------------------------------------------------------------
 def cmd_info(args) -> int:
     from .io import read_result
@@ -195,6 +250,18 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--plot", metavar="FILE.png", help="F(t) with the Hertz and affine predictions")
     r.add_argument("--dry-run", action="store_true", help="build only: parameters, counts, time step, terms")
     r.set_defaults(func=cmd_run)
+
+    c = sub.add_parser("convergence", help="error against run time over resolutions (work-precision)")
+    c.add_argument("scene")
+    c.add_argument("--resolution", required=True, help="comma list, e.g. 4,6,8,12,16")
+    c.add_argument("--horizon", help="comma list of horizons (in h)")
+    c.add_argument("--material", help="comma list: neo-hookean,spring")
+    c.add_argument("--safety", help="comma list of time-step safety factors")
+    c.add_argument("--set", action="append", metavar="KEY=VALUE")
+    c.add_argument("--workers", type=int, default=1, help="parallel processes (default 1: clean timings)")
+    c.add_argument("--json", action="store_true")
+    c.add_argument("--plot", metavar="FILE.png", help="log-log error against wall time")
+    c.set_defaults(func=cmd_convergence)
 
     i = sub.add_parser("info", help="summarise a result file")
     i.add_argument("file")

@@ -3,7 +3,10 @@ from __future__ import annotations
 
 import warp as wp
 
+# keep stdout clean (``--json`` prints one object there): no init banner, no per-module load lines
 wp.config.quiet = True
+if hasattr(wp, "LOG_WARNING"):
+    wp.config.log_level = wp.LOG_WARNING
 
 try:  # installed package: kernels/ is mapped to gelparticles.kernels
     from .kernels import get  # type: ignore  # noqa: F401

@@ -11,6 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 import warp as wp
 
+from . import kernels_loader  # noqa: F401  (warp configuration)
 from .lattice import Lattice
 from .materials import lame_parameters
 

@@ -17,7 +17,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_valida
 from .materials import GELS, Scales, lame_parameters, wave_speeds
 
 #: Default Poisson ratio of the neo-Hookean gel (see README "Near incompressibility").
-DEFAULT_POISSON_NEO_HOOKEAN = 0.49
+DEFAULT_POISSON_NEO_HOOKEAN = 0.499
 #: Bond-based springs on a lattice have a fixed Poisson ratio of 1/4 (Cauchy relation).
 SPRING_POISSON = 0.25
 
@@ -57,7 +57,9 @@ class Material(_Section):
 
 class Ground(_Section):
     friction: float = Field(0.0, ge=0, description="Coulomb coefficient (0 = frictionless)")
-    stiffness: float = Field(4.0, gt=0, description="barrier stiffness: the contact pressure, in E, that holds a particle centre at h/2")
+    stiffness: float | Literal["auto"] = Field(
+        "auto", description="barrier stiffness: the contact pressure, in E, that holds a particle centre at "
+                            "h/2; 'auto' = max(1, 0.1 rho c_d V / E) (a tenth of the water-hammer pressure)")
     ramp: float = Field(1.0, gt=0, le=4.0, description="activation distance of the ground barrier, in h")
 
 
@@ -112,6 +114,8 @@ class Scene(_Section):
                 and not math.isclose(b.poissons_ratio, SPRING_POISSON):
             raise ValueError(f"ball.poissons_ratio = {b.poissons_ratio}: material.model = 'spring' "
                              f"fixes it at {SPRING_POISSON} (bond-based limit)")
+        if self.ground.stiffness != "auto" and not self.ground.stiffness > 0:
+            raise ValueError(f"ground.stiffness = {self.ground.stiffness}: must be > 0 or 'auto'")
         if self.analysis.smoothing_s is not None and "smoothing" in self.analysis.model_fields_set:
             raise ValueError("analysis.smoothing and analysis.smoothing_s are both given: give one")
         return self
@@ -191,6 +195,14 @@ class Scene(_Section):
         return self.analysis.smoothing
 
     @property
+    def ground_stiffness(self) -> float:
+        """Resolved ground.stiffness (in E): 'auto' = max(1, 0.1 rho c_d V / E)."""
+        if self.ground.stiffness != "auto":
+            return float(self.ground.stiffness)
+        cd, _ = wave_speeds(self.youngs_modulus, self.density, self.poissons_ratio)
+        return max(1.0, 0.1 * self.density * cd * self.velocity / self.youngs_modulus)
+
+    @property
     def lattice_spacing(self) -> float:
         """h = R / resolution [m]."""
         return self.ball.radius / self.lattice.resolution
@@ -208,6 +220,7 @@ class Scene(_Section):
             "mass": sc.mass, "dilatational_wave_speed": cd, "shear_wave_speed": cs,
             "velocity_over_wave_speed": self.velocity / cd, "lattice_spacing": self.lattice_spacing,
             "smoothing_nd": self.smoothing_nd, "gel": self.ball.gel or "",
+            "ground_stiffness_resolved": self.ground_stiffness,
         }
 
 
@@ -224,9 +237,20 @@ def _lookup(data: Any, loc: tuple) -> Any:
     return data
 
 
+def _is_type_tag(part: str) -> bool:
+    return part in ("float", "int", "str", "bool") or part.startswith(("literal[", "function-"))
+
+
 def _one_line(err: ValidationError, data: dict) -> str:
-    e = err.errors(include_url=False)[0]
-    loc = tuple(str(x) for x in e.get("loc", ()))
+    errors = err.errors(include_url=False)
+    e = errors[0]
+    loc = tuple(str(x) for x in e.get("loc", ()) if not _is_type_tag(str(x)))
+    # a union (e.g. a number or 'auto'): report every alternative of the same key at once
+    same = [x for x in errors if tuple(str(p) for p in x.get("loc", ()) if not _is_type_tag(str(p))) == loc]
+    if len(same) > 1:
+        value = _lookup(data, loc)
+        alts = " or ".join(str(x.get("msg", "")).replace("Input should be ", "") for x in same)
+        return f"{'.'.join(loc)} = {_format_value(value)}: must be {alts}"
     key = ".".join(loc)
     typ = e.get("type", "")
     if typ == "extra_forbidden":

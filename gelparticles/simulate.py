@@ -25,7 +25,7 @@ CHUNK = 256
 ADAPT_EVERY = 4
 #: V/c_d above which the run warns: the impact is then no longer "slow" compared with the
 #: gel's dilatational waves (the gels of the paper have V/c_d < 0.1; see README).
-WAVE_SPEED_WARN = 0.3
+WAVE_SPEED_WARN = 0.2
 OBS_NAMES = ["kinetic_energy_vertical", "kinetic_energy_lateral", "elastic_energy", "contact_energy",
              "mass_moment_z", "momentum_z", "radial_extent", "min_J", "min_z", "nonfinite",
              "gravity_energy"]
@@ -194,9 +194,11 @@ def run_loop(sim: Simulation, record: RawRecord, progress=None, on_chunk=None) -
     after_window = 0.05 * tau
     s_max = sim.elastic.s_max
     dt_fixed = m.scalar(sim.fixed_dt if sim.fixed_dt > 0 else (0.0 if sim.adaptive else sim.dt0))
-    adapt_args = [s_max, m.scalar(sim.lam_el), m.scalar(1.0 / m.particle_mass),
-                  m.scalar(sim.ground.nominal_stiffness), m.scalar(run.safety), dt_fixed]
-    adapt_out = [sim.ground.k_max, sim.dt_array]
+    g = sim.ground
+    adapt_args = [g.w2_el, m.scalar(g.nominal_stiffness / m.particle_mass), m.scalar(run.safety), dt_fixed]
+    adapt_out = [g.dt_next, sim.dt_array]
+    rate_args = [s_max, m.scalar(sim.lam_el)]
+    wp.launch(k.elastic_rate, 1, device=m.device, inputs=rate_args, outputs=[g.w2_el])
     wp.launch(k.adapt_dt, 1, device=m.device, inputs=adapt_args, outputs=adapt_out)
     _forces(sim, 0)
     sim.ground.ground_force.zero_()
@@ -212,6 +214,7 @@ def run_loop(sim: Simulation, record: RawRecord, progress=None, on_chunk=None) -
             for slot in range(CHUNK):
                 if sim.adaptive and step % ADAPT_EVERY == 0:
                     sim.elastic.stiffening(m)
+                    wp.launch(k.elastic_rate, 1, device=m.device, inputs=rate_args, outputs=[g.w2_el])
                 wp.launch(k.kick_drift, m.count, device=m.device, inputs=[st.f, m.inv_mass, sim.dt_array],
                           outputs=[st.v, st.x])
                 _forces(sim, slot)

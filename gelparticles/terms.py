@@ -125,7 +125,8 @@ class GroundContactTerm(Term):
     kappa = ground.stiffness x E h / 1.19 [N/m] (a pressure ground.stiffness x E holds a particle
     centre at h/2, the nominal surface); activation distance g_hat = ground.ramp x h [m].
     Buffers: fn (N,) [N] normal force per particle, e_c (N,) [J]; ground_force (C,) [N] the summed
-    reaction per step of the current chunk; k_max (1,) [N/m] stiffness met ahead (adaptive step).
+    reaction per step of the current chunk; dt_next (1,) [s] step proposed by the contacts;
+    w2_el (1,) [1/s^2] elastic part of omega_max^2 (written by the integrator).
     """
 
     name = "ground"
@@ -140,8 +141,9 @@ class GroundContactTerm(Term):
         self.fn = wp.zeros(n, dtype=model.scalar, device=d)
         self.e_c = wp.zeros(n, dtype=model.scalar, device=d)
         self.ground_force = wp.zeros(chunk, dtype=model.scalar, device=d)
-        self.k_max = wp.zeros(1, dtype=model.scalar, device=d)
-        self.dt = None  # set by the integrator (device array of the current step)
+        self.dt_next = wp.array([1e30], dtype=model.scalar, device=d)
+        self.w2_el = wp.zeros(1, dtype=model.scalar, device=d)
+        self.safety = 0.7  # set by the integrator
 
     def stiffness_at(self, x: float) -> float:
         """df_n/d(-g) = kappa b''(x g_hat) [N/m] at relative height x = g / g_hat."""
@@ -155,8 +157,9 @@ class GroundContactTerm(Term):
     def apply(self, model, state, slot=0):
         S = model.scalar
         wp.launch(self.k.ground_contact, model.count, device=model.device,
-                  inputs=[state.x, state.v, self.dt, S(self.kappa), S(self.g_hat), int(slot)],
-                  outputs=[state.f, self.fn, self.e_c, self.ground_force, self.k_max])
+                  inputs=[state.x, state.v, model.inv_mass, self.w2_el, S(self.kappa), S(self.g_hat),
+                          S(self.safety), int(slot)],
+                  outputs=[state.f, self.fn, self.e_c, self.ground_force, self.dt_next])
 
 
 class FrictionTerm(Term):
@@ -234,8 +237,8 @@ def build_terms(scene, model, chunk: int, dt_array):
     terms.append(elastic)
     if scene.material.viscosity > 0:
         terms.append(ViscosityTerm(model, scene.material.viscosity, elastic, None))
-    ground = GroundContactTerm(model, scene.ground.stiffness, scene.ground.ramp, chunk)
-    ground.dt = dt_array
+    ground = GroundContactTerm(model, scene.ground_stiffness, scene.ground.ramp, chunk)
+    ground.safety = scene.run.safety
     terms.append(ground)
     if scene.ground.friction > 0:
         terms.append(FrictionTerm(model, scene.ground.friction, ground, dt_array))

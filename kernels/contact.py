@@ -9,10 +9,11 @@ gives a smooth summed F(t), and it grows without bound as g -> 0: no particle ca
 ground with a stable step. With kappa = E h / 1.19 a contact pressure E holds a particle at
 x = 1/2, i.e. the ball's surface (particle centres + h/2) sits on the ground.
 The barrier stiffness k = kappa b''(g) = kappa (-2 ln x + 4 (1-x)/x + (1-x)^2/x^2) grows without
-bound too, so the kernel reports the largest stiffness it will meet in the next step (evaluated at
-the height the particle reaches moving on at twice its current approach speed) into ``k_max``; the
-integrator sets the next step from it (``adapt_dt``). Below x_min = 1e-3 the barrier continues
-linearly (only to keep the arithmetic finite; the guard stops a run whose particles get there).
+bound too, so each touching particle proposes a stable step for the next step, ``dt_next``
+(atomic min): dt_1 = safety 2 / sqrt(w_el^2 + k(g)/m) from its current height, then the same at the
+height it reaches in 2 dt_1 at its current approach speed (a step must not carry a particle into
+a stiffness it cannot resolve). Below x_min = 1e-3 the barrier continues linearly (only to keep the
+arithmetic finite; the guard stops a run whose particles get there).
 """
 import warp as wp
 
@@ -24,20 +25,34 @@ def make(scalar, vec3, mat33):
     two = scalar(2.0)
     x_min = scalar(1e-3)
 
+    @wp.func
+    def barrier_stiffness(g: scalar, g_hat: scalar, kappa: scalar):
+        r = wp.max(g / g_hat, x_min)
+        om = one - r
+        return kappa * (scalar(4.0) * om / r + om * om / (r * r) - two * wp.log(r))
+
     @wp.kernel(module="unique")
-    def ground_contact(x: wp.array(dtype=vec3), v: wp.array(dtype=vec3), dt: wp.array(dtype=scalar),
-                       kappa: scalar, g_hat: scalar, slot: int,
+    def ground_contact(x: wp.array(dtype=vec3), v: wp.array(dtype=vec3), inv_mass: wp.array(dtype=scalar),
+                       w2_el: wp.array(dtype=scalar), kappa: scalar, g_hat: scalar, safety: scalar, slot: int,
                        f: wp.array(dtype=vec3), fn: wp.array(dtype=scalar), e_c: wp.array(dtype=scalar),
-                       ground_force: wp.array(dtype=scalar), k_max: wp.array(dtype=scalar)):
+                       ground_force: wp.array(dtype=scalar), dt_next: wp.array(dtype=scalar)):
         """Add the normal ground force [N] to f; write f_n [N] and U [J] per particle; sum f_n into
-        ground_force[slot] (the ground reaction of this step); the stiffness ahead into k_max."""
+        ground_force[slot] (the ground reaction of this step); propose dt_next (atomic min).
+        w2_el[0]: the elastic part of omega_max^2 [1/s^2]."""
         i = wp.tid()
         g = x[i][2]
-        g_ahead = wp.max(g + two * wp.min(v[i][2], zero) * dt[0], x_min * g_hat)
-        if g_ahead < g_hat:
-            ra = g_ahead / g_hat
-            oma = one - ra
-            wp.atomic_max(k_max, 0, kappa * (scalar(4.0) * oma / ra + oma * oma / (ra * ra) - two * wp.log(ra)))
+        if g < g_hat:
+            dt1 = safety * two / wp.sqrt(w2_el[0] + barrier_stiffness(g, g_hat, kappa) * inv_mass[i])
+            g_a = wp.min(g, g + two * v[i][2] * dt1)
+            # the height where the barrier would balance the push it feels now (the other forces
+            # on the particle, f[i] before this term, plus stopping its approach over g):
+            # f_n ~ kappa g_hat^2 / g for small g  ->  g* = kappa g_hat^2 / push
+            vz = wp.min(v[i][2], zero)
+            push = wp.max(-f[i][2], zero) + vz * vz / (inv_mass[i] * g)
+            if push > zero:
+                g_a = wp.min(g_a, half * kappa * g_hat * g_hat / push)
+            dt2 = safety * two / wp.sqrt(w2_el[0] + barrier_stiffness(g_a, g_hat, kappa) * inv_mass[i])
+            wp.atomic_min(dt_next, 0, dt2)
         fz = zero
         u = zero
         if g < g_hat:

@@ -42,21 +42,24 @@ def make(scalar, vec3, mat33):
         dt_buf[slot] = dt[0]
 
     @wp.kernel(module="unique")
-    def adapt_dt(s_max: wp.array(dtype=scalar), lam0: scalar, inv_m: scalar, k_floor: scalar,
-                 safety: scalar, dt_fixed: scalar, k_max: wp.array(dtype=scalar), dt: wp.array(dtype=scalar)):
-        """dt = safety * 2 / omega, omega^2 = lam0 max(1, s_max)^2 + max(k_max, k_floor) / m
-        (or dt_fixed > 0). Called every step; resets k_max.
+    def elastic_rate(s_max: wp.array(dtype=scalar), lam0: scalar, w2_el: wp.array(dtype=scalar)):
+        """w2_el = lam0 max(1, s_max)^2: the elastic part of omega_max^2 [1/s^2] (lam0 at rest)."""
+        s = wp.max(scalar(1.0), s_max[0])
+        w2_el[0] = lam0 * s * s
 
-        lam0: largest eigenvalue of M^-1 K of the elastic operator at rest [1/s^2];
-        s_max: stiffening factor of the last ``stiffening`` reduction (1 = reference state);
-        k_max: largest ground stiffness met ahead in this step [N/m]; k_floor: its value at the
-        nominal contact height (used while nothing touches, so the step does not jump) [N/m]."""
+    @wp.kernel(module="unique")
+    def adapt_dt(w2_el: wp.array(dtype=scalar), w2_floor: scalar, safety: scalar, dt_fixed: scalar,
+                 dt_next: wp.array(dtype=scalar), dt: wp.array(dtype=scalar)):
+        """dt = min(safety 2 / sqrt(w2_el + w2_floor), dt_next) (or dt_fixed > 0); resets dt_next.
+
+        w2_floor: k/m of the ground barrier at its nominal height (so the step does not jump when
+        the first particle touches) [1/s^2]; dt_next: the smallest step proposed by the contact."""
         if dt_fixed > scalar(0.0):
             dt[0] = dt_fixed
         else:
-            s = wp.max(scalar(1.0), s_max[0])
-            dt[0] = safety * scalar(2.0) / wp.sqrt(lam0 * s * s + wp.max(k_max[0], k_floor) * inv_m)
-        k_max[0] = scalar(0.0)
+            dt[0] = wp.min(safety * scalar(2.0) / wp.sqrt(w2_el[0] + w2_floor), dt_next[0])
+        dt_next[0] = scalar(1e30)
 
     return {"kick_drift": kick_drift, "kick": kick, "zero_vec": zero_vec, "gravity": gravity,
-            "clock": clock, "adapt_dt": adapt_dt}
+            "clock": clock, "adapt_dt": adapt_dt,
+            "elastic_rate": elastic_rate}

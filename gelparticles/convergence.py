@@ -1,0 +1,151 @@
+"""Error against run time: one scene at several resolutions (and horizons, materials, safety factors).
+
+Each setting is run once; its smoothed F(t) is compared with a reference run:
+    reference = the finest resolution of the first material/horizon/safety series ("finest").
+Errors are relative fractions:
+    peak_force_error   = |F_m - F_m,ref| / F_m,ref          (largest smoothed peak)
+    contact_time_error = |t_c - t_c,ref| / t_c,ref
+    force_l2_error     = ||F_s - F_s,ref||_2 / ||F_s,ref||_2  (smoothed F/Fc on the reference grid)
+observed_order = least-squares slope of log(peak_force_error) against log(h) over the rows of the
+reference series that are coarser than the reference (needs at least two).
+The Hertz and affine models are scored against the same reference, with their (tiny) run time.
+"""
+from __future__ import annotations
+
+import itertools
+import math
+import time
+from concurrent.futures import ProcessPoolExecutor
+import multiprocessing as mp
+
+import numpy as np
+
+from . import analysis
+from .result import CONTACT_THRESHOLD
+
+
+def _run_one(args):
+    text, overrides = args
+    from .result import simulate
+    from .scene import Scene
+
+    scene = Scene.from_toml_text(text, overrides)
+    r = simulate(scene)
+    s_u, f_u = r.smoothed_nd()
+    d = r.summary()
+    return {"summary": d, "s": s_u, "f": f_u}
+
+
+def _l2(s_ref, f_ref, s, f):
+    g = np.interp(s_ref, s, f, left=0.0, right=0.0)
+    return float(np.sqrt(np.trapezoid((g - f_ref) ** 2, s_ref) / np.trapezoid(f_ref**2, s_ref)))
+
+
+def _contact_time(s, f):
+    t0, t1 = analysis.contact_interval(s, f, CONTACT_THRESHOLD * f.max())
+    return t1 - t0
+
+
+def convergence_study(scene_text: str, resolutions, horizons=(None,), materials=(None,), safeties=(None,),
+                      overrides=(), workers: int = 1, progress=None) -> dict:
+    """Run the grid of settings; return {"rows", "reference", "observed_order", "reduced_models"}."""
+    from .reduced import affine_impact, hertz_impact
+    from .scene import Scene
+
+    base = Scene.from_toml_text(scene_text, list(overrides))
+    settings = []
+    for mat, hor, saf, res in itertools.product(materials, horizons, safeties, sorted(resolutions)):
+        ov = list(overrides) + [f"lattice.resolution={int(res)}"]
+        if mat:
+            ov.append(f"material.model={mat}")
+        if hor:
+            ov.append(f"lattice.horizon={float(hor)}")
+        if saf:
+            ov.append(f"run.safety={float(saf)}")
+        Scene.from_toml_text(scene_text, ov)  # validate before spending time
+        settings.append(({"material": mat or base.material.model, "horizon": float(hor or base.lattice.horizon),
+                          "safety": float(saf or base.run.safety), "resolution": int(res)}, ov))
+    jobs = [(scene_text, ov) for _, ov in settings]
+    if workers > 1:
+        with ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("spawn")) as ex:
+            outs = []
+            for i, o in enumerate(ex.map(_run_one, jobs)):
+                outs.append(o)
+                if progress:
+                    progress(i + 1, len(jobs))
+    else:
+        outs = []
+        for i, j in enumerate(jobs):
+            outs.append(_run_one(j))
+            if progress:
+                progress(i + 1, len(jobs))
+    first = settings[0][0]
+    series0 = [i for i, (st, _) in enumerate(settings)
+               if (st["material"], st["horizon"], st["safety"]) == (first["material"], first["horizon"], first["safety"])]
+    iref = max(series0, key=lambda i: settings[i][0]["resolution"])
+    ref = outs[iref]
+    fm_ref = ref["summary"]["peak_force_nd"]
+    tc_ref = _contact_time(ref["s"], ref["f"])
+    rows = []
+    for (st, _), o in zip(settings, outs):
+        d = o["summary"]
+        rows.append({**st, "particles": d["particles"], "bonds": d["bonds"], "steps": d["steps"],
+                     "wall_time_s": d["wall_time_s"], "status": d["status"],
+                     "peak_force_nd": d["peak_force_nd"], "contact_time_nd": _contact_time(o["s"], o["f"]),
+                     "n_peaks": d["n_peaks"],
+                     "peak_force_error": abs(d["peak_force_nd"] - fm_ref) / fm_ref,
+                     "contact_time_error": abs(_contact_time(o["s"], o["f"]) - tc_ref) / tc_ref,
+                     "force_l2_error": _l2(ref["s"], ref["f"], o["s"], o["f"])})
+    coarse = [rows[i] for i in series0 if i != iref and rows[i]["peak_force_error"] > 0]
+    order = None
+    if len(coarse) >= 2:
+        h = np.log([1.0 / r["resolution"] for r in coarse])
+        e = np.log([r["peak_force_error"] for r in coarse])
+        order = float(np.polyfit(h, e, 1)[0])
+    v = base.velocity_nd
+    smooth_nd = base.smoothing_nd
+    reduced = []
+    for name, fn in (("hertz", hertz_impact), ("affine", affine_impact)):
+        t0 = time.perf_counter()
+        m = fn(v)
+        s_u, f_u = analysis.smooth(m.s, m.force_nd, smooth_nd)
+        wall = time.perf_counter() - t0
+        fm = float(analysis.find_force_peaks(s_u, f_u).values.max()) if f_u.max() > 0 else 0.0
+        reduced.append({"model": name, "wall_time_s": wall,
+                        "peak_force_error": abs(fm - fm_ref) / fm_ref,
+                        "contact_time_error": abs(_contact_time(s_u, f_u) - tc_ref) / tc_ref,
+                        "force_l2_error": _l2(ref["s"], ref["f"], s_u, f_u)})
+    return {"scene": base.name, "velocity_nd": v, "rows": rows,
+            "reference": {"method": "finest", "resolution": settings[iref][0]["resolution"],
+                          "material": first["material"], "horizon": first["horizon"]},
+            "observed_order": order, "reduced_models": reduced}
+
+
+def plot_work_precision(study: dict, path: str):
+    from .plotting import plt
+
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4))
+    ref = study["reference"]
+    for key, ax in zip(("force_l2_error", "peak_force_error"), axes):
+        groups = {}
+        for r in study["rows"]:
+            if r["resolution"] == ref["resolution"] and r["material"] == ref["material"] and r["horizon"] == ref["horizon"]:
+                continue
+            groups.setdefault((r["material"], r["horizon"], r["safety"]), []).append(r)
+        for (mat, hor, saf), rs in groups.items():
+            rs = sorted(rs, key=lambda r: r["wall_time_s"])
+            ax.loglog([r["wall_time_s"] for r in rs], [max(r[key], 1e-6) for r in rs], "o-",
+                      label=f"{mat}, horizon {hor:g} h, safety {saf:g}")
+            for r in rs:
+                ax.annotate(str(r["resolution"]), (r["wall_time_s"], max(r[key], 1e-6)), fontsize=7)
+        for m in study["reduced_models"]:
+            ax.loglog([max(m["wall_time_s"], 1e-4)], [max(m[key], 1e-6)], "s", label=f"{m['model']} model")
+        ax.set_xlabel("wall time [s]")
+        ax.set_ylabel(key.replace("_", " ") + " (relative)")
+        ax.grid(True, which="both", alpha=0.3)
+    axes[0].legend(fontsize=7)
+    fig.suptitle(f"{study['scene']}: V/Vc = {study['velocity_nd']:.3g}, reference resolution "
+                 f"{ref['resolution']} (numbers: resolution)", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
