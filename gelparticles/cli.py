@@ -201,6 +201,97 @@ def cmd_convergence(args) -> int:
     return 0
 
 
+# ---- sweep ----------------------------------------------------------------------------------
+def cmd_sweep(args) -> int:
+    import os
+    from pathlib import Path
+
+    from . import sweep
+    from .reduced import critical_state
+
+    try:
+        text = Path(args.scene).read_text()
+    except OSError as err:
+        raise CLIError(f"scene file {args.scene!r}: {err.strerror}") from None
+    scene = Scene.from_toml_text(text, args.set or [], origin=args.scene)
+    vels = _parse_velocities(args.velocity) if args.velocity else [scene.velocity_nd]
+    res = _list(args.resolution, int, "--resolution")
+    nus = _list(args.nu, float, "--nu")
+    gels = _list(args.gel, str, "--gel")
+    # validate every swept value before running anything
+    for r, n, g in [(r, n, g) for r in res for n in nus for g in gels]:
+        Scene.from_toml_text(text, (args.set or []) + sweep.point_overrides(
+            {"velocity_nd": vels[0], "resolution": r, "nu": n, "gel": g}), origin=args.scene)
+    out_dir = Path(args.out or Path("out") / f"sweep_{scene.name}")
+    workers = args.workers or (os.cpu_count() or 1)
+    progress = not args.json and sys.stderr.isatty()
+    if args.find_critical:
+        if len(res) > 1 or len(nus) > 1 or len(gels) > 1:
+            raise CLIError("--find-critical sweeps velocity only: give one --resolution/--nu/--gel")
+        crit = sweep.find_critical(text, vels, out_dir, scene.name, args.set or [], workers, args.scheduler,
+                                   refine=args.refine, progress=progress,
+                                   base_point={"resolution": res[0], "nu": nus[0], "gel": gels[0]})
+        rows = crit["runs"]
+        out = dict(crit)
+    else:
+        rows = sweep.execute(text, sweep.grid(vels, res, nus, gels), out_dir, scene.name, args.set or [],
+                             workers, args.scheduler, progress)
+        out = {"runs": rows}
+    sweep.write_summary(rows, out_dir)
+    c = critical_state()
+    out.update({"out": str(out_dir), "affine_critical_velocity_nd": c.velocity_nd,
+                "experimental_crossover_nd": [0.66, 0.82], "experimental_second_peak_nd": 0.88})
+    if args.json:
+        print(jsonout.dumps(out))
+        return 0
+    print(f"{'V/Vc':>8} {'class':>8} {'peaks':>5} {'F_m/Fc':>8} {'t_c':>6} {'alpha_min':>9} {'status':>10} {'wall[s]':>7}")
+    for r in rows:
+        print(f"{r['velocity_nd']:8.4g} {str(r['classification']):>8} {r['n_peaks']:5d} {r['peak_force_nd']:8.4g} "
+              f"{r['contact_time_nd']:6.3g} {r['alpha_min']:9.3g} {r['status']:>10} "
+              f"{r['wall_time_s'] if not r['reused'] else 0:7.3g}" + ("  (reused)" if r["reused"] else ""))
+    if args.find_critical:
+        cv = out["critical_velocity_nd"]
+        print("critical V*/Vc (simulation): " + (f"{cv:.4g} +- {out['critical_velocity_uncertainty_nd']:.2g}"
+                                                if cv else "not bracketed"))
+        print(f"  affine model: {c.velocity_nd:.3f}; experiment: shoulder 0.66-0.82, second peak 0.88; "
+              f"first shoulder in the simulation: {out['shoulder_velocity_nd']}")
+    print(f"summary: {out_dir / 'summary.csv'}, {out_dir / 'summary.h5'}")
+    return 0
+
+
+# ---- plot / export --------------------------------------------------------------------------
+def cmd_plot(args) -> int:
+    from pathlib import Path
+
+    from .plotting import plot_file
+    from .result import Result
+
+    res = Result.load(args.file)
+    out = args.out or str(Path(args.file).with_suffix(".png"))
+    times = _list(args.times, float, "--times") if args.times else None
+    try:
+        plot_file(res, out, snapshots=args.snapshots or bool(times), times=times)
+    except ValueError as err:
+        raise CLIError(str(err)) from None
+    print(jsonout.dumps({"plot": out}) if args.json else f"plot written to {out}")
+    return 0
+
+
+def cmd_export(args) -> int:
+    from .io import read_result
+    from .io.xdmf import write_xdmf
+
+    read_result(args.file)  # clear error for foreign/truncated files
+    if not args.xdmf:
+        raise CLIError("export: choose a format (--xdmf)")
+    try:
+        path = write_xdmf(args.file, args.out)
+    except ValueError as err:
+        raise CLIError(str(err)) from None
+    print(jsonout.dumps({"xdmf": str(path)}) if args.json else f"XDMF written to {path}")
+    return 0
+
+
 # ---- info -----------------------------------------------------------------------------------
 def cmd_info(args) -> int:
     from .io import read_result
@@ -262,6 +353,36 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument("--json", action="store_true")
     c.add_argument("--plot", metavar="FILE.png", help="log-log error against wall time")
     c.set_defaults(func=cmd_convergence)
+
+    w = sub.add_parser("sweep", help="one run per impact speed (and resolution/nu/gel); --find-critical")
+    w.add_argument("scene")
+    w.add_argument("--velocity", help="V/Vc: a,b,c or start:stop:count (geometric)")
+    w.add_argument("--resolution", help="comma list of lattice resolutions to sweep")
+    w.add_argument("--nu", help="comma list of Poisson ratios to sweep")
+    w.add_argument("--gel", help="comma list of Table I gels to sweep")
+    w.add_argument("--set", action="append", metavar="KEY=VALUE")
+    w.add_argument("--workers", type=int, help="parallel processes (default: CPU count)")
+    w.add_argument("--scheduler", metavar="ADDRESS", help="run on a Dask cluster (optional extra 'dask')")
+    w.add_argument("--out", metavar="DIR", help="output folder (default out/sweep_<scene name>)")
+    w.add_argument("--find-critical", action="store_true", help="bisect the single/double-peak boundary")
+    w.add_argument("--refine", type=int, default=4, help="bisection rounds for --find-critical (default 4)")
+    w.add_argument("--json", action="store_true")
+    w.set_defaults(func=cmd_sweep)
+
+    pl = sub.add_parser("plot", help="draw a result file: F(t), energies, alpha(t); --snapshots side views")
+    pl.add_argument("file")
+    pl.add_argument("--out", metavar="FILE.png", help="default: FILE with .png")
+    pl.add_argument("--snapshots", action="store_true", help="side views at contact, max deformation, take-off")
+    pl.add_argument("--times", help="snapshot times in tau_c (comma list), implies --snapshots")
+    pl.add_argument("--json", action="store_true")
+    pl.set_defaults(func=cmd_plot)
+
+    ex = sub.add_parser("export", help="write sidecars for an existing result file")
+    ex.add_argument("file")
+    ex.add_argument("--xdmf", action="store_true", help="XDMF sidecar for ParaView (needs a trajectory)")
+    ex.add_argument("--out", help="output path (default FILE.xdmf)")
+    ex.add_argument("--json", action="store_true")
+    ex.set_defaults(func=cmd_export)
 
     i = sub.add_parser("info", help="summarise a result file")
     i.add_argument("file")

@@ -5,6 +5,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
 
 from .reduced import affine_impact, hertz_impact  # noqa: E402
 
@@ -53,4 +54,73 @@ def plot_result(res, path=None, ax=None):
         if path:
             fig.savefig(path, dpi=120)
         plt.close(fig)
+    return path
+
+
+def side_view(ax, pos, R, title="", J=None):
+    """Side view (x-z projection) of particle positions (N, 3) [m], coloured by J if given."""
+    sl = np.abs(pos[:, 1]) < 0.6 * R / 8 + 1e-12
+    sel = pos[sl] if sl.sum() > 10 else pos
+    c = J[sl] if (J is not None and sl.sum() > 10) else ("C0" if J is None else J)
+    ax.scatter(sel[:, 0] / R, sel[:, 2] / R, s=4, c=c, cmap="viridis", vmin=0.9, vmax=1.1)
+    ax.axhline(0, color="k", lw=1)
+    ax.set_aspect("equal")
+    ax.set_xlim(-3.2, 3.2)
+    ax.set_ylim(-0.1, 2.2)
+    ax.set_title(title, fontsize=8)
+    ax.set_xlabel("x / R")
+
+
+def snapshot_frames(res):
+    """Frame indices at initial contact, maximal deformation (lowest mass centre) and take-off."""
+    tr = res.trajectory
+    t = tr["time"]
+    i0 = int(np.argmin(np.abs(t - 0.0)))
+    t_low = res.t_obs[int(np.argmin(res.z_cm))] if len(res.z_cm) else 0.0
+    i1 = int(np.argmin(np.abs(t - t_low)))
+    on = np.nonzero(res.force > 0)[0]
+    t_off = res.t[on[-1]] if len(on) else t[-1]
+    i2 = int(np.argmin(np.abs(t - t_off)))
+    return [("initial contact", i0), ("maximal deformation", i1), ("take-off", i2)]
+
+
+def plot_file(res, path, snapshots=False, times=None):
+    """F(t) with Hertz/affine, energies and alpha(t), R_m(t); with ``snapshots`` also side views."""
+    nrow = 2 if snapshots else 1
+    fig = plt.figure(figsize=(13, 3.8 * nrow))
+    ax1 = fig.add_subplot(nrow, 3, 1)
+    plot_result(res, ax=ax1)
+    ax2 = fig.add_subplot(nrow, 3, 2)
+    E0 = 0.5 * res.scene.scales.mass * res.scene.velocity**2
+    s_obs = res.t_obs / res.scene.scales.time
+    for y, lab in ((res.k_vertical, "K_alpha = sum m v_z^2/2"), (res.k_lateral, "K_beta = sum m (v_x^2+v_y^2)/2"),
+                   (res.elastic, "elastic"), (res.contact, "ground barrier"), (res.total_energy, "total")):
+        ax2.plot(s_obs, y / E0, label=lab)
+    ax2.set_xlabel("t / tau_c")
+    ax2.set_ylabel("energy / (M V^2 / 2)")
+    ax2.legend(fontsize=7)
+    ax3 = fig.add_subplot(nrow, 3, 3)
+    ax3.plot(s_obs, res.alpha, label="alpha = z_cm / R")
+    ax3.plot(s_obs, res.spreading_radius / res.scene.ball.radius, label="R_m / R")
+    a = affine_impact(res.scene.velocity_nd)
+    ax3.plot(a.s, a.alpha, "k--", label="affine alpha")
+    ax3.plot(a.s, a.alpha ** -0.5, "k:", label="affine beta")
+    ax3.set_xlabel("t / tau_c")
+    ax3.legend(fontsize=7)
+    if snapshots:
+        tr = res.trajectory
+        if tr is None or not len(tr["time"]):
+            plt.close(fig)
+            raise ValueError("no trajectory in the file: run the scene with --set run.save_every=K")
+        if times:
+            frames = [(f"t = {t:g} tau_c", int(np.argmin(np.abs(tr["time"] / res.scene.scales.time - t)))) for t in times]
+        else:
+            frames = snapshot_frames(res)
+        for k, (lab, i) in enumerate(frames[:3]):
+            ax = fig.add_subplot(nrow, 3, 4 + k)
+            side_view(ax, tr["position"][i], res.scene.ball.radius,
+                      f"{lab}: t = {tr['time'][i] / res.scene.scales.time:.2f} tau_c", tr.get("J", [None] * (i + 1))[i])
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
     return path

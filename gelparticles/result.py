@@ -49,6 +49,9 @@ class Result:
     status_message: str = ""
     wall_time_s: float = float("nan")
     extra: dict = field(default_factory=dict)
+    trajectory: dict | None = None
+    """Optional: {"step" (k,), "time" (k,) [s], "position" (k, N, 3) [m], "velocity" (k, N, 3) [m/s],
+    "J" (k, N)} saved every run.save_every steps."""
 
     # ---- nondimensional views --------------------------------------------------------------
     @property
@@ -134,17 +137,22 @@ class Result:
     def save(self, path) -> Path:
         from .io import ResultWriter
 
-        w = ResultWriter(path, self.params, self.scene.source_text or json.dumps(self.scene.to_dict()))
+        w = ResultWriter(path, self.params, self.scene.source_text, json.dumps(self.scene.to_dict()))
         write_into(w, self)
-        return w.close(self.status, self.status_message)
+        final = w.close(self.status, self.status_message)
+        if self.trajectory is not None and len(self.trajectory["time"]):
+            from .io.xdmf import write_xdmf
+
+            write_xdmf(final)
+        return final
 
     @classmethod
     def load(cls, path) -> "Result":
         from .io import read_result
 
         rf = read_result(path)
-        scene = Scene.from_toml_text(rf.scene_text) if rf.scene_text.strip().startswith(("[", "#", "name")) \
-            else Scene.from_dict(json.loads(rf.scene_text))
+        scene = Scene.from_dict(json.loads(rf.scene_json)) if rf.scene_json else Scene.from_toml_text(rf.scene_text)
+        scene.source_text = rf.scene_text
         o = rf.observables
         g = lambda k: o[k]["value"] if k in o else np.zeros(0)  # noqa: E731
         sc = scene.scales
@@ -156,7 +164,7 @@ class Result:
                    z_cm=g("alpha") * scene.ball.radius, vz_cm=g("center_of_mass_velocity"),
                    spreading_radius=g("spreading_radius"), min_J=g("min_J"), status=rf.status,
                    status_message=rf.status_message,
-                   wall_time_s=float(rf.summary.get("wall_time_s", float("nan"))))
+                   wall_time_s=float(rf.summary.get("wall_time_s", float("nan"))), trajectory=rf.trajectory)
 
     def plot(self, path=None, ax=None):
         from .plotting import plot_result
@@ -178,6 +186,14 @@ def write_into(w, res: Result):
                             ("center_of_mass_velocity", res.vz_cm, "m/s"),
                             ("spreading_radius", res.spreading_radius, "m"), ("min_J", res.min_J, "1")):
         w.write_series(name, so, to, val, unit)
+    tr = res.trajectory
+    if tr is not None and len(tr["time"]):
+        g = w.file.require_group("particles/ball")
+        box = g.create_group("box")
+        box.attrs["dimension"] = 3
+        box.attrs["boundary"] = np.array([b"none", b"none", b"none"])
+        for name, key, unit in (("position", "position", "m"), ("velocity", "velocity", "m/s"), ("J", "J", "1")):
+            w.write_series(name, tr["step"], tr["time"], tr[key], unit, group="particles/ball")
     s = res.summary()
     w.set_summary(s)
 
@@ -204,12 +220,19 @@ def from_record(sim, record, status, message, wall) -> Result:
                    "precision": d["precision"], "device": d["device"], "ground_kappa": sim.ground.kappa,
                    "ground_activation_distance": sim.ground.g_hat, "contact_radius": sim.ground.contact_radius})
     h = sim.model.spacing
+    traj = None
+    if record.frame_pos:
+        traj = {"step": np.asarray(record.frame_steps, dtype=np.int64),
+                "time": np.asarray(record.frame_t) - t_first,
+                "position": np.concatenate(record.frame_pos).astype(np.float64),
+                "velocity": np.concatenate(record.frame_vel).astype(np.float64),
+                "J": np.concatenate(record.frame_J).astype(np.float64)}
     return Result(
         scene=scene, params=params, t=t - t_first, force=force, dt=dt, steps=steps,
         t_obs=t_obs - t_first, step_obs=np.asarray(record.step_obs[:len(t_obs)], dtype=np.int64),
         k_vertical=obs[:, 0], k_lateral=obs[:, 1], elastic=obs[:, 2], contact=obs[:, 3],
         gravity=obs[:, 10], z_cm=obs[:, 4] / M, vz_cm=obs[:, 5] / M, spreading_radius=obs[:, 6] + 0.5 * h,
-        min_J=obs[:, 7], status=status, status_message=message, wall_time_s=wall,
+        min_J=obs[:, 7], status=status, status_message=message, wall_time_s=wall, trajectory=traj,
     )
 
 

@@ -75,7 +75,7 @@ class Run(_Section):
     duration: Optional[float] = Field(None, gt=0, description="simulated time [s] (default: until take-off)")
     max_duration_nd: float = Field(30.0, gt=0, description="safety cap on simulated time [tau_c]")
     precision: Literal["float32", "float64"] = "float32"
-    device: str = Field("cpu", description="warp device: cpu or cuda[:N]")
+    device: str = Field("cpu", pattern=r"^(cpu|cuda(:[0-9]+)?)$", description="warp device: cpu or cuda[:N]")
     observe_every: int = Field(4, ge=1, description="record energies, alpha, R_m every k steps")
     save_every: int = Field(0, ge=0, description="save positions every k steps (0 = never)")
     energy_tolerance: float = Field(0.05, gt=0, description="guard: relative growth of total energy")

@@ -61,6 +61,7 @@ class Simulation:
     obs: wp.array
     obs_init: wp.array
     build_time_s: float
+    frames: dict | None = None
     kernels: object = field(repr=False, default=None)
 
     @property
@@ -92,7 +93,7 @@ class Simulation:
             "dt": self.dt0, "dt_critical": self.dt_crit, "dt_nd": self.dt0 / tau,
             "safety": s.run.safety, "adaptive": self.adaptive, "estimated_steps": est_steps,
             "active_terms": self.active_terms, "observables": OBS_NAMES_PUBLIC,
-            "trajectory_buffer": bool(s.run.save_every > 0), "precision": s.run.precision,
+            "trajectory_buffer": self.frames is not None, "precision": s.run.precision,
             "device": self.model.device,
         }
 
@@ -143,6 +144,12 @@ def build(scene: Scene) -> Simulation:
         obs=wp.zeros((n_rows, len(OBS_NAMES)), dtype=wp.float64, device=device), obs_init=obs_init,
         build_time_s=time.perf_counter() - t0, kernels=k,
     )
+    if run.save_every > 0:
+        # trajectory buffers exist only when the scene asks for positions
+        nf = CHUNK // run.save_every + 1
+        sim.frames = {"pos": wp.zeros((nf, model.count), dtype=k.vec3, device=device),
+                      "vel": wp.zeros((nf, model.count), dtype=k.vec3, device=device),
+                      "J": wp.zeros((nf, model.count), dtype=model.scalar, device=device)}
     return sim
 
 
@@ -171,6 +178,11 @@ class RawRecord:
     t_obs: list = field(default_factory=list)
     step_obs: list = field(default_factory=list)
     obs: list = field(default_factory=list)
+    frame_steps: list = field(default_factory=list)
+    frame_t: list = field(default_factory=list)
+    frame_pos: list = field(default_factory=list)
+    frame_vel: list = field(default_factory=list)
+    frame_J: list = field(default_factory=list)
 
 
 def run_loop(sim: Simulation, record: RawRecord, progress=None, on_chunk=None) -> tuple[str, str]:
@@ -208,6 +220,7 @@ def run_loop(sim: Simulation, record: RawRecord, progress=None, on_chunk=None) -
         wp.copy(sim.obs, sim.obs_init)
         rows = 0
         obs_slots = []
+        frame_slots = []
         slot = -1
         done = 0
         try:
@@ -230,6 +243,12 @@ def run_loop(sim: Simulation, record: RawRecord, progress=None, on_chunk=None) -
                     record.step_obs.append(step)
                     obs_slots.append(slot)
                     rows += 1
+                if sim.frames is not None and step % run.save_every == 0:
+                    fr = sim.frames
+                    wp.launch(k.save_frame, m.count, device=m.device,
+                              inputs=[st.x, st.v, sim.elastic.J, len(frame_slots)],
+                              outputs=[fr["pos"], fr["vel"], fr["J"]])
+                    frame_slots.append((slot, step))
         finally:
             n = done
             t_chunk = sim.t_buf.numpy()[:n].copy()
@@ -240,6 +259,13 @@ def run_loop(sim: Simulation, record: RawRecord, progress=None, on_chunk=None) -
             obs = sim.obs.numpy()[:rows].copy()
             record.obs.append(obs)
             record.t_obs.append(t_chunk[obs_slots[:rows]])
+            if sim.frames is not None and frame_slots:
+                nfr = len(frame_slots)
+                record.frame_steps.extend(s for _, s in frame_slots)
+                record.frame_t.extend(float(t_chunk[sl]) for sl, _ in frame_slots)
+                record.frame_pos.append(sim.frames["pos"].numpy()[:nfr].copy())
+                record.frame_vel.append(sim.frames["vel"].numpy()[:nfr].copy())
+                record.frame_J.append(sim.frames["J"].numpy()[:nfr].copy())
         if progress is not None:
             progress(float(t_chunk[-1]), t_cap)
         if on_chunk is not None:

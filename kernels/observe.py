@@ -36,4 +36,19 @@ def make(scalar, vec3, mat33):
         wp.atomic_add(obs, row, 9, wp.float64(bad))
         wp.atomic_add(obs, row, 10, wp.float64(m * g * xi[2]))
 
-    return {"observe": observe}
+    out = {"observe": observe}
+    out.update(make_frames(scalar, vec3, mat33))
+    return out
+
+
+def make_frames(scalar, vec3, mat33):
+    @wp.kernel(module="unique")
+    def save_frame(x: wp.array(dtype=vec3), v: wp.array(dtype=vec3), J: wp.array(dtype=scalar), frame: int,
+                   pos: wp.array2d(dtype=vec3), vel: wp.array2d(dtype=vec3), Jf: wp.array2d(dtype=scalar)):
+        """Copy positions [m], velocities [m/s] and J into row ``frame`` of the trajectory buffers."""
+        i = wp.tid()
+        pos[frame, i] = x[i]
+        vel[frame, i] = v[i]
+        Jf[frame, i] = J[i]
+
+    return {"save_frame": save_frame}

@@ -7,7 +7,8 @@ Layout (all values SI, a ``unit`` attribute on every ``value``; time 0 at first 
     /observables/<name>/    step (int64, (n,)), time (float64, (n,)) [s], value ((n, ...)) [unit]
     /particles/ball/...     optional trajectories (H5MD particles group, with box)
     /parameters/            attrs: the resolved parameters and the scales Vc, Fc, tau_c;
-                            datasets scene_toml (the scene text), summary_json (the run summary)
+                            datasets scene_toml (the scene file's text), scene_json (the scene as
+                            run, --set overrides applied), summary_json (the run summary)
 
 The writer works on a temporary name next to the target (``.NAME.partial-PID-RAND``) and renames it
 onto the target when closed, whatever the status; a process killed mid-write leaves only the
@@ -51,7 +52,7 @@ class ResultWriter:
     """
 
     def __init__(self, path: str | Path, parameters: dict[str, Any] | None = None,
-                 scene_text: str = ""):
+                 scene_text: str = "", scene_json: str = ""):
         self.path = Path(path)
         self.path.parent.mkdir(parents=True, exist_ok=True)
         self.tmp_path = self.path.with_name(
@@ -71,6 +72,8 @@ class ResultWriter:
         for k, v in (parameters or {}).items():
             p.attrs[k] = _attr_value(v)
         p.create_dataset("scene_toml", data=scene_text)
+        if scene_json:
+            p.create_dataset("scene_json", data=scene_json)
         f.create_group("observables")
         self.closed = False
 
@@ -149,7 +152,8 @@ class ResultFile:
     """A result file read into memory: ``status``, ``parameters`` (dict), ``scene_text``,
     ``summary`` (dict), ``observables`` {name: {"step", "time", "value", "unit"}}."""
 
-    def __init__(self, path, status, message, parameters, scene_text, summary, observables, fmt):
+    def __init__(self, path, status, message, parameters, scene_text, summary, observables, fmt,
+                 trajectory=None):
         self.path = Path(path)
         self.status = status
         self.status_message = message
@@ -158,6 +162,7 @@ class ResultFile:
         self.summary = summary
         self.observables = observables
         self.format = fmt
+        self.trajectory = trajectory
 
     def series(self, name: str) -> tuple[np.ndarray, np.ndarray]:
         o = self.observables[name]
@@ -187,6 +192,10 @@ def read_result(path: str | Path) -> ResultFile:
             params = {k: (v.decode() if isinstance(v, bytes) else v) for k, v in params.items()}
             scene_text = f["parameters/scene_toml"][()]
             scene_text = scene_text.decode() if isinstance(scene_text, bytes) else str(scene_text)
+            scene_json = ""
+            if "scene_json" in f["parameters"]:
+                raw = f["parameters/scene_json"][()]
+                scene_json = raw.decode() if isinstance(raw, bytes) else str(raw)
             summary = {}
             if "summary_json" in f["parameters"]:
                 raw = f["parameters/summary_json"][()]
@@ -195,6 +204,14 @@ def read_result(path: str | Path) -> ResultFile:
             for name, g in f["observables"].items():
                 obs[name] = {"step": g["step"][()], "time": g["time"][()], "value": g["value"][()],
                              "unit": g["value"].attrs.get("unit", "")}
+            traj = None
+            if "particles/ball/position" in f:
+                g = f["particles/ball"]
+                traj = {"step": g["position/step"][()], "time": g["position/time"][()],
+                        "position": g["position/value"][()]}
+                for k in ("velocity", "J"):
+                    if k in g:
+                        traj[k] = g[f"{k}/value"][()]
             status = f.attrs["status"]
             message = f.attrs.get("status_message", "")
             status = status.decode() if isinstance(status, bytes) else str(status)
@@ -203,7 +220,9 @@ def read_result(path: str | Path) -> ResultFile:
             raise
         except (KeyError, OSError, ValueError) as err:
             raise ResultFileError(f"{path}: damaged result file ({err})") from None
-    return ResultFile(path, status, message, params, scene_text, summary, obs, fmt)
+    rf = ResultFile(path, status, message, params, scene_text, summary, obs, fmt, traj)
+    rf.scene_json = scene_json
+    return rf
 
 
 def is_complete_result(path: str | Path) -> bool:

@@ -1,0 +1,200 @@
+"""Many runs: velocity (and resolution / nu / gel) sweeps in parallel processes or on Dask,
+resumable, with a summary table and the critical velocity of the single/double-peak transition.
+
+Each run writes its own H5MD file (atomically, see io.h5md) into the output folder; a run whose
+file exists with status ``completed`` is not recomputed. Only the parent writes ``summary.csv`` and
+``summary.h5``.
+"""
+from __future__ import annotations
+
+import csv
+import itertools
+import json
+import math
+import multiprocessing as mp
+import os
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from pathlib import Path
+
+import numpy as np
+
+from .io import is_complete_result, read_result
+
+#: keys of ``run --json`` copied into each summary row (lists are stored as JSON text in the CSV)
+ROW_KEYS = ["status", "peak_force_nd", "peak_force_raw_nd", "n_peaks", "peak_times_nd", "peak_forces_nd",
+            "classification", "contact_time_nd", "deformation_time_nd", "restitution", "alpha_min",
+            "spreading_radius_max_nd", "velocity_over_wave_speed", "impulse_nd", "energy_error", "min_J",
+            "particles", "bonds", "steps", "dt", "resolution", "wall_time_s"]
+
+
+def run_file_name(scene_name: str, point: dict) -> str:
+    parts = [scene_name, f"v{point['velocity_nd']:.6g}"]
+    for k in ("resolution", "nu", "gel"):
+        if point.get(k) is not None:
+            parts.append(f"{k}{point[k]}")
+    return "_".join(parts) + ".h5"
+
+
+def point_overrides(point: dict) -> list[str]:
+    ov = [f"impact.velocity_ratio={point['velocity_nd']!r}"]
+    if point.get("resolution") is not None:
+        ov.append(f"lattice.resolution={int(point['resolution'])}")
+    if point.get("nu") is not None:
+        ov.append(f"ball.poissons_ratio={float(point['nu'])!r}")
+    if point.get("gel") is not None:
+        ov.append(f'ball.gel="{point["gel"]}"')
+    return ov
+
+
+def run_job(scene_text: str, overrides: list[str], path: str) -> dict:
+    """Run one point (or read it back if its file is complete). Returns the summary row."""
+    from .result import simulate
+    from .scene import Scene
+
+    if is_complete_result(path):
+        summary = dict(read_result(path).summary)
+        summary["reused"] = True
+    else:
+        scene = Scene.from_toml_text(scene_text, overrides)
+        res = simulate(scene, out=path)
+        summary = res.summary()
+        summary["reused"] = False
+    summary["file"] = str(path)
+    return summary
+
+
+def _row(point: dict, summary: dict) -> dict:
+    row = {"velocity_nd": float(point["velocity_nd"])}
+    for k in ("resolution", "nu", "gel"):
+        if point.get(k) is not None:
+            row[f"swept_{k}"] = point[k]
+    for k in ROW_KEYS:
+        row[k] = summary.get(k)
+    row["file"] = summary.get("file")
+    row["reused"] = bool(summary.get("reused", False))
+    return row
+
+
+def execute(scene_text: str, points: list[dict], out_dir: Path, scene_name: str, overrides=(),
+            workers: int | None = None, scheduler: str | None = None, progress: bool = False) -> list[dict]:
+    """Run every point; returns the rows in the order of ``points``."""
+    out_dir.mkdir(parents=True, exist_ok=True)
+    jobs = [(scene_text, list(overrides) + point_overrides(p), str(out_dir / run_file_name(scene_name, p)))
+            for p in points]
+    results: list[dict | None] = [None] * len(jobs)
+    bar = None
+    if progress:
+        from tqdm import tqdm
+
+        bar = tqdm(total=len(jobs), desc="sweep", unit="run")
+    try:
+        if scheduler:
+            try:
+                from dask.distributed import Client, as_completed as dask_completed
+            except ImportError:
+                raise RuntimeError("--scheduler needs the optional Dask extra: pip install 'gelparticles[dask]'") from None
+            client = scheduler if not isinstance(scheduler, str) else Client(scheduler)
+            futs = {client.submit(run_job, *j, pure=False): i for i, j in enumerate(jobs)}
+            for fut in dask_completed(list(futs)):
+                results[futs[fut]] = fut.result()
+                if bar:
+                    bar.update(1)
+            if isinstance(scheduler, str):
+                client.close()
+        elif (workers or 1) > 1 and len(jobs) > 1:
+            with ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("spawn")) as ex:
+                futs = {ex.submit(run_job, *j): i for i, j in enumerate(jobs)}
+                for fut in as_completed(futs):
+                    results[futs[fut]] = fut.result()
+                    if bar:
+                        bar.update(1)
+        else:
+            for i, j in enumerate(jobs):
+                results[i] = run_job(*j)
+                if bar:
+                    bar.update(1)
+    finally:
+        if bar:
+            bar.close()
+    return [_row(p, r) for p, r in zip(points, results)]
+
+
+def write_summary(rows: list[dict], out_dir: Path):
+    """summary.csv and summary.h5 (one dataset per column under /runs), written atomically."""
+    import h5py
+
+    keys = []
+    for r in rows:
+        for k in r:
+            if k not in keys:
+                keys.append(k)
+    tmp = out_dir / f".summary.csv.partial-{os.getpid()}"
+    with open(tmp, "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(keys)
+        for r in rows:
+            w.writerow([json.dumps(r.get(k)) if isinstance(r.get(k), (list, dict)) else r.get(k) for k in keys])
+    os.replace(tmp, out_dir / "summary.csv")
+    tmp = out_dir / f".summary.h5.partial-{os.getpid()}"
+    with h5py.File(tmp, "w") as f:
+        g = f.create_group("runs")
+        for k in keys:
+            vals = [r.get(k) for r in rows]
+            if all(isinstance(v, (int, float, bool)) and not isinstance(v, bool) or v is None for v in vals) \
+                    and any(v is not None for v in vals):
+                g.create_dataset(k, data=np.array([np.nan if v is None else v for v in vals], dtype=float))
+            else:
+                g.create_dataset(k, data=[json.dumps(v) if isinstance(v, (list, dict)) else str(v) for v in vals])
+        f.attrs["rows"] = len(rows)
+    os.replace(tmp, out_dir / "summary.h5")
+
+
+def grid(velocities, resolutions=(None,), nus=(None,), gels=(None,)) -> list[dict]:
+    return [{"velocity_nd": v, "resolution": r, "nu": n, "gel": g}
+            for g, n, r, v in itertools.product(gels, nus, resolutions, velocities)]
+
+
+def _has_two(row) -> bool:
+    return row.get("classification") == "double"
+
+
+def find_critical(scene_text: str, velocities, out_dir: Path, scene_name: str, overrides=(), workers=1,
+                  scheduler=None, refine: int = 4, progress=False, base_point=None) -> dict:
+    """Sweep ``velocities``, then bisect (geometric midpoints, ``workers`` points per round) the
+    bracket between the lowest ``double`` run and the run just below it.
+
+    Returns {"critical_velocity_nd", "critical_velocity_uncertainty_nd", "shoulder_velocity_nd",
+    "bracket_nd", "runs"}; the critical velocity is the centre of the final bracket and its
+    uncertainty half the bracket's width. If no run is double, or the lowest is, the bracket is open
+    and the critical velocity is None."""
+    base_point = base_point or {}
+    pts = [dict(base_point, velocity_nd=float(v)) for v in sorted(velocities)]
+    rows = execute(scene_text, pts, out_dir, scene_name, overrides, workers, scheduler, progress)
+
+    def bracket(rs):
+        rs = sorted(rs, key=lambda r: r["velocity_nd"])
+        for lo, hi in zip(rs[:-1], rs[1:]):
+            if not _has_two(lo) and _has_two(hi):
+                return lo["velocity_nd"], hi["velocity_nd"]
+        return None
+
+    br = bracket(rows)
+    for _ in range(refine if br else 0):
+        lo, hi = br
+        n = max(1, int(workers or 1))
+        new = [float(lo * (hi / lo) ** ((k + 1) / (n + 1))) for k in range(n)]
+        rows += execute(scene_text, [dict(base_point, velocity_nd=v) for v in new], out_dir, scene_name,
+                        overrides, workers, scheduler, progress)
+        nb = bracket([r for r in rows if lo <= r["velocity_nd"] <= hi])
+        if nb is None:
+            break
+        br = nb
+    rows = sorted(rows, key=lambda r: r["velocity_nd"])
+    shoulders = [r["velocity_nd"] for r in rows if r.get("classification") == "shoulder"]
+    out = {"critical_velocity_nd": None, "critical_velocity_uncertainty_nd": None,
+           "shoulder_velocity_nd": min(shoulders) if shoulders else None, "bracket_nd": list(br) if br else None,
+           "runs": rows}
+    if br:
+        out["critical_velocity_nd"] = 0.5 * (br[0] + br[1])
+        out["critical_velocity_uncertainty_nd"] = 0.5 * (br[1] - br[0])
+    return out

@@ -1,0 +1,100 @@
+"""Result files users open: API round trip, trajectories + XDMF, plots, interrupted runs."""
+import os
+import signal
+import subprocess
+import sys
+import time
+import xml.etree.ElementTree as ET
+
+import h5py
+import numpy as np
+import pytest
+
+from conftest import make_scene
+from gelparticles.io import read_result
+from gelparticles.result import Result, simulate
+
+
+def test_api_save_load_roundtrip(tmp_path):
+    r = simulate(make_scene(lattice__resolution=3, run__save_every=40))
+    p = r.save(tmp_path / "r.h5")
+    back = Result.load(p)
+    assert back.scene.lattice.resolution == 3
+    np.testing.assert_array_equal(back.force, r.force)
+    assert back.summary()["n_peaks"] == r.summary()["n_peaks"]
+    assert back.trajectory["position"].shape[1:] == (r.params["particles"], 3)
+
+
+def test_xdmf_sidecar_names_existing_datasets(tmp_path):
+    r = simulate(make_scene(lattice__resolution=3, run__save_every=30))
+    p = r.save(tmp_path / "traj.h5")
+    x = tmp_path / "traj.xdmf"
+    assert x.exists()
+    root = ET.parse(x).getroot()
+    items = [d for d in root.iter("DataItem") if d.get("Format") == "HDF"]
+    assert items
+    with h5py.File(p) as f:
+        assert "particles/ball/box" in f
+        for d in items:
+            fname, path = d.text.strip().split(":")
+            assert (tmp_path / fname).exists()
+            assert path.lstrip("/") in f
+            assert tuple(int(v) for v in d.get("Dimensions").split()) == f[path].shape
+    grids = [g for g in root.iter("Grid") if g.get("GridType") == "Uniform"]
+    assert len(grids) == len(r.trajectory["time"])
+    assert all(g.find("Topology").get("TopologyType") == "Polyvertex" for g in grids)
+    # gelparticles export writes the same for an existing file
+    x.unlink()
+    pr = subprocess.run([sys.executable, "-m", "gelparticles.cli", "export", str(p), "--xdmf"], capture_output=True, text=True)
+    assert pr.returncode == 0 and x.exists()
+
+
+def test_plot_command_draws_file(tmp_path):
+    r = simulate(make_scene(lattice__resolution=3, run__save_every=30))
+    p = r.save(tmp_path / "r.h5")
+    out = tmp_path / "r.png"
+    pr = subprocess.run([sys.executable, "-m", "gelparticles.cli", "plot", str(p), "--snapshots", "--out", str(out)],
+                        capture_output=True, text=True)
+    assert pr.returncode == 0, pr.stderr
+    assert out.stat().st_size > 10000
+    # no trajectory -> one-line error, exit 2
+    r2 = simulate(make_scene(lattice__resolution=3)).save(tmp_path / "n.h5")
+    pr = subprocess.run([sys.executable, "-m", "gelparticles.cli", "plot", str(r2), "--snapshots"], capture_output=True, text=True)
+    assert pr.returncode == 2 and "run.save_every" in pr.stderr and "Traceback" not in pr.stderr
+
+
+def test_sigint_leaves_a_valid_file(tmp_path):
+    out = tmp_path / "int.h5"
+    cmd = [sys.executable, "-m", "gelparticles.cli", "run", "scenes/fig2d_A6B6_6.0ms.toml", "--set", "lattice.resolution=12",
+           "--set", "run.duration=1.0", "--out", str(out)]
+    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    # wait until it is stepping (the temporary file does not exist until the end; give it time to build)
+    time.sleep(12)
+    p.send_signal(signal.SIGINT)
+    stdout, stderr = p.communicate(timeout=120)
+    assert "Traceback" not in stderr
+    rf = read_result(out)
+    assert rf.status == "interrupted"
+    assert len(rf.observables["ground_force"]["time"]) > 0
+    assert not list(tmp_path.glob(".*partial*"))
+
+
+def test_two_runs_same_folder_do_not_clobber(tmp_path):
+    cmd = lambda name: [sys.executable, "-m", "gelparticles.cli", "run", "scenes/fig2a_A10B30_2.0ms.toml",  # noqa: E731
+                        "--set", "lattice.resolution=3", "--set", f'name="{name}"', "--out", str(tmp_path / f"{name}.h5"), "--json"]
+    ps = [subprocess.Popen(cmd(n), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True) for n in ("a", "b")]
+    for p in ps:
+        p.communicate(timeout=300)
+        assert p.returncode == 0
+    assert read_result(tmp_path / "a.h5").status == "completed"
+    assert read_result(tmp_path / "b.h5").status == "completed"
+
+
+def test_crash_mid_write_leaves_no_complete_file(tmp_path):
+    from gelparticles.io import ResultWriter, is_complete_result
+    w = ResultWriter(tmp_path / "c.h5", {})
+    w.append_series("x", [0], [0.0], [1.0], "1")
+    # process dies here (no close): the target never appears
+    w.file.close()
+    assert not (tmp_path / "c.h5").exists()
+    assert not is_complete_result(tmp_path / "c.h5")

@@ -1,0 +1,83 @@
+"""Sweeps: summary table, resumption, parallel and Dask paths, critical-velocity bisection."""
+import csv
+import json
+import subprocess
+import sys
+
+import h5py
+import pytest
+
+from gelparticles import sweep
+
+SCENE = """name = "tiny"
+[ball]
+gel = "A10B4"
+[impact]
+velocity_ratio = 0.5
+[lattice]
+resolution = 3
+"""
+
+
+def test_sweep_summary_and_resume(tmp_path):
+    pts = sweep.grid([0.3, 1.2])
+    rows = sweep.execute(SCENE, pts, tmp_path, "tiny", workers=2)
+    sweep.write_summary(rows, tmp_path)
+    assert [r["velocity_nd"] for r in rows] == [0.3, 1.2]
+    assert all(r["status"] == "completed" and not r["reused"] for r in rows)
+    with open(tmp_path / "summary.csv") as fh:
+        table = list(csv.DictReader(fh))
+    assert len(table) == 2 and {"velocity_nd", "peak_force_nd", "classification", "n_peaks"} <= set(table[0])
+    with h5py.File(tmp_path / "summary.h5") as f:
+        assert f["runs/velocity_nd"][()].tolist() == [0.3, 1.2]
+    # re-running recomputes nothing that was complete
+    again = sweep.execute(SCENE, pts, tmp_path, "tiny", workers=1)
+    assert all(r["reused"] for r in again)
+    assert [r["peak_force_nd"] for r in again] == [r["peak_force_nd"] for r in rows]
+
+
+def test_killed_run_is_not_a_result(tmp_path):
+    # a run killed mid-write leaves only a temporary file; re-running computes it
+    (tmp_path / ".tiny_v0.3.h5.partial-123-abcd").write_bytes(b"half")
+    rows = sweep.execute(SCENE, sweep.grid([0.3]), tmp_path, "tiny")
+    assert not rows[0]["reused"]
+
+
+def test_cli_sweep_kill_and_resume(tmp_path):
+    out = tmp_path / "sw"
+    cmd = [sys.executable, "-m", "gelparticles.cli", "sweep", "scenes/fig2a_A10B30_2.0ms.toml",
+           "--velocity", "0.2,0.6", "--set", "lattice.resolution=3", "--out", str(out), "--json", "--workers", "1"]
+    p = subprocess.run(cmd, capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    d = json.loads(p.stdout)
+    assert len(d["runs"]) == 2 and d["affine_critical_velocity_nd"] == pytest.approx(0.65, abs=1e-3)
+    files = sorted(out.glob("*.h5"))
+    # delete one result (as if the sweep had been killed before it): only that one is recomputed
+    victim = [f for f in files if "v0.6" in f.name][0]
+    victim.unlink()
+    p = subprocess.run(cmd, capture_output=True, text=True)
+    d2 = json.loads(p.stdout)
+    reused = {r["velocity_nd"]: r["reused"] for r in d2["runs"]}
+    assert reused == {0.2: True, 0.6: False}
+
+
+def test_dask_local_cluster(tmp_path):
+    distributed = pytest.importorskip("dask.distributed")
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cl, \
+            distributed.Client(cl) as client:
+        rows = sweep.execute(SCENE, sweep.grid([0.4, 0.9]), tmp_path, "tiny", scheduler=client)
+    assert [r["status"] for r in rows] == ["completed", "completed"]
+    assert len(list(tmp_path.glob("tiny_v*.h5"))) == 2
+
+
+def test_find_critical_brackets_the_classification(tmp_path, monkeypatch):
+    # a synthetic sweep (no simulation): classification switches at V/Vc = 0.7
+    def fake_execute(text, points, out_dir, name, overrides=(), workers=1, scheduler=None, progress=False):
+        return [{"velocity_nd": p["velocity_nd"],
+                 "classification": "double" if p["velocity_nd"] > 0.7 else ("shoulder" if p["velocity_nd"] > 0.6 else "single")}
+                for p in points]
+    monkeypatch.setattr(sweep, "execute", fake_execute)
+    out = sweep.find_critical(SCENE, [0.3, 0.5, 1.0, 2.0], tmp_path, "tiny", workers=2, refine=4)
+    assert abs(out["critical_velocity_nd"] - 0.7) <= out["critical_velocity_uncertainty_nd"]
+    assert out["critical_velocity_uncertainty_nd"] < 0.02
+    assert out["shoulder_velocity_nd"] is not None and 0.6 < out["shoulder_velocity_nd"] <= 0.7
