@@ -292,6 +292,75 @@ def cmd_export(args) -> int:
     return 0
 
 
+# ---- figures --------------------------------------------------------------------------------
+def cmd_figures(args) -> int:
+    import os
+    from pathlib import Path
+
+    from .figures import make_figures
+
+    vels = _parse_velocities(args.velocity)
+    scenes = Path(args.scenes)
+    if not (scenes / "fig2c_A10B4_3.0ms.toml").exists():
+        raise CLIError(f"--scenes {args.scenes!r}: the shipped Fig. 2 scenes are not there")
+    rep = make_figures(scenes, Path(args.out), args.resolution, vels, args.workers or (os.cpu_count() or 1),
+                       progress=not args.json and sys.stderr.isatty())
+    if args.json:
+        print(jsonout.dumps(rep))
+    else:
+        print(f"figures written to {args.out}: fig2.png fig3.png fig5.png energy.png figures.json")
+    return 0
+
+
+# ---- stability ------------------------------------------------------------------------------
+def cmd_stability(args) -> int:
+    import os
+
+    from .stability import matrix, run_matrix
+
+    cases = matrix(full=args.full)
+    if args.resolution:
+        for c in cases:
+            c["resolution"] = args.resolution
+    rows = run_matrix(cases, workers=args.workers or (os.cpu_count() or 1))
+    if args.json:
+        print(jsonout.dumps({"rows": rows}))
+        return 0
+    print(f"{'nu':>6} {'E[Pa]':>8} {'V/Vc':>5} {'res':>3} {'safety':>6} {'adapt':>5} {'ground':>6} {'status':>13} "
+          f"{'E err':>8} {'pen/R':>8} {'min J':>7} {'steps':>6} {'V/c_d':>6}  message")
+    for r in rows:
+        print(f"{r['nu']:6.4g} {r['youngs_modulus']:8.0e} {r['velocity_nd']:5.3g} {r['resolution']:3d} {r['safety']:6.2g} "
+              f"{str(r['adaptive']):>5} {str(r['ground_stiffness']):>6} {r['status']:>13} {r['energy_error']:8.2e} "
+              f"{r['max_penetration_nd']:8.2e} {r['min_J']:7.3f} {r['steps']:6d} {r['velocity_over_wave_speed']:6.3f}  "
+              f"{r['message'][:70]}")
+    return 0
+
+
+# ---- bench ----------------------------------------------------------------------------------
+def cmd_bench(args) -> int:
+    from .bench import resolution_for, run_isolated
+
+    sizes = [args.particles] if args.particles else [4000, 30000, 250000]
+    cases = []
+    for n in sizes:
+        res = resolution_for(n)
+        steps = max(3, int(4e6 / max(n, 1)) // 10) if n > 0 else 10
+        c = run_isolated(res, repeats=args.repeats, steps=min(steps, 50), precision=args.precision, device=args.device)
+        cases.append(c)
+        if not args.json:
+            print(f"{c['particles']:>8} particles {c['bonds']:>9} bonds: force {c['force_particle_steps_per_s']:.3g} "
+                  f"particle-steps/s ({c['force_bond_visits_per_s']:.3g} bond-visits/s), step "
+                  f"{c['step_particle_steps_per_s']:.3g} particle-steps/s, peak {c['peak_memory_mb']:.0f} MB", flush=True)
+    out = {"cases": cases}
+    if args.vs_lammps:
+        from .lammps_bench import compare
+
+        out["lammps"] = compare(cases, quiet=args.json)
+    if args.json:
+        print(jsonout.dumps(out))
+    return 0
+
+
 # ---- info -----------------------------------------------------------------------------------
 def cmd_info(args) -> int:
     from .io import read_result
@@ -383,6 +452,31 @@ def build_parser() -> argparse.ArgumentParser:
     ex.add_argument("--out", help="output path (default FILE.xdmf)")
     ex.add_argument("--json", action="store_true")
     ex.set_defaults(func=cmd_export)
+
+    fg = sub.add_parser("figures", help="the paper's Fig. 2, 3, 5 and the energy exchange from simulations")
+    fg.add_argument("--resolution", type=int, default=10, help="lattice resolution of every run (default 10)")
+    fg.add_argument("--velocity", default="0.05:3.0:16", help="V/Vc of the Fig. 3 sweep (default 0.05:3.0:16)")
+    fg.add_argument("--scenes", default="scenes", help="folder with the shipped Fig. 2 scenes")
+    fg.add_argument("--out", default="out/figures", help="output folder")
+    fg.add_argument("--workers", type=int, help="parallel processes (default: CPU count)")
+    fg.add_argument("--json", action="store_true")
+    fg.set_defaults(func=cmd_figures)
+
+    sb = sub.add_parser("stability", help="stability matrix on stiff and extreme cases (coarsest resolution)")
+    sb.add_argument("--resolution", type=int, help="override the resolution of every case (default 3)")
+    sb.add_argument("--full", action="store_true", help="add the whole nu x E x V/Vc product")
+    sb.add_argument("--workers", type=int, help="parallel processes (default: CPU count)")
+    sb.add_argument("--json", action="store_true")
+    sb.set_defaults(func=cmd_stability)
+
+    bn = sub.add_parser("bench", help="particle-steps and bond-visits per second, peak memory")
+    bn.add_argument("--particles", type=int, help="one size (default: about 4000, 30000 and 250000)")
+    bn.add_argument("--repeats", type=int, default=5, help="timed repeats (min and median reported)")
+    bn.add_argument("--precision", choices=["float32", "float64"], default="float32")
+    bn.add_argument("--device", default="cpu")
+    bn.add_argument("--vs-lammps", action="store_true", help="compare with LAMMPS peri/lps on the same lattice")
+    bn.add_argument("--json", action="store_true")
+    bn.set_defaults(func=cmd_bench)
 
     i = sub.add_parser("info", help="summarise a result file")
     i.add_argument("file")

@@ -59,7 +59,8 @@ def plot_result(res, path=None, ax=None):
 
 def side_view(ax, pos, R, title="", J=None):
     """Side view (x-z projection) of particle positions (N, 3) [m], coloured by J if given."""
-    sl = np.abs(pos[:, 1]) < 0.6 * R / 8 + 1e-12
+    # a slab |y| < R/8 around the symmetry plane
+    sl = np.abs(pos[:, 1]) < R / 8
     sel = pos[sl] if sl.sum() > 10 else pos
     c = J[sl] if (J is not None and sl.sum() > 10) else ("C0" if J is None else J)
     ax.scatter(sel[:, 0] / R, sel[:, 2] / R, s=4, c=c, cmap="viridis", vmin=0.9, vmax=1.1)

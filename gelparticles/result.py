@@ -49,6 +49,8 @@ class Result:
     status_message: str = ""
     wall_time_s: float = float("nan")
     extra: dict = field(default_factory=dict)
+    min_z: np.ndarray | None = None
+    guard: str = ""
     trajectory: dict | None = None
     """Optional: {"step" (k,), "time" (k,) [s], "position" (k, N, 3) [m], "velocity" (k, N, 3) [m/s],
     "J" (k, N)} saved every run.save_every steps."""
@@ -120,6 +122,8 @@ class Result:
             "impulse_nd": self.impulse() / (sc.mass * V),
             "energy_error": float(np.max(np.abs(e - e_ref)) / e_ref) if len(e) else float("nan"),
             "min_J": float(self.min_J.min()) if len(self.min_J) else float("nan"),
+            "max_penetration_nd": (float(max(0.0, 0.5 * self.params["lattice_spacing"] - np.min(self.min_z)) / R)
+                                   if self.min_z is not None and len(self.min_z) else float("nan")),
             "particles": int(self.params["particles"]),
             "bonds": int(self.params["bonds"]),
             "steps": int(len(self.t)),
@@ -130,6 +134,8 @@ class Result:
         }
         if self.status_message:
             out["status_message"] = self.status_message
+        if self.guard:
+            out["guard"] = self.guard
         out.update(self.extra)
         return out
 
@@ -232,7 +238,8 @@ def from_record(sim, record, status, message, wall) -> Result:
         t_obs=t_obs - t_first, step_obs=np.asarray(record.step_obs[:len(t_obs)], dtype=np.int64),
         k_vertical=obs[:, 0], k_lateral=obs[:, 1], elastic=obs[:, 2], contact=obs[:, 3],
         gravity=obs[:, 10], z_cm=obs[:, 4] / M, vz_cm=obs[:, 5] / M, spreading_radius=obs[:, 6] + 0.5 * h,
-        min_J=obs[:, 7], status=status, status_message=message, wall_time_s=wall, trajectory=traj,
+        min_J=obs[:, 7], min_z=obs[:, 8], guard=record.guard, status=status, status_message=message,
+        wall_time_s=wall, trajectory=traj,
     )
 
 

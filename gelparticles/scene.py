@@ -155,7 +155,11 @@ class Scene(_Section):
         return Scene.from_dict(data, source_text=self.source_text)
 
     def to_dict(self) -> dict:
-        return self.model_dump(exclude_none=True)
+        """All values (defaults included) as plain data; ``Scene.from_dict`` rebuilds the same scene."""
+        d = self.model_dump(exclude_none=True)
+        if self.analysis.smoothing_s is not None:
+            d["analysis"].pop("smoothing", None)
+        return d
 
     # ---- resolved physical parameters ------------------------------------------------------
     @property

@@ -183,6 +183,7 @@ class RawRecord:
     frame_pos: list = field(default_factory=list)
     frame_vel: list = field(default_factory=list)
     frame_J: list = field(default_factory=list)
+    guard: str = ""
 
 
 def run_loop(sim: Simulation, record: RawRecord, progress=None, on_chunk=None) -> tuple[str, str]:
@@ -199,7 +200,9 @@ def run_loop(sim: Simulation, record: RawRecord, progress=None, on_chunk=None) -
     t_cap = run.duration if run.duration else run.max_duration_nd * tau
     every = run.observe_every
     h = m.spacing
-    e0 = None
+    # the energy the ball starts with (kinetic + weight above the ground): the guard's reference
+    e0 = 0.5 * scene.scales.mass * scene.velocity**2 + float(
+        np.sum(m.lattice.volumes * scene.density * scene.gravity * st.x.numpy()[:, 2]))
     step = 0
     contact_seen = False
     last_contact_t = None
@@ -273,16 +276,17 @@ def run_loop(sim: Simulation, record: RawRecord, progress=None, on_chunk=None) -
         # ---- guards ----
         if rows:
             if np.any(obs[:, 9] > 0) or not np.all(np.isfinite(obs[:, :9])):
+                record.guard = "nonfinite"
                 return "stopped_by_guard", f"non-finite positions or velocities at t = {t_chunk[-1]:.4g} s"
             zmin = obs[:, 8].min()
             if zmin < 0.0:
+                record.guard = "penetration"
                 return ("stopped_by_guard",
                         f"particle passed through the ground (z = {zmin / h:.3g} h) at t = {t_chunk[-1]:.4g} s; "
                         "lower run.safety or run.dt")
             etot = obs[:, 0] + obs[:, 1] + obs[:, 2] + obs[:, 3] + obs[:, 10]
-            if e0 is None:
-                e0 = float(etot[0])
             if np.max(etot) > e0 * (1.0 + run.energy_tolerance):
+                record.guard = "energy_growth"
                 return ("stopped_by_guard",
                         f"total energy grew by {np.max(etot) / e0 - 1:.3g} (> run.energy_tolerance = "
                         f"{run.energy_tolerance}) at t = {t_chunk[-1]:.4g} s: time step too large?")

@@ -11,8 +11,10 @@ x = 1/2, i.e. the ball's surface (particle centres + h/2) sits on the ground.
 The barrier stiffness k = kappa b''(g) = kappa (-2 ln x + 4 (1-x)/x + (1-x)^2/x^2) grows without
 bound too, so each touching particle proposes a stable step for the next step, ``dt_next``
 (atomic min): dt_1 = safety 2 / sqrt(w_el^2 + k(g)/m) from its current height, then the same at the
-height it reaches in 2 dt_1 at its current approach speed (a step must not carry a particle into
-a stiffness it cannot resolve). Below x_min = 1e-3 the barrier continues linearly (only to keep the
+height it reaches in 2 dt_1 at its current approach speed, or where the barrier balances the push
+it feels (a step must not carry a particle into a stiffness it cannot resolve); and no step may
+carry a particle approaching within 2 g_hat across more than half of its gap (as the conservative
+step of IPC). Below x_min = 1e-3 the barrier continues linearly (only to keep the
 arithmetic finite; the guard stops a run whose particles get there).
 """
 import warp as wp
@@ -41,13 +43,16 @@ def make(scalar, vec3, mat33):
         w2_el[0]: the elastic part of omega_max^2 [1/s^2]."""
         i = wp.tid()
         g = x[i][2]
+        vz = wp.min(v[i][2], zero)
+        if g < two * g_hat and vz < zero:
+            # no step may carry an approaching particle across more than half its gap
+            wp.atomic_min(dt_next, 0, half * wp.max(g, x_min * g_hat) / (-vz))
         if g < g_hat:
             dt1 = safety * two / wp.sqrt(w2_el[0] + barrier_stiffness(g, g_hat, kappa) * inv_mass[i])
-            g_a = wp.min(g, g + two * v[i][2] * dt1)
+            g_a = wp.min(g, g + two * vz * dt1)
             # the height where the barrier would balance the push it feels now (the other forces
             # on the particle, f[i] before this term, plus stopping its approach over g):
             # f_n ~ kappa g_hat^2 / g for small g  ->  g* = kappa g_hat^2 / push
-            vz = wp.min(v[i][2], zero)
             push = wp.max(-f[i][2], zero) + vz * vz / (inv_mass[i] * g)
             if push > zero:
                 g_a = wp.min(g_a, half * kappa * g_hat * g_hat / push)

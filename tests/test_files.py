@@ -98,3 +98,21 @@ def test_crash_mid_write_leaves_no_complete_file(tmp_path):
     w.file.close()
     assert not (tmp_path / "c.h5").exists()
     assert not is_complete_result(tmp_path / "c.h5")
+
+
+def test_cuda_same_as_cpu_when_available():
+    import warp as wp
+    if not any(str(d).startswith("cuda") for d in wp.get_devices()):
+        pytest.skip("no CUDA device (scripts/gpu_check.py is the prepared check)")
+    a = simulate(make_scene(lattice__resolution=4))
+    b = simulate(make_scene(lattice__resolution=4, run__device="cuda"))
+    n = min(len(a.force), len(b.force))
+    assert np.max(np.abs(a.force_nd[:n] - b.force_nd[:n])) < 1e-3 * a.force_nd.max()
+
+
+def test_example_api_is_public():
+    import gelparticles
+    assert callable(gelparticles.simulate) and callable(gelparticles.load)
+    s = gelparticles.Scene(ball={"gel": "A6B6"}, impact={"velocity": 6.0}, lattice={"resolution": 3})
+    r = gelparticles.simulate(s)
+    assert r.summary()["particles"] == r.params["particles"]

@@ -1,0 +1,172 @@
+"""The paper's figures from simulations (``gelparticles figures``), written as PNG plus a JSON of the
+numbers behind them. Every run goes through ``sweep.execute`` (one H5MD file each, resumable).
+
+* fig2.png: F(t) of the four Fig. 2 conditions (raw and 2.4 ms-smoothed, with the affine F) and side
+  views of the particle ball at initial contact, maximal deformation and take-off.
+* fig3.png: F_m/Fc against V/Vc (log-log): simulation (first and second peaks), Hertz (consistent and
+  printed Eq. 4), affine, the affine V*/Vc arrow, the experimental crossover band.
+* fig5.png: alpha(s) and F(s) of the simulation against the affine model at three V/Vc.
+* energy.png: K_alpha and K_beta (and elastic energy) over one impact.
+"""
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+
+from . import sweep
+from .reduced import affine_impact, critical_state, hertz_impact, hertz_peak_force_printed
+from .result import Result
+
+FIG2 = [("fig2a_A10B30_2.0ms", 0.26), ("fig2b_A10B15_5.0ms", 0.82), ("fig2c_A10B4_3.0ms", 0.88),
+        ("fig2d_A6B6_6.0ms", 2.56)]
+
+
+def _scene_text(scenes_dir: Path, name: str) -> str:
+    return (scenes_dir / f"{name}.toml").read_text()
+
+
+def fig2_runs(scenes_dir, out_dir, resolution, workers, save_every=25, extra=()):
+    """Run the four Fig. 2 scenes (physical speeds of the scene files) with trajectories."""
+    rows = []
+    for name, _ in FIG2:
+        text = _scene_text(scenes_dir, name)
+        from .scene import Scene
+
+        v = Scene.from_toml_text(text).velocity_nd
+        ov = [f"lattice.resolution={resolution}", f"run.save_every={save_every}", *extra]
+        rows += sweep.execute(text, [{"velocity_nd": v}], out_dir, name, ov, workers=1)
+    return rows
+
+
+def plot_fig2(rows, path):
+    from .plotting import plt, side_view, snapshot_frames
+
+    fig = plt.figure(figsize=(16, 6.5))
+    gs = fig.add_gridspec(2, 12, height_ratios=[2.2, 1])
+    for k, row in enumerate(rows):
+        res = Result.load(row["file"])
+        ax = fig.add_subplot(gs[0, 3 * k:3 * k + 3])
+        t_ms = res.t * 1e3
+        ax.plot(t_ms, res.force, lw=0.5, color="0.6", label="raw")
+        s, f = res.smoothed_nd()
+        ax.plot(s * res.scene.scales.time * 1e3, f * res.scene.scales.force, lw=2, label="smoothed (2.4 ms)")
+        a = affine_impact(res.scene.velocity_nd)
+        ax.plot(a.s * res.scene.scales.time * 1e3, a.force_nd * res.scene.scales.force, "k--", label="affine")
+        ax.set_title(f"{res.scene.ball.gel}, V = {res.scene.velocity:g} m/s, V/Vc = {res.scene.velocity_nd:.2f}",
+                     fontsize=9)
+        ax.set_xlabel("t [ms]")
+        ax.set_ylabel("F [N]")
+        if k == 0:
+            ax.legend(fontsize=7)
+        if res.trajectory is not None:
+            for j, (lab, i) in enumerate(snapshot_frames(res)):
+                axs = fig.add_subplot(gs[1, 3 * k + j])
+                side_view(axs, res.trajectory["position"][i], res.scene.ball.radius, lab, res.trajectory["J"][i])
+                axs.set_xticks([])
+                axs.set_yticks([])
+                axs.set_xlabel("")
+    fig.suptitle("Fig. 2 conditions (bonded-particle simulation; resolution "
+                 f"{rows[0].get('resolution')}; side views coloured by J). A6B6 at 6.0 m/s is V/Vc = 2.50 with "
+                 "Table I's Vc (caption: 2.56)", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+
+
+def plot_fig3(rows, path):
+    from .plotting import plt
+
+    v = np.array([r["velocity_nd"] for r in rows])
+    first = np.array([r["peak_forces_nd"][0] if r["peak_forces_nd"] else np.nan for r in rows])
+    second = np.array([r["peak_forces_nd"][1] if r["n_peaks"] >= 2 else np.nan for r in rows])
+    vv = np.geomspace(0.01, 5, 200)
+    fig, ax = plt.subplots(figsize=(6.5, 5))
+    ax.loglog(v, first, "o", label="simulation, first peak")
+    ax.loglog(v, second, "s", mfc="none", label="simulation, second peak")
+    ax.loglog(vv, [hertz_impact(x).peak_force_nd for x in vv], "k-", label="Hertz, Eq. (1) at Eq. (3)")
+    ax.loglog(vv, [hertz_peak_force_printed(x) for x in vv], "k:", label="Hertz, Eq. (4) as printed")
+    va = np.geomspace(0.02, 5, 80)
+    ax.loglog(va, [affine_impact(x, n=1001).peak_force_nd for x in va], "k--", label="affine")
+    c = critical_state()
+    ax.annotate("V*/Vc (affine)", xy=(c.velocity_nd, 0.5), xytext=(c.velocity_nd, 0.08),
+                arrowprops={"arrowstyle": "->"}, ha="center", fontsize=8)
+    ax.axvspan(0.66, 0.82, color="0.85", label="experimental crossover")
+    ax.set_xlabel("V / Vc")
+    ax.set_ylabel("F_m / (E R^2)")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def plot_fig5(files, path):
+    from .plotting import plt
+
+    fig, axes = plt.subplots(2, len(files), figsize=(4.5 * len(files), 6), squeeze=False)
+    for k, fpath in enumerate(files):
+        res = Result.load(fpath)
+        a = affine_impact(res.scene.velocity_nd)
+        so = res.t_obs / res.scene.scales.time
+        axes[0, k].plot(so, res.alpha, label="simulation alpha = z_cm/R")
+        axes[0, k].plot(a.s, a.alpha, "k--", label="affine")
+        axes[0, k].set_title(f"V/Vc = {res.scene.velocity_nd:.3g}", fontsize=9)
+        s, f = res.smoothed_nd()
+        axes[1, k].plot(s, f, label="simulation F/Fc (smoothed)")
+        axes[1, k].plot(a.s, a.force_nd, "k--", label="affine (4 pi/3) alpha''")
+        axes[1, k].set_xlabel("s = t / tau_c")
+    axes[0, 0].legend(fontsize=7)
+    axes[1, 0].legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def plot_energy(fpath, path):
+    from .plotting import plt
+
+    res = Result.load(fpath)
+    E0 = 0.5 * res.scene.scales.mass * res.scene.velocity**2
+    so = res.t_obs / res.scene.scales.time
+    a = affine_impact(res.scene.velocity_nd)
+    fig, ax = plt.subplots(figsize=(7, 4))
+    ax.plot(so, res.k_vertical / E0, label="K_alpha (simulation: sum m v_z^2/2)")
+    ax.plot(so, res.k_lateral / E0, label="K_beta (simulation: sum m (v_x^2+v_y^2)/2)")
+    ax.plot(so, res.elastic / E0, label="elastic (simulation)")
+    e0 = res.scene.velocity_nd**2 / 2
+    ax.plot(a.s, a.k_alpha / e0, "C0--", label="K_alpha (affine)")
+    ax.plot(a.s, a.k_beta / e0, "C1--", label="K_beta (affine)")
+    ax.plot(a.s, a.potential / e0, "C2--", label="potential (affine)")
+    ax.set_xlabel("t / tau_c")
+    ax.set_ylabel("energy / (M V^2/2)")
+    ax.set_title(f"energy exchange, V/Vc = {res.scene.velocity_nd:.3g}", fontsize=9)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def make_figures(scenes_dir: Path, out_dir: Path, resolution: int, velocities, workers: int, progress=False):
+    out_dir.mkdir(parents=True, exist_ok=True)
+    runs_dir = out_dir / "runs"
+    f2 = fig2_runs(scenes_dir, runs_dir, resolution, workers)
+    plot_fig2(f2, out_dir / "fig2.png")
+    text = _scene_text(scenes_dir, "fig2c_A10B4_3.0ms")
+    sw = sweep.execute(text, sweep.grid(velocities), runs_dir / "sweep", "fig2c_A10B4_3.0ms",
+                       [f"lattice.resolution={resolution}", "analysis.smoothing=0.33"], workers=workers, progress=progress)
+    sweep.write_summary(sw, runs_dir / "sweep")
+    plot_fig3(sw, out_dir / "fig3.png")
+    pick = [min(sw, key=lambda r: abs(r["velocity_nd"] - x))["file"] for x in (0.3, 1.0, 3.0)]
+    plot_fig5(pick, out_dir / "fig5.png")
+    plot_energy(min(sw, key=lambda r: abs(r["velocity_nd"] - 2.5))["file"], out_dir / "energy.png")
+    table = []
+    for r in sw:
+        v = r["velocity_nd"]
+        table.append({"velocity_nd": v, "sim_first_peak_nd": r["peak_forces_nd"][0] if r["peak_forces_nd"] else None,
+                      "sim_peak_force_nd": r["peak_force_nd"], "sim_n_peaks": r["n_peaks"],
+                      "classification": r["classification"], "hertz_peak_force_nd": hertz_impact(v).peak_force_nd,
+                      "affine_peak_force_nd": affine_impact(v).peak_force_nd, "wall_time_s": r["wall_time_s"]})
+    report = {"resolution": resolution, "fig2": f2, "sweep": table}
+    (out_dir / "figures.json").write_text(json.dumps(report, indent=1, default=float))
+    return report

@@ -1,0 +1,124 @@
+"""Optional speed comparison with LAMMPS (PyPI ``lammps``, PERI package, ``pair_style peri/lps``) on
+the same lattice, horizon and atom count as gelparticles' ball.
+
+The PyPI wheel needs ``libmpi.so.12`` (PyPI ``mpich`` puts it in the environment's lib/): it is
+preloaded with ctypes. peri/lps fills its per-atom critical stretch s0 from uninitialised memory on
+the first force call, so bonds could break at random: s0 is set to a large value after ``run 0``.
+Timed: ``run N pre no post no`` (velocity Verlet + peri/lps forces), min over repeats.
+"""
+from __future__ import annotations
+
+import ctypes
+import glob
+import json
+import os
+import subprocess
+import sys
+import time
+
+
+def _load_lammps():
+    for lib in glob.glob(os.path.join(sys.prefix, "lib", "libmpi.so.12*")):
+        try:
+            ctypes.CDLL(lib, mode=ctypes.RTLD_GLOBAL)
+            break
+        except OSError:
+            pass
+    from lammps import lammps  # noqa: F401
+
+    return lammps
+
+
+def lammps_available() -> str | None:
+    """None if LAMMPS with PERI can be loaded, else the reason."""
+    try:
+        lammps = _load_lammps()
+        lmp = lammps(cmdargs=["-log", "none", "-screen", "none", "-nocite"])
+        ok = "PERI" in lmp.installed_packages
+        lmp.close()
+        return None if ok else "LAMMPS has no PERI package"
+    except Exception as err:  # ImportError, OSError from the shared libraries
+        return f"LAMMPS not available ({type(err).__name__}: {err})"
+
+
+def run_lammps_case(resolution: int, horizon: float = 2.0, steps: int = 20, repeats: int = 3) -> dict:
+    import numpy as np
+
+    from .lattice import build_lattice
+    from .materials import GELS, lame_parameters
+
+    lammps = _load_lammps()
+    gel = GELS["A10B4"]
+    R = 0.025
+    lat = build_lattice(R, resolution, horizon, project_surface=False)
+    E, rho, nu = gel.youngs_modulus, gel.density, 0.499
+    lam, mu = lame_parameters(E, nu)
+    K = lam + 2 * mu / 3
+    h = lat.spacing
+    delta = horizon * h * (1 + 1e-6)
+    x = lat.positions + np.array([0, 0, 2 * R])
+    lo, hi = -2 * R, 4 * R
+    lmp = lammps(cmdargs=["-log", "none", "-screen", "none", "-nocite"])
+    lmp.commands_string(f"""
+units si
+dimension 3
+boundary s s s
+atom_style peri
+atom_modify map array
+region box block {lo} {hi} {lo} {hi} {lo} {hi} units box
+create_box 1 box
+pair_style peri/lps
+pair_coeff * * {K} {mu} {delta} 1.0e3 0.0
+""")
+    n = lat.count
+    lmp.create_atoms(n, list(range(1, n + 1)), [1] * n, x.reshape(-1).tolist())
+    lmp.commands_string(f"""
+set group all volume {lat.volumes[0]}
+set group all density {rho}
+velocity all set 0.0 0.0 -1.0 units box
+neighbor {0.1 * h} bin
+neigh_modify every 1000 delay 1000 check no
+comm_modify cutoff {3 * delta}
+timestep {1e-6}
+fix 1 all nve
+run 0
+""")
+    s0 = lmp.extract_atom("s0")
+    for i in range(lmp.extract_global("nlocal")):
+        s0[i] = 1.0e3
+    times = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        lmp.command(f"run {steps} pre no post no")
+        times.append((time.perf_counter() - t0) / steps)
+    natoms = lmp.get_natoms()
+    lmp.close()
+    return {"resolution": resolution, "particles": int(natoms), "horizon": horizon, "step_time_min_s": min(times),
+            "step_particle_steps_per_s": natoms / min(times), "bonds": lat.bond_count}
+
+
+def compare(cases: list[dict], quiet: bool = False) -> dict:
+    """For each gelparticles bench case, the LAMMPS peri/lps step on the same lattice (fresh process)."""
+    why = lammps_available()
+    if why:
+        if not quiet:
+            print(f"bench --vs-lammps: skipped: {why}", file=sys.stderr)
+        return {"skipped": why}
+    rows = []
+    for c in cases:
+        code = ("import json; from gelparticles.lammps_bench import run_lammps_case; "
+                f"print('LMP'+json.dumps(run_lammps_case({c['resolution']})))")
+        p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+        line = [ln for ln in p.stdout.splitlines() if ln.startswith("LMP")]
+        if not line:
+            rows.append({"resolution": c["resolution"], "error": (p.stderr.strip().splitlines() or ["?"])[-1]})
+            continue
+        lm = json.loads(line[0][3:])
+        lm["gelparticles_step_particle_steps_per_s"] = c["step_particle_steps_per_s"]
+        lm["gelparticles_force_particle_steps_per_s"] = c["force_particle_steps_per_s"]
+        lm["speed_ratio_gelparticles_over_lammps"] = c["step_particle_steps_per_s"] / lm["step_particle_steps_per_s"]
+        rows.append(lm)
+        if not quiet:
+            print(f"  LAMMPS peri/lps {lm['particles']:>8} atoms: {lm['step_particle_steps_per_s']:.3g} particle-steps/s; "
+                  f"gelparticles/LAMMPS = {lm['speed_ratio_gelparticles_over_lammps']:.3g}", flush=True)
+    return {"cases": rows}
