@@ -25,7 +25,7 @@ def run_case(resolution: int, repeats: int = 5, steps: int = 50, precision: str 
     import warp as wp
 
     from .scene import Scene
-    from .simulate import CHUNK, build
+    from .integrate import CHUNK, build
 
     scene = Scene.from_dict({"name": "bench", "ball": {"gel": "A10B4"}, "impact": {"velocity_ratio": 1.0},
                              "lattice": {"resolution": resolution}, "run": {"precision": precision, "device": device}})

@@ -99,7 +99,7 @@ SUMMARY_ORDER = ["status", "velocity_nd", "peak_force_nd", "peak_force_raw_nd", 
 def cmd_run(args) -> int:
     from pathlib import Path
 
-    from .simulate import WAVE_SPEED_WARN, build
+    from .integrate import WAVE_SPEED_WARN, build
 
     scene = _load_scene(args.scene, args.set)
     r = scene.resolved()

@@ -248,7 +248,7 @@ def simulate(scene: Scene, progress: bool = False, out=None) -> Result:
     the run early with everything computed so far (status ``interrupted`` / ``stopped_by_guard``)."""
     import time
 
-    from .simulate import RawRecord, build, run_loop
+    from .integrate import RawRecord, build, run_loop
 
     t0 = time.perf_counter()
     sim = build(scene)

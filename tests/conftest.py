@@ -3,7 +3,7 @@ import pytest
 import warp as wp
 
 from gelparticles.scene import Scene
-from gelparticles.simulate import build
+from gelparticles.integrate import build
 
 wp.config.quiet = True
 

@@ -8,7 +8,7 @@ import pytest
 from conftest import elastic_forces, make_scene
 from gelparticles.lamb import spheroidal_frequency
 from gelparticles.materials import lame_parameters, wave_speeds
-from gelparticles.simulate import RawRecord, build, run_loop
+from gelparticles.integrate import RawRecord, build, run_loop
 
 
 def analytic_P(F, E, nu):

@@ -6,7 +6,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from gelparticles.scene import Scene, SceneError
-from gelparticles.simulate import RawRecord, build, run_loop
+from gelparticles.integrate import RawRecord, build, run_loop
 
 KEYS = {
     "ball": ["radius", "gel", "youngs_modulus", "density", "poissons_ratio", "color"],

@@ -9,7 +9,7 @@ from conftest import make_scene
 from gelparticles import analysis
 from gelparticles.reduced import hertz_impact
 from gelparticles.result import CONTACT_THRESHOLD, simulate
-from gelparticles.simulate import build
+from gelparticles.integrate import build
 
 
 @pytest.fixture(scope="module")

@@ -279,7 +279,8 @@ def run_loop(sim: Simulation, record: RawRecord, progress=None, on_chunk=None) -
                 record.guard = "nonfinite"
                 return "stopped_by_guard", f"non-finite positions or velocities at t = {t_chunk[-1]:.4g} s"
             zmin = obs[:, 8].min()
-            if zmin < 0.0:
+            # a particle centre half a spacing below the ground: the particle is through the floor
+            if zmin < -0.5 * h:
                 record.guard = "penetration"
                 return ("stopped_by_guard",
                         f"particle passed through the ground (z = {zmin / h:.3g} h) at t = {t_chunk[-1]:.4g} s; "
