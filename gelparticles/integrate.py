@@ -88,6 +88,7 @@ class Simulation:
             est_steps = int(math.ceil(1.3 * tc * tau / self.dt0))
         return {
             "scene": s.name, "resolved": r, "material": s.material.model,
+            "dt_silling_askari": silling_askari_dt(self.model),
             "resolution": s.lattice.resolution, "horizon": s.lattice.horizon,
             "particles": self.model.count, "bonds": self.model.lattice.bond_count,
             "dt": self.dt0, "dt_critical": self.dt_crit, "dt_nd": self.dt0 / tau,
@@ -100,6 +101,19 @@ class Simulation:
 
 OBS_NAMES_PUBLIC = ["ground_force", "time_step", "kinetic_energy_vertical", "kinetic_energy_lateral",
                     "elastic_energy", "contact_energy", "total_energy", "alpha", "spreading_radius", "min_J"]
+
+
+def silling_askari_dt(model) -> float:
+    """The usual peridynamic stable-step estimate (Silling & Askari 2005) for comparison [s]:
+    dt = sqrt(2 rho / sum_j V_j c / |xi_j|), c = 18 K / (pi delta^4), over an interior particle."""
+    lat = model.lattice
+    lam, mu = model.lame
+    K = lam + 2.0 * mu / 3.0
+    i = int(np.argmax(lat.neighbor_counts()))
+    nb = lat.neighbors[lat.offsets[i]:lat.offsets[i + 1]]
+    L = np.linalg.norm(lat.positions[nb] - lat.positions[i], axis=1)
+    c = 18.0 * K / (math.pi * lat.horizon**4)
+    return float(math.sqrt(2.0 * model.density / np.sum(lat.volumes[nb] * c / L)))
 
 
 def build(scene: Scene) -> Simulation:

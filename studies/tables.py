@@ -1,0 +1,135 @@
+"""Markdown tables of the recorded studies (docs/data/*.json) for README.md.
+
+Usage: python studies/tables.py > docs/tables.md
+"""
+import json
+import os
+
+D = "docs/data"
+
+
+def load(name):
+    p = os.path.join(D, name)
+    if not os.path.exists(p) or os.path.getsize(p) == 0:
+        return None
+    with open(p) as fh:
+        return json.load(fh)
+
+
+def f(x, fmt="{:.3g}"):
+    return "—" if x is None else fmt.format(x)
+
+
+def convergence(name):
+    d = load(name)
+    if not d:
+        return
+    print(f"\n**V/Vc = {d['velocity_nd']:g}** (scene `{d['scene']}`, reference: {d['reference']['method']} "
+          f"resolution {d['reference']['resolution']}; observed order of the peak-force error "
+          f"{f(d['observed_order'], '{:.2f}')})\n")
+    print("| material | horizon | resolution | particles | steps | wall time [s] | F_m/Fc | t_c/tau_c | peaks | err F_m | err t_c | err L2(F) |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+    for r in d["rows"]:
+        print(f"| {r['material']} | {r['horizon']:g} | {r['resolution']} | {r['particles']} | {r['steps']} | "
+              f"{r['wall_time_s']:.3g} | {r['peak_force_nd']:.4g} | {r['contact_time_nd']:.4g} | {r['n_peaks']} | "
+              f"{r['peak_force_error']:.2e} | {r['contact_time_error']:.2e} | {r['force_l2_error']:.2e} |")
+    for m in d["reduced_models"]:
+        print(f"| {m['model']} model | | | | | {m['wall_time_s']:.2g} | | | | {m['peak_force_error']:.2e} | "
+              f"{m['contact_time_error']:.2e} | {m['force_l2_error']:.2e} |")
+
+
+def nu_study():
+    d = load("nu_study_res10.json")
+    if not d:
+        return
+    print("\n| nu | V/Vc | V/c_d | F_m/Fc | peaks (smoothed) | t_c/tau_c | min J | steps | wall [s] | status |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
+    for r in d:
+        print(f"| {r['nu']} | {r['velocity_nd']} | {r['velocity_over_wave_speed']:.3f} | {r['peak_force_nd']:.4g} | "
+              f"{', '.join(f'{x:.3g}' for x in r['peak_forces_nd'])} | {r['contact_time_nd']:.3g} | {r['min_J']:.3f} | "
+              f"{r['steps']} | {r['wall_time_s']:.3g} | {r['status']} |")
+
+
+def stability():
+    d = load("stability.json")
+    if not d:
+        return
+    print("\n| nu | E [Pa] | V/Vc | V/c_d | res | safety | adaptive | ground | status | energy error | penetration/R | min J | steps | message |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    for r in d["rows"]:
+        print(f"| {r['nu']} | {r['youngs_modulus']:.0e} | {r['velocity_nd']} | {f(r['velocity_over_wave_speed'])} | "
+              f"{r['resolution']} | {r['safety']} | {r['adaptive']} | {r['ground_stiffness']} | {r['status']} | "
+              f"{f(r['energy_error'], '{:.2e}')} | {f(r['max_penetration_nd'], '{:.2e}')} | {f(r['min_J'], '{:.3f}')} | "
+              f"{r['steps']} | {r['message'][:60]} |")
+
+
+def bench():
+    d = load("bench.json")
+    if not d:
+        return
+    print("\n| particles | bonds | force: particle-steps/s | force: bond-visits/s | step: particle-steps/s | step time [ms] | peak memory [MB] |")
+    print("|---|---|---|---|---|---|---|")
+    for c in d["cases"]:
+        print(f"| {c['particles']} | {c['bonds']} | {c['force_particle_steps_per_s']:.3g} | {c['force_bond_visits_per_s']:.3g} | "
+              f"{c['step_particle_steps_per_s']:.3g} | {1e3 * c['step_time_min_s']:.3g} | {c['peak_memory_mb']:.0f} |")
+    lm = d.get("lammps")
+    if lm and "cases" in lm:
+        print("\n| atoms | LAMMPS peri/lps particle-steps/s | gelparticles step particle-steps/s | ratio gelparticles/LAMMPS |")
+        print("|---|---|---|---|")
+        for c in lm["cases"]:
+            if "error" in c:
+                print(f"| res {c['resolution']} | error: {c['error']} | | |")
+                continue
+            print(f"| {c['particles']} | {c['step_particle_steps_per_s']:.3g} | {c['gelparticles_step_particle_steps_per_s']:.3g} | "
+                  f"{c['speed_ratio_gelparticles_over_lammps']:.3g} |")
+    elif lm:
+        print(f"\nLAMMPS: {lm}")
+
+
+def critical():
+    d = load("critical_res12.json")
+    if not d:
+        return
+    print(f"\ncritical V*/Vc (simulation, resolution 12): {f(d['critical_velocity_nd'], '{:.3f}')} +- "
+          f"{f(d['critical_velocity_uncertainty_nd'], '{:.3f}')}; first shoulder: {f(d['shoulder_velocity_nd'], '{:.3f}')}; "
+          f"affine: {d['affine_critical_velocity_nd']:.3f}; experiment: shoulder 0.66-0.82, second peak 0.88\n")
+    print("| V/Vc | class | peaks | smoothed peak forces F/Fc | peak times t/tau_c | wall [s] |")
+    print("|---|---|---|---|---|---|")
+    for r in d["runs"]:
+        print(f"| {r['velocity_nd']:.4g} | {r['classification']} | {r['n_peaks']} | "
+              f"{', '.join(f'{x:.3g}' for x in r['peak_forces_nd'])} | {', '.join(f'{x:.3g}' for x in r['peak_times_nd'])} | "
+              f"{r['wall_time_s']:.3g} |")
+
+
+def figures():
+    d = load("figures.json")
+    if not d:
+        return
+    print(f"\nFig. 3 sweep (A10B4, resolution {d['resolution']}, smoothing 0.33 tau_c):\n")
+    print("| V/Vc | F_m/Fc simulation (first peak) | largest peak | peaks | class | Hertz (Eq. 1 at Eq. 3) | affine | wall [s] |")
+    print("|---|---|---|---|---|---|---|---|")
+    for r in d["sweep"]:
+        print(f"| {r['velocity_nd']:.3g} | {f(r['sim_first_peak_nd'], '{:.4g}')} | {r['sim_peak_force_nd']:.4g} | "
+              f"{r['sim_n_peaks']} | {r['classification']} | {r['hertz_peak_force_nd']:.4g} | "
+              f"{r['affine_peak_force_nd']:.4g} | {r['wall_time_s']:.3g} |")
+
+
+def asymmetry():
+    d = load("asymmetry_res12.json")
+    if not d:
+        return
+    print("\n| scene | V/Vc | ground / damping | peaks | peak forces F/Fc | peak times t/tau_c | 2nd/1st | restitution | t_c/tau_c |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for r in d:
+        print(f"| {r['scene']} | {r['velocity_nd']:.3g} | {r['case']} | {r['n_peaks']} | "
+              f"{', '.join(f'{x:.3g}' for x in r['peak_forces_nd'])} | {', '.join(f'{x:.3g}' for x in r['peak_times_nd'])} | "
+              f"{f(r['second_over_first'])} | {r['restitution']:.3f} | {r['contact_time_nd']:.3g} |")
+
+
+if __name__ == "__main__":
+    for title, fn in (("convergence", lambda: (convergence("convergence_v0.3.json"), convergence("convergence_v1.5.json"),
+                                               convergence("convergence_horizon_material_v0.3.json"))),
+                      ("nu", nu_study), ("stability", stability), ("bench", bench), ("critical", critical),
+                      ("figures", figures), ("asymmetry", asymmetry)):
+        print(f"\n<!-- {title} -->")
+        fn()

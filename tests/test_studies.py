@@ -1,0 +1,76 @@
+"""Study commands at toy size: convergence (work-precision), stability matrix, bench; the Fig. 2
+scenes run; the single/double-peak transition at CI resolution."""
+import glob
+import json
+import subprocess
+import sys
+
+import pytest
+
+from conftest import make_scene
+from gelparticles.result import simulate
+from gelparticles.scene import Scene
+
+
+def cli(*args):
+    p = subprocess.run([sys.executable, "-m", "gelparticles.cli", *args], capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    return json.loads(p.stdout)
+
+
+def test_convergence_command_json(tmp_path):
+    d = cli("convergence", "scenes/fig2c_A10B4_3.0ms.toml", "--resolution", "3,4,5", "--json",
+            "--plot", str(tmp_path / "wp.png"))
+    assert d["reference"] == {"method": "finest", "resolution": 5, "material": "neo-hookean", "horizon": 2.0}
+    assert [r["resolution"] for r in d["rows"]] == [3, 4, 5]
+    for r in d["rows"]:
+        for k in ("particles", "wall_time_s", "peak_force_error", "contact_time_error", "force_l2_error"):
+            assert k in r
+    assert d["rows"][-1]["peak_force_error"] == 0.0
+    assert isinstance(d["observed_order"], float)
+    assert {m["model"] for m in d["reduced_models"]} == {"hertz", "affine"}
+    assert (tmp_path / "wp.png").stat().st_size > 10000
+
+
+def test_stability_cases_never_fail_silently():
+    from gelparticles.stability import BASE, run_case
+    # a step beyond the stable limit without adaptation must be stopped by a guard; the default runs ok
+    bad = run_case(dict(BASE, safety=3.0, adaptive=False, velocity_nd=0.3))
+    assert bad["status"] in ("nonfinite", "energy_growth", "penetration") and bad["message"]
+    ok = run_case(dict(BASE, velocity_nd=0.3))
+    assert ok["status"] == "ok" and ok["energy_error"] < 0.01
+    # a supersonic impact (V/c_d > 1 at nu = 0.45) is stopped by a guard, not a silent NaN
+    sup = run_case(dict(BASE, nu=0.45, velocity_nd=5.0))
+    assert sup["status"] != "ok" or sup["energy_error"] < 0.05
+
+
+def test_bench_command_json():
+    d = cli("bench", "--particles", "300", "--repeats", "1", "--json")
+    c = d["cases"][0]
+    for k in ("particles", "bonds", "step_particle_steps_per_s", "force_bond_visits_per_s", "peak_memory_mb"):
+        assert k in c and c[k] > 0
+
+
+@pytest.mark.parametrize("path", sorted(glob.glob("scenes/fig2*.toml")))
+def test_fig2_scenes_run_at_ci_size(path):
+    r = simulate(Scene.from_toml(path, ["lattice.resolution=4"]))
+    assert r.status in ("completed", "stopped_by_guard")
+    assert r.summary()["peak_force_nd"] > 0
+
+
+def test_single_to_double_peak_transition():
+    # paper Fig. 2: one peak at V/Vc = 0.26, two at 1.5 and 2.56, F between them well below the
+    # first peak at 2.56 (resolution 10, CI size; README records finer runs)
+    def run(v):
+        return simulate(make_scene(impact__velocity_ratio=v, lattice__resolution=10))
+    low = run(0.26).summary()
+    assert low["n_peaks"] == 1, low["peak_forces_nd"]
+    mid = run(1.5).summary()
+    assert mid["n_peaks"] >= 2
+    hi = run(2.56)
+    s = hi.summary()
+    assert s["n_peaks"] >= 2
+    t, f = hi.smoothed_nd()
+    t1, t2 = s["peak_times_nd"][0], s["peak_times_nd"][-1]
+    between = f[(t > t1) & (t < t2)].min()
+    assert between < 0.25 * s["peak_forces_nd"][0]
