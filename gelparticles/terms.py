@@ -29,7 +29,8 @@ def interior_moment(model) -> float:
 class NeoHookeanTerm(Term):
     """Correspondence neo-Hookean solid with bond-level stabilisation (kernels/neohookean.py).
 
-    Buffers: F, A (N,) mat33 [1], [Pa m^-5]; psi (N,) [Pa]; J (N,) [1]; e_extra (N,) [J] (E_s).
+    Buffers: F (N,) mat33 [1]; A (N,) mat33 [Pa m^-5] holding B = P K^-1 - c_s F/2; psi (N,) [Pa];
+    J (N,) [1]; e_extra (N,) [J] (E_s).
     Stabilisation constant c_s = G 6 mu / m_omega [Pa m^-5] (G = material.stabilization), so that
     E_s = G mu |grad u|^2 / 2 per volume for a non-affine displacement field of gradient ~ grad u.
     """
@@ -55,7 +56,7 @@ class NeoHookeanTerm(Term):
         S = model.scalar
         wp.launch(self.k.nh_deformation, model.count, device=model.device,
                   inputs=[state.x, model.X, model.offsets, model.nbrs, model.vol, model.Kinv,
-                          S(self.mu), S(self.lam_p), S(self.a_rest)],
+                          S(self.mu), S(self.lam_p), S(self.a_rest), S(self.c_s)],
                   outputs=[self.F, self.A, self.psi, self.J])
         wp.launch(self.k.nh_force, model.count, device=model.device,
                   inputs=[state.x, model.X, model.offsets, model.nbrs, model.vol, self.F, self.A, S(self.c_s)],

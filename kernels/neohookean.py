@@ -11,6 +11,8 @@ influence omega = 1, volumes V):
     P(F) = mu F + lam' (J - a) cof(F),     cof(F) = J F^{-T} computed without inverting F
 Force on i (variational, f = -dE/dx):
     f_i = V_i sum_j V_j [ (P_i K_i^{-1} + P_j K_j^{-1}) xi_ij + c_s (eta_ij - (F_i + F_j) xi_ij / 2) ]
+        = V_i sum_j V_j [ (B_i + B_j) xi_ij + c_s eta_ij ],   B = P K^{-1} - c_s F / 2
+(the deformation kernel stores B, so the force pass reads one 3x3 matrix per neighbour, not two).
 The c_s term is the bond-level zero-energy-mode control of Silling (2017) written as the gradient of
     E_s = sum_i V_i c_s/4 sum_j V_j |eta_ij - F_i xi_ij|^2 ;
 because sum_j V_j z_ij (x) xi_ij = 0 for z = eta - F xi, the F-dependence of E_s drops out of its
@@ -33,10 +35,10 @@ def make(scalar, vec3, mat33):
     @wp.kernel(module="unique")
     def nh_deformation(x: wp.array(dtype=vec3), X: wp.array(dtype=vec3), offsets: wp.array(dtype=wp.int32),
                        nbrs: wp.array(dtype=wp.int32), vol: wp.array(dtype=scalar),
-                       Kinv: wp.array(dtype=mat33), mu: scalar, lam_p: scalar, a_rest: scalar,
+                       Kinv: wp.array(dtype=mat33), mu: scalar, lam_p: scalar, a_rest: scalar, c_s: scalar,
                        F_out: wp.array(dtype=mat33), A_out: wp.array(dtype=mat33),
                        psi_out: wp.array(dtype=scalar), J_out: wp.array(dtype=scalar)):
-        """F_i, A_i = P(F_i) K_i^{-1}, energy density psi_i [Pa] and J_i."""
+        """F_i, B_i = P(F_i) K_i^{-1} - c_s F_i / 2 [Pa m^-5], energy density psi_i [Pa] and J_i."""
         i = wp.tid()
         xi_ = x[i]
         Xi = X[i]
@@ -49,7 +51,7 @@ def make(scalar, vec3, mat33):
         C = cofactor(F)
         P = mu * F + lam_p * (J - a_rest) * C
         F_out[i] = F
-        A_out[i] = P * Kinv[i]
+        A_out[i] = P * Kinv[i] - (half * c_s) * F
         trC = wp.ddot(F, F)
         dJ = J - a_rest
         psi_out[i] = half * mu * (trC - scalar(3.0)) + half * lam_p * dJ * dJ - half * mu * mu / lam_p
@@ -60,7 +62,8 @@ def make(scalar, vec3, mat33):
                  nbrs: wp.array(dtype=wp.int32), vol: wp.array(dtype=scalar), F: wp.array(dtype=mat33),
                  A: wp.array(dtype=mat33), c_s: scalar,
                  f: wp.array(dtype=vec3), e_stab: wp.array(dtype=scalar)):
-        """Add the correspondence + stabilisation force [N] to f; write E_s per particle [J]."""
+        """Add the correspondence + stabilisation force [N] to f; write E_s per particle [J].
+        A holds B = P K^{-1} - c_s F / 2 of every particle (from nh_deformation)."""
         i = wp.tid()
         xi_ = x[i]
         Xi = X[i]
@@ -73,7 +76,7 @@ def make(scalar, vec3, mat33):
             xi = X[j] - Xi
             eta = x[j] - xi_
             z = eta - Fi * xi
-            acc += vol[j] * ((Ai + A[j]) * xi + c_s * (eta - half * ((Fi + F[j]) * xi)))
+            acc += vol[j] * ((Ai + A[j]) * xi + c_s * eta)
             es += vol[j] * wp.dot(z, z)
         f[i] = f[i] + vol[i] * acc
         e_stab[i] = quarter * c_s * vol[i] * es
