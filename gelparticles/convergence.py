@@ -4,7 +4,7 @@ Each setting is run once; its smoothed F(t) is compared with a reference run:
     reference = the finest resolution of the first material/horizon/safety series ("finest").
 Errors are relative fractions:
     peak_force_error   = |F_m - F_m,ref| / F_m,ref          (largest smoothed peak)
-    contact_time_error = |t_c - t_c,ref| / t_c,ref
+    contact_time_error = |t_c - t_c,ref| / t_c,ref       (t_c of run --json: raw F above 1 % of its max)
     force_l2_error     = ||F_s - F_s,ref||_2 / ||F_s,ref||_2  (smoothed F/Fc on the reference grid)
 observed_order = least-squares slope of log(peak_force_error) against log(h) over the rows of the
 reference series that are coarser than the reference (needs at least two).
@@ -33,7 +33,7 @@ def _run_one(args):
     r = simulate(scene)
     s_u, f_u = r.smoothed_nd()
     d = r.summary()
-    return {"summary": d, "s": s_u, "f": f_u}
+    return {"summary": d, "s": s_u, "f": f_u, "s_raw": r.s, "f_raw": r.force_nd}
 
 
 def _l2(s_ref, f_ref, s, f):
@@ -85,16 +85,16 @@ def convergence_study(scene_text: str, resolutions, horizons=(None,), materials=
     iref = max(series0, key=lambda i: settings[i][0]["resolution"])
     ref = outs[iref]
     fm_ref = ref["summary"]["peak_force_nd"]
-    tc_ref = _contact_time(ref["s"], ref["f"])
+    tc_ref = ref["summary"]["contact_time_nd"]   # raw F above 1 % of its maximum (run --json)
     rows = []
     for (st, _), o in zip(settings, outs):
         d = o["summary"]
         rows.append({**st, "particles": d["particles"], "bonds": d["bonds"], "steps": d["steps"],
                      "wall_time_s": d["wall_time_s"], "status": d["status"],
-                     "peak_force_nd": d["peak_force_nd"], "contact_time_nd": _contact_time(o["s"], o["f"]),
+                     "peak_force_nd": d["peak_force_nd"], "contact_time_nd": d["contact_time_nd"],
                      "n_peaks": d["n_peaks"],
                      "peak_force_error": abs(d["peak_force_nd"] - fm_ref) / fm_ref,
-                     "contact_time_error": abs(_contact_time(o["s"], o["f"]) - tc_ref) / tc_ref,
+                     "contact_time_error": abs(d["contact_time_nd"] - tc_ref) / tc_ref,
                      "force_l2_error": _l2(ref["s"], ref["f"], o["s"], o["f"])})
     coarse = [rows[i] for i in series0 if i != iref and rows[i]["peak_force_error"] > 0]
     order = None
@@ -113,7 +113,7 @@ def convergence_study(scene_text: str, resolutions, horizons=(None,), materials=
         fm = float(analysis.find_force_peaks(s_u, f_u).values.max()) if f_u.max() > 0 else 0.0
         reduced.append({"model": name, "wall_time_s": wall,
                         "peak_force_error": abs(fm - fm_ref) / fm_ref,
-                        "contact_time_error": abs(_contact_time(s_u, f_u) - tc_ref) / tc_ref,
+                        "contact_time_error": abs(_contact_time(m.s, m.force_nd) - tc_ref) / tc_ref,
                         "force_l2_error": _l2(ref["s"], ref["f"], s_u, f_u)})
     return {"scene": base.name, "velocity_nd": v, "rows": rows,
             "reference": {"method": "finest", "resolution": settings[iref][0]["resolution"],

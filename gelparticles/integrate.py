@@ -203,6 +203,9 @@ class RawRecord:
 def run_loop(sim: Simulation, record: RawRecord, progress=None, on_chunk=None) -> tuple[str, str]:
     """Step until the ball has left the ground (or the duration / the cap is reached).
 
+    Left the ground: no ground force for 0.05 tau_c while the mass centre moves up and is back
+    above 0.8 of its height at first contact.
+
     Returns (status, message). Raises nothing for guards (status ``stopped_by_guard``);
     KeyboardInterrupt propagates after the current chunk's data were appended to ``record``.
     """
@@ -217,6 +220,8 @@ def run_loop(sim: Simulation, record: RawRecord, progress=None, on_chunk=None) -
     # the energy the ball starts with (kinetic + weight above the ground): the guard's reference
     e0 = 0.5 * scene.scales.mass * scene.velocity**2 + float(
         np.sum(m.lattice.volumes * scene.density * scene.gravity * st.x.numpy()[:, 2]))
+    M = scene.scales.mass
+    z_cm0 = float(np.sum(m.lattice.volumes * scene.density * st.x.numpy()[:, 2])) / M
     step = 0
     contact_seen = False
     last_contact_t = None
@@ -315,8 +320,11 @@ def run_loop(sim: Simulation, record: RawRecord, progress=None, on_chunk=None) -
             if t_now >= run.duration:
                 break
         elif contact_seen and last_contact_t is not None and t_now - last_contact_t > after_window:
+            # left the ground: no contact for 0.05 tau_c, the mass centre moving up and back above
+            # 0.8 of its height at first contact (a pancake lifting off mid-impact is not a take-off)
             vz = obs[-1, 5] if rows else 0.0
-            if vz > 0:
+            zc = obs[-1, 4] / M if rows else 0.0
+            if vz > 0 and zc > 0.8 * z_cm0:
                 break
         if t_now >= t_cap:
             if not run.duration:
