@@ -6,6 +6,7 @@ Errors are relative fractions:
     peak_force_error   = |F_m - F_m,ref| / F_m,ref          (largest smoothed peak)
     contact_time_error = |t_c - t_c,ref| / t_c,ref       (t_c of run --json: raw F above 1 % of its max)
     force_l2_error     = ||F_s - F_s,ref||_2 / ||F_s,ref||_2  (smoothed F/Fc on the reference grid)
+    raw_force_l2_error = the same for the raw (unsmoothed) F(t)
 observed_order = least-squares slope of log(peak_force_error) against log(h) over the rows of the
 reference series that are coarser than the reference (needs at least two).
 The Hertz and affine models are scored against the same reference, with their (tiny) run time.
@@ -95,7 +96,8 @@ def convergence_study(scene_text: str, resolutions, horizons=(None,), materials=
                      "n_peaks": d["n_peaks"],
                      "peak_force_error": abs(d["peak_force_nd"] - fm_ref) / fm_ref,
                      "contact_time_error": abs(d["contact_time_nd"] - tc_ref) / tc_ref,
-                     "force_l2_error": _l2(ref["s"], ref["f"], o["s"], o["f"])})
+                     "force_l2_error": _l2(ref["s"], ref["f"], o["s"], o["f"]),
+                     "raw_force_l2_error": _l2(ref["s_raw"], ref["f_raw"], o["s_raw"], o["f_raw"])})
     coarse = [rows[i] for i in series0 if i != iref and rows[i]["peak_force_error"] > 0]
     order = None
     if len(coarse) >= 2:

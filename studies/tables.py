@@ -27,15 +27,16 @@ def convergence(name):
     print(f"\n**V/Vc = {d['velocity_nd']:g}** (scene `{d['scene']}`, reference: {d['reference']['method']} "
           f"resolution {d['reference']['resolution']}; observed order of the peak-force error "
           f"{f(d['observed_order'], '{:.2f}')})\n")
-    print("| material | horizon | resolution | particles | steps | wall time [s] | F_m/Fc | t_c/tau_c | peaks | err F_m | err t_c | err L2(F) |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+    print("| material | horizon | resolution | particles | steps | wall time [s] | F_m/Fc | t_c/tau_c | peaks | err F_m | err t_c | err L2(F) | err L2(raw F) |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for r in d["rows"]:
         print(f"| {r['material']} | {r['horizon']:g} | {r['resolution']} | {r['particles']} | {r['steps']} | "
               f"{r['wall_time_s']:.3g} | {r['peak_force_nd']:.4g} | {r['contact_time_nd']:.4g} | {r['n_peaks']} | "
-              f"{r['peak_force_error']:.2e} | {r['contact_time_error']:.2e} | {r['force_l2_error']:.2e} |")
+              f"{r['peak_force_error']:.2e} | {r['contact_time_error']:.2e} | {r['force_l2_error']:.2e} | "
+              f"{f(r.get('raw_force_l2_error'), '{:.2e}')} |")
     for m in d["reduced_models"]:
         print(f"| {m['model']} model | | | | | {m['wall_time_s']:.2g} | | | | {m['peak_force_error']:.2e} | "
-              f"{m['contact_time_error']:.2e} | {m['force_l2_error']:.2e} |")
+              f"{m['contact_time_error']:.2e} | {m['force_l2_error']:.2e} | |")
 
 
 def nu_study():
