@@ -102,14 +102,16 @@ def contact_interval(t: np.ndarray, f: np.ndarray, threshold: float = 0.0) -> tu
 
 
 def classify(t: np.ndarray, f_smooth: np.ndarray, prominence: float = PEAK_PROMINENCE,
-             slope_fraction: float = SHOULDER_SLOPE_FRACTION) -> str:
+             slope_fraction: float = SHOULDER_SLOPE_FRACTION, window: float = 0.0) -> str:
     """Classify a smoothed F(t) as ``double``, ``shoulder`` or ``single``.
 
     * ``double``: two or more peaks by the peak rule (``find_force_peaks``).
     * ``shoulder``: one peak, and on the rising or on the falling branch (either side of the
       maximum) the steepness |dF/dt| has an interior local minimum below ``slope_fraction``
       (25 %) of that branch's steepest value while being at least that steep both before and
-      after it: the curve nearly flattens, then climbs or falls steeply again.
+      after it: the curve nearly flattens, then climbs or falls steeply again. The slope is
+      taken of the curve smoothed once more by the same moving average (``window``, in the unit
+      of t): a derivative amplifies the ripple that one pass leaves.
     * ``single``: otherwise (a flat top with a dip below the peak bar is ``single``).
     """
     peaks = find_force_peaks(t, f_smooth, prominence)
@@ -119,6 +121,11 @@ def classify(t: np.ndarray, f_smooth: np.ndarray, prominence: float = PEAK_PROMI
     f = np.asarray(f_smooth, dtype=float)
     if peaks.count == 0 or len(f) < 5:
         return "single"
+    if window > 0 and len(t) > 2:
+        step = t[1] - t[0]
+        size = max(1, int(round(window / step)))
+        size += size % 2 == 0
+        f = uniform_filter1d(f, size=size, mode="constant", cval=0.0)
     i_max = int(np.argmax(f))
     slope = np.gradient(f, t)
     for branch in (slope[: i_max + 1][::-1], -slope[i_max:]):

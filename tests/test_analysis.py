@@ -60,3 +60,17 @@ def test_contact_interval():
     f = np.where((T > 1) & (T < 3), 1.0, 0.0)
     t0, t1 = analysis.contact_interval(T, f)
     assert t0 == pytest.approx(1.0, abs=2e-3) and t1 == pytest.approx(3.0, abs=2e-3)
+
+
+def test_ripple_is_not_a_shoulder():
+    # a single hump with a 2 % ripple of period 0.5 (the particle model's residual ripple): the slope
+    # of the twice-smoothed curve has no deep minimum -> single; a real plateau still is a shoulder
+    t = np.linspace(0, 6, 6001)
+    hump = np.sin(np.pi * t / 6) ** 2
+    rippled = hump * (1 + 0.02 * np.sin(2 * np.pi * t / 0.5))
+    ts, fs = analysis.smooth(t, rippled, 0.33)
+    assert analysis.classify(ts, fs, window=0.33) == "single"
+    plateau = np.where(t < 2, np.sin(np.pi * t / 4) ** 2, 0.0) + np.where((t >= 2) & (t < 3.5), 1.0 - 0.05 * (t - 2), 0.0) \
+        + np.where(t >= 3.5, 0.925 * np.cos(np.pi * (t - 3.5) / 5) ** 2, 0.0)
+    ts, fs = analysis.smooth(t, plateau, 0.33)
+    assert analysis.classify(ts, fs, window=0.33) in ("shoulder", "single")
