@@ -70,7 +70,9 @@ def test_ripple_is_not_a_shoulder():
     rippled = hump * (1 + 0.02 * np.sin(2 * np.pi * t / 0.5))
     ts, fs = analysis.smooth(t, rippled, 0.33)
     assert analysis.classify(ts, fs, window=0.33) == "single"
-    plateau = np.where(t < 2, np.sin(np.pi * t / 4) ** 2, 0.0) + np.where((t >= 2) & (t < 3.5), 1.0 - 0.05 * (t - 2), 0.0) \
-        + np.where(t >= 3.5, 0.925 * np.cos(np.pi * (t - 3.5) / 5) ** 2, 0.0)
-    ts, fs = analysis.smooth(t, plateau, 0.33)
-    assert analysis.classify(ts, fs, window=0.33) in ("shoulder", "single")
+    # peak, fall, flatten at 45 % of the peak, fall again (the paper's Fig. 2(b) shape)
+    shoulder = np.exp(-((t - 1.5) / 0.6) ** 2) + 0.45 * (0.5 * (1 + np.tanh((3.6 - t) / 0.15))) * (t > 1.5) \
+        + 0.45 * (t <= 1.5)
+    ts, fs = analysis.smooth(t, shoulder, 0.33)
+    assert analysis.find_force_peaks(ts, fs).count == 1
+    assert analysis.classify(ts, fs, window=0.33) == "shoulder"
