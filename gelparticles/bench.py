@@ -25,12 +25,12 @@ def run_case(resolution: int, repeats: int = 5, steps: int = 50, precision: str 
     import warp as wp
 
     from .scene import Scene
-    from .integrate import CHUNK, build
+    from .integrate import CHUNK, Stepper, build
 
     scene = Scene.from_dict({"name": "bench", "ball": {"gel": "A10B4"}, "impact": {"velocity_ratio": 1.0},
                              "lattice": {"resolution": resolution}, "run": {"precision": precision, "device": device}})
     sim = build(scene)
-    m, st, k = sim.model, sim.state, sim.kernels
+    m, st = sim.model, sim.state
     d = m.device
 
     def sync():
@@ -47,18 +47,11 @@ def run_case(resolution: int, repeats: int = 5, steps: int = 50, precision: str 
             sim.elastic.apply(m, st)
         sync()
         f_times.append((time.perf_counter() - t0) / steps)
-    # whole step (as in run_loop, without the host-side chunk bookkeeping)
-    g = sim.ground
-    adapt_args = [g.w2_el, m.scalar(g.nominal_stiffness / m.particle_mass), m.scalar(scene.run.safety), m.scalar(0.0)]
+    # whole step: the same Stepper as run_loop (without the host-side chunk bookkeeping)
+    stepper = Stepper(sim)
 
-    def step(slot):
-        wp.launch(k.kick_drift, m.count, device=d, inputs=[st.f, m.inv_mass, sim.dt_array], outputs=[st.v, st.x])
-        st.f.zero_()
-        for t in sim.terms:
-            t.apply(m, st, slot)
-        wp.launch(k.kick, m.count, device=d, inputs=[st.f, m.inv_mass, sim.dt_array], outputs=[st.v])
-        wp.launch(k.clock, 1, device=d, inputs=[sim.dt_array, slot], outputs=[sim.t_device, sim.t_buf, sim.dt_buf])
-        wp.launch(k.adapt_dt, 1, device=d, inputs=adapt_args, outputs=[g.dt_next, sim.dt_array])
+    def step(i):
+        stepper.step(i % CHUNK, i)
 
     for i in range(3):
         step(i)
@@ -67,7 +60,7 @@ def run_case(resolution: int, repeats: int = 5, steps: int = 50, precision: str 
     for _ in range(repeats):
         t0 = time.perf_counter()
         for i in range(steps):
-            step(i % CHUNK)
+            step(i)
         sync()
         s_times.append((time.perf_counter() - t0) / steps)
     n, b = m.count, m.lattice.bond_count

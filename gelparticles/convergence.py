@@ -14,7 +14,6 @@ The Hertz and affine models are scored against the same reference, with their (t
 from __future__ import annotations
 
 import itertools
-import math
 import time
 from concurrent.futures import ProcessPoolExecutor
 import multiprocessing as mp

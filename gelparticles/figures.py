@@ -43,8 +43,8 @@ def fig2_runs(scenes_dir, out_dir, resolution, workers, save_every=25, extra=())
 def plot_fig2(rows, path):
     from .plotting import plt, side_view, snapshot_frames
 
-    fig = plt.figure(figsize=(16, 6.5))
-    gs = fig.add_gridspec(2, 12, height_ratios=[2.2, 1])
+    fig = plt.figure(figsize=(16, 7.5))
+    gs = fig.add_gridspec(2, 12, height_ratios=[2.2, 1.4], hspace=0.35, wspace=0.15)
     for k, row in enumerate(rows):
         res = Result.load(row["file"])
         ax = fig.add_subplot(gs[0, 3 * k:3 * k + 3])

@@ -19,7 +19,7 @@ from . import kernels_loader
 from .lattice import build_lattice
 from .model import Model, State, build_model
 from .scene import Scene
-from .terms import NeoHookeanTerm, build_terms, stable_frequency_sq
+from .terms import build_terms, stable_frequency_sq
 
 CHUNK = 256
 ADAPT_EVERY = 4
@@ -181,6 +181,40 @@ def _observe(sim: Simulation, row: int):
                       m.scalar(sim.scene.gravity), int(row)], outputs=[sim.obs])
 
 
+class Stepper:
+    """One velocity-Verlet step of a built Simulation, entirely on the device:
+
+        [every ADAPT_EVERY steps: stiffening of F -> elastic part of omega^2]
+        v += dt/2 f/m; x += dt v; f = sum of the terms; v += dt/2 f/m; t += dt; dt <- adapt
+
+    Creating it sets the first step and computes the initial forces."""
+
+    def __init__(self, sim: Simulation):
+        self.sim = sim
+        m, g, k = sim.model, sim.ground, sim.kernels
+        run = sim.scene.run
+        dt_fixed = m.scalar(sim.fixed_dt if sim.fixed_dt > 0 else (0.0 if sim.adaptive else sim.dt0))
+        self.adapt_args = [g.w2_el, m.scalar(g.nominal_stiffness / m.particle_mass), m.scalar(run.safety), dt_fixed]
+        self.adapt_out = [g.dt_next, sim.dt_array]
+        self.rate_args = [sim.elastic.s_max, m.scalar(sim.lam_el)]
+        wp.launch(k.elastic_rate, 1, device=m.device, inputs=self.rate_args, outputs=[g.w2_el])
+        wp.launch(k.adapt_dt, 1, device=m.device, inputs=self.adapt_args, outputs=self.adapt_out)
+        _forces(sim, 0)
+
+    def step(self, slot: int, step_index: int):
+        """Advance one step; the ground force of this step goes to slot ``slot`` of the chunk buffer."""
+        sim = self.sim
+        m, st, k, g, d = sim.model, sim.state, sim.kernels, sim.ground, sim.model.device
+        if sim.adaptive and step_index % ADAPT_EVERY == 0:
+            sim.elastic.stiffening(m)
+            wp.launch(k.elastic_rate, 1, device=d, inputs=self.rate_args, outputs=[g.w2_el])
+        wp.launch(k.kick_drift, m.count, device=d, inputs=[st.f, m.inv_mass, sim.dt_array], outputs=[st.v, st.x])
+        _forces(sim, slot)
+        wp.launch(k.kick, m.count, device=d, inputs=[st.f, m.inv_mass, sim.dt_array], outputs=[st.v])
+        wp.launch(k.clock, 1, device=d, inputs=[sim.dt_array, slot], outputs=[sim.t_device, sim.t_buf, sim.dt_buf])
+        wp.launch(k.adapt_dt, 1, device=d, inputs=self.adapt_args, outputs=self.adapt_out)
+
+
 @dataclass
 class RawRecord:
     """Host-side records of a run (SI). Per step: t, dt, F. Per observation: t_obs, obs (n, 11)."""
@@ -226,15 +260,7 @@ def run_loop(sim: Simulation, record: RawRecord, progress=None, on_chunk=None) -
     contact_seen = False
     last_contact_t = None
     after_window = 0.05 * tau
-    s_max = sim.elastic.s_max
-    dt_fixed = m.scalar(sim.fixed_dt if sim.fixed_dt > 0 else (0.0 if sim.adaptive else sim.dt0))
-    g = sim.ground
-    adapt_args = [g.w2_el, m.scalar(g.nominal_stiffness / m.particle_mass), m.scalar(run.safety), dt_fixed]
-    adapt_out = [g.dt_next, sim.dt_array]
-    rate_args = [s_max, m.scalar(sim.lam_el)]
-    wp.launch(k.elastic_rate, 1, device=m.device, inputs=rate_args, outputs=[g.w2_el])
-    wp.launch(k.adapt_dt, 1, device=m.device, inputs=adapt_args, outputs=adapt_out)
-    _forces(sim, 0)
+    stepper = Stepper(sim)
     sim.ground.ground_force.zero_()
     status, message = "completed", ""
     while True:
@@ -247,17 +273,7 @@ def run_loop(sim: Simulation, record: RawRecord, progress=None, on_chunk=None) -
         done = 0
         try:
             for slot in range(CHUNK):
-                if sim.adaptive and step % ADAPT_EVERY == 0:
-                    sim.elastic.stiffening(m)
-                    wp.launch(k.elastic_rate, 1, device=m.device, inputs=rate_args, outputs=[g.w2_el])
-                wp.launch(k.kick_drift, m.count, device=m.device, inputs=[st.f, m.inv_mass, sim.dt_array],
-                          outputs=[st.v, st.x])
-                _forces(sim, slot)
-                wp.launch(k.kick, m.count, device=m.device, inputs=[st.f, m.inv_mass, sim.dt_array],
-                          outputs=[st.v])
-                wp.launch(k.clock, 1, device=m.device, inputs=[sim.dt_array, slot],
-                          outputs=[sim.t_device, sim.t_buf, sim.dt_buf])
-                wp.launch(k.adapt_dt, 1, device=m.device, inputs=adapt_args, outputs=adapt_out)
+                stepper.step(slot, step)
                 step += 1
                 done = slot + 1
                 if step % every == 0:

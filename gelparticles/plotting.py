@@ -63,11 +63,12 @@ def side_view(ax, pos, R, title="", J=None):
     sl = np.abs(pos[:, 1]) < R / 8
     sel = pos[sl] if sl.sum() > 10 else pos
     c = J[sl] if (J is not None and sl.sum() > 10) else ("C0" if J is None else J)
-    ax.scatter(sel[:, 0] / R, sel[:, 2] / R, s=4, c=c, cmap="viridis", vmin=0.9, vmax=1.1)
+    ax.scatter(sel[:, 0] / R, sel[:, 2] / R, s=3, c=c, cmap="coolwarm", vmin=0.9, vmax=1.1)
     ax.axhline(0, color="k", lw=1)
     ax.set_aspect("equal")
-    ax.set_xlim(-3.2, 3.2)
-    ax.set_ylim(-0.1, 2.2)
+    ext = max(1.2, float(np.abs(sel[:, 0]).max() / R) + 0.1)
+    ax.set_xlim(-ext, ext)
+    ax.set_ylim(-0.1, max(2.2, float(sel[:, 2].max() / R) + 0.1))
     ax.set_title(title, fontsize=8)
     ax.set_xlabel("x / R")
 

@@ -6,7 +6,6 @@ Times are measured from first contact (the first step with a non-zero ground for
 from __future__ import annotations
 
 import json
-import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -161,7 +160,6 @@ class Result:
         scene.source_text = rf.scene_text
         o = rf.observables
         g = lambda k: o[k]["value"] if k in o else np.zeros(0)  # noqa: E731
-        sc = scene.scales
         return cls(scene=scene, params=rf.parameters, t=o["ground_force"]["time"], force=g("ground_force"),
                    dt=g("time_step"), steps=o["ground_force"]["step"], t_obs=o["alpha"]["time"],
                    step_obs=o["alpha"]["step"], k_vertical=g("kinetic_energy_vertical"),
@@ -208,7 +206,6 @@ def from_record(sim, record, status, message, wall) -> Result:
     """Assemble a Result from the host records of a run (time 0 at first contact)."""
     scene = sim.scene
     M = scene.scales.mass
-    R = scene.ball.radius
     cat = lambda xs: np.concatenate(xs) if xs else np.zeros(0)  # noqa: E731
     t = cat(record.t)
     force = cat(record.force)
@@ -258,11 +255,15 @@ def simulate(scene: Scene, progress: bool = False, out=None) -> Result:
     if progress:
         from tqdm import tqdm
 
+        from .reduced import affine_impact, hertz_impact
+
+        v = scene.velocity_nd
+        # expected simulated time: the shorter reduced-model contact time, +30 % (progress only)
+        est = (scene.run.duration or 1.3 * min(hertz_impact(v).contact_time_nd, affine_impact(v).contact_time_nd)
+               * scene.scales.time)
         bar = tqdm(total=100, unit="%", desc=scene.name, leave=False, mininterval=0.5)
 
         def cb(t_now, t_cap):
-            tc = scene.scales.time
-            est = 3.0 * tc
             bar.n = min(99, int(100 * t_now / est))
             bar.refresh()
     status, message = "completed", ""

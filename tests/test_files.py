@@ -1,5 +1,4 @@
 """Result files users open: API round trip, trajectories + XDMF, plots, interrupted runs."""
-import os
 import signal
 import subprocess
 import sys
