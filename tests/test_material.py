@@ -172,7 +172,9 @@ def test_lamb_fundamental_spheroidal_mode():
     _, cs = wave_speeds(sim.scene.youngs_modulus, sim.scene.density, nu)
     xi = omega * sim.scene.ball.radius / cs
     xi_lamb = spheroidal_frequency(2, nu)       # 2.661 at nu = 0.45
-    # resolution 7: the lattice sphere's surface layer and dispersion -> within 5 % (see README table)
+    # measured: -3.4 %, -0.9 %, -0.7 % at resolution 5, 7, 9 (README); 5 % at resolution 7 leaves room
+    # for the float32/float64 and step-size differences without hiding a wrong modulus (nu = 0.25 vs
+    # 0.45 differ by 0.8 % only, but a 10 % error in mu shifts it by 5 %)
     assert xi == pytest.approx(xi_lamb, rel=0.05)
 
 
