@@ -114,6 +114,9 @@ class Scene(_Section):
                 and not math.isclose(b.poissons_ratio, SPRING_POISSON):
             raise ValueError(f"ball.poissons_ratio = {b.poissons_ratio}: material.model = 'spring' "
                              f"fixes it at {SPRING_POISSON} (bond-based limit)")
+        if self.material.model == "spring" and self.material.viscosity > 0:
+            raise ValueError(f"material.viscosity = {self.material.viscosity}: needs material.model = "
+                             "'neo-hookean' (damping uses the deformation gradient)")
         if self.ground.stiffness != "auto" and not self.ground.stiffness > 0:
             raise ValueError(f"ground.stiffness = {self.ground.stiffness}: must be > 0 or 'auto'")
         if self.analysis.smoothing_s is not None and "smoothing" in self.analysis.model_fields_set:

@@ -106,7 +106,7 @@ class ViscosityTerm(Term):
 
     name = "viscosity"
 
-    def __init__(self, model, eta_v: float, elastic: NeoHookeanTerm, velocity_of):
+    def __init__(self, model, eta_v: float, elastic: NeoHookeanTerm):
         self.k = kernels_loader.get(model.scalar)
         self.eta = eta_v
         self.elastic = elastic
@@ -237,7 +237,11 @@ def build_terms(scene, model, chunk: int, dt_array):
         elastic = SpringTerm(model)
     terms.append(elastic)
     if scene.material.viscosity > 0:
-        terms.append(ViscosityTerm(model, scene.material.viscosity, elastic, None))
+        if not isinstance(elastic, NeoHookeanTerm):
+            from .scene import SceneError
+
+            raise SceneError("material.viscosity > 0 needs material.model = 'neo-hookean' (it uses the deformation gradient)")
+        terms.append(ViscosityTerm(model, scene.material.viscosity, elastic))
     ground = GroundContactTerm(model, scene.ground_stiffness, scene.ground.ramp, chunk)
     ground.safety = scene.run.safety
     terms.append(ground)
