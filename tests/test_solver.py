@@ -23,7 +23,7 @@ def test_impulse_balance(impact_05):
     V_in = r.scene.velocity
     V_out = r.vz_cm[-1]
     # int F dt = M (V_in + V_out) (no other external force); F is summed exactly as the kicks apply it,
-    # the 1 % bar is the issue's; we see ~1e-6 (float32 sums)
+    # the 1 % bar is the issue's; we see ~1e-5 (float32 sums)
     assert r.impulse() == pytest.approx(sc.mass * (V_in + V_out), rel=0.01)
     assert r.summary()["impulse_nd"] == pytest.approx(1 + r.summary()["restitution"], rel=0.01)
 
