@@ -61,6 +61,7 @@ class Ground(_Section):
         "auto", description="barrier stiffness: the contact pressure, in E, that holds a particle centre at "
                             "h/2; 'auto' = max(1, 0.1 rho c_d V / E) (a tenth of the water-hammer pressure)")
     ramp: float = Field(1.0, gt=0, le=4.0, description="activation distance of the ground barrier, in h")
+    damping: float = Field(0.0, ge=0, le=0.3, description="normal contact damping ratio zeta (0 = none)")
 
 
 class Analysis(_Section):

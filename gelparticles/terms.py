@@ -132,8 +132,9 @@ class GroundContactTerm(Term):
 
     name = "ground"
 
-    def __init__(self, model, stiffness_factor: float, ramp_factor: float, chunk: int):
+    def __init__(self, model, stiffness_factor: float, ramp_factor: float, chunk: int, damping: float = 0.0):
         self.k = kernels_loader.get(model.scalar)
+        self.damping = damping
         h = model.spacing
         self.kappa = stiffness_factor * model.youngs_modulus * h / 1.19
         self.g_hat = ramp_factor * h
@@ -159,7 +160,7 @@ class GroundContactTerm(Term):
         S = model.scalar
         wp.launch(self.k.ground_contact, model.count, device=model.device,
                   inputs=[state.x, state.v, model.inv_mass, self.w2_el, S(self.kappa), S(self.g_hat),
-                          S(self.safety), int(slot)],
+                          S(self.safety), S(self.damping), int(slot)],
                   outputs=[state.f, self.fn, self.e_c, self.ground_force, self.dt_next])
 
 
@@ -242,7 +243,7 @@ def build_terms(scene, model, chunk: int, dt_array):
 
             raise SceneError("material.viscosity > 0 needs material.model = 'neo-hookean' (it uses the deformation gradient)")
         terms.append(ViscosityTerm(model, scene.material.viscosity, elastic))
-    ground = GroundContactTerm(model, scene.ground_stiffness, scene.ground.ramp, chunk)
+    ground = GroundContactTerm(model, scene.ground_stiffness, scene.ground.ramp, chunk, scene.ground.damping)
     ground.safety = scene.run.safety
     terms.append(ground)
     if scene.ground.friction > 0:

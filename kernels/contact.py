@@ -35,7 +35,8 @@ def make(scalar, vec3, mat33):
 
     @wp.kernel(module="unique")
     def ground_contact(x: wp.array(dtype=vec3), v: wp.array(dtype=vec3), inv_mass: wp.array(dtype=scalar),
-                       w2_el: wp.array(dtype=scalar), kappa: scalar, g_hat: scalar, safety: scalar, slot: int,
+                       w2_el: wp.array(dtype=scalar), kappa: scalar, g_hat: scalar, safety: scalar, zeta: scalar,
+                       slot: int,
                        f: wp.array(dtype=vec3), fn: wp.array(dtype=scalar), e_c: wp.array(dtype=scalar),
                        ground_force: wp.array(dtype=scalar), dt_next: wp.array(dtype=scalar)):
         """Add the normal ground force [N] to f; write f_n [N] and U [J] per particle; sum f_n into
@@ -72,6 +73,10 @@ def make(scalar, vec3, mat33):
                 dg = x_min * g_hat - g
                 u = u + fz * dg + half * k * dg * dg
                 fz = fz + k * dg
+            if zeta > zero:
+                # optional normal contact damping (ground.damping = zeta): f = -2 zeta sqrt(k m) v_z
+                kd = barrier_stiffness(g, g_hat, kappa)
+                fz = wp.max(fz - two * zeta * wp.sqrt(kd / inv_mass[i]) * v[i][2], zero)
             f[i] = f[i] + vec3(zero, zero, fz)
             wp.atomic_add(ground_force, slot, fz)
         fn[i] = fz

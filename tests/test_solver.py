@@ -103,7 +103,8 @@ def test_friction_and_damping_dissipate():
     e_free = simulate(make_scene(**base)).summary()["restitution"]
     r_fric = simulate(make_scene(ground__friction=0.5, **base))
     r_visc = simulate(make_scene(material__viscosity=5.0, **base))
-    for r in (r_fric, r_visc):
+    r_cdmp = simulate(make_scene(ground__damping=0.3, **base))
+    for r in (r_fric, r_visc, r_cdmp):
         assert r.status == "completed"
         E0 = 0.5 * r.scene.scales.mass * r.scene.velocity**2
         assert r.total_energy[-1] < E0          # energy only leaves the ball
