@@ -498,6 +498,12 @@ def main(argv=None) -> int:
     except KeyboardInterrupt:
         print(f"gelparticles {args.command}: interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:  # e.g. `gelparticles info F.h5 | head`: stop quietly
+        import os
+
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return 0
 
 
 if __name__ == "__main__":
