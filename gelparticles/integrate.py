@@ -52,7 +52,6 @@ class Simulation:
     dt_array: wp.array
     dt0: float
     dt_crit: float
-    omega_max: float
     fixed_dt: float
     lam_el: float
     t_device: wp.array
@@ -151,7 +150,7 @@ def build(scene: Scene) -> Simulation:
     obs_init = wp.array(init, dtype=wp.float64, device=device)
     sim = Simulation(
         scene=scene, model=model, state=state, terms=terms, elastic=elastic, ground=ground,
-        dt_array=dt_array, dt0=dt0, dt_crit=dt_crit, omega_max=omega, fixed_dt=fixed, lam_el=lam_max,
+        dt_array=dt_array, dt0=dt0, dt_crit=dt_crit, fixed_dt=fixed, lam_el=lam_max,
         t_device=wp.zeros(1, dtype=wp.float64, device=device),
         t_buf=wp.zeros(CHUNK, dtype=wp.float64, device=device),
         dt_buf=wp.zeros(CHUNK, dtype=model.scalar, device=device),
