@@ -56,10 +56,14 @@ class Material(_Section):
 
 
 class Ground(_Section):
+    contact: Literal["barrier", "constraint"] = Field(
+        "barrier", description="normal contact: 'barrier' (smooth log barrier over ground.ramp h) or "
+                               "'constraint' (unilateral constraint z >= h/2, no contact spring)")
     friction: float = Field(0.0, ge=0, description="Coulomb coefficient (0 = frictionless)")
     stiffness: float | Literal["auto"] = Field(
         "auto", description="barrier stiffness: the contact pressure, in E, that holds a particle centre at "
-                            "h/2; 'auto' = max(1, 0.1 rho c_d V / E) (a tenth of the water-hammer pressure)")
+                            "h/2; 'auto' = rho c_d^2 / E (the gel's P-wave modulus lambda + 2 mu, in E): the "
+                            "ground is as stiff as the lattice's own compression, no softer contact layer")
     ramp: float = Field(1.0, gt=0, le=4.0, description="activation distance of the ground barrier, in h")
     damping: float = Field(0.0, ge=0, le=0.3, description="normal contact damping ratio zeta (0 = none)")
 
@@ -204,11 +208,16 @@ class Scene(_Section):
 
     @property
     def ground_stiffness(self) -> float:
-        """Resolved ground.stiffness (in E): 'auto' = max(1, 0.1 rho c_d V / E)."""
+        """Resolved ground.stiffness (in E): 'auto' = rho c_d^2 / E = (1 - nu) / ((1 + nu)(1 - 2 nu)),
+        the P-wave modulus lambda + 2 mu of the gel in E (167 at nu = 0.499; 1.2 for the spring
+        lattice's nu = 1/4). A softer ground adds a contact layer of compliance ~ h/E under the
+        surface particles, whose spurious mode (period ~ 7-9 h/Vc) rings through F(t) (README,
+        "Contact stiffness"); this one is no softer than the gel's own lattice, so it costs no time
+        step of its own."""
         if self.ground.stiffness != "auto":
             return float(self.ground.stiffness)
         cd, _ = wave_speeds(self.youngs_modulus, self.density, self.poissons_ratio)
-        return max(1.0, 0.1 * self.density * cd * self.velocity / self.youngs_modulus)
+        return self.density * cd * cd / self.youngs_modulus
 
     @property
     def lattice_spacing(self) -> float:

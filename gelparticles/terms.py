@@ -164,6 +164,32 @@ class GroundContactTerm(Term):
                   outputs=[state.f, self.fn, self.e_c, self.ground_force, self.dt_next])
 
 
+class GroundConstraintTerm(GroundContactTerm):
+    """Rigid ground as a unilateral constraint on the particle centres, z_i >= h/2 (the nominal
+    surface of the ball is h/2 beyond its outer particle centres) (kernels/contact.py,
+    ``ground_constraint``): the force is the least one that keeps each particle from passing the
+    plane at the next step, so a particle that lands is stopped within one step (no contact spring,
+    no stiffness of its own, no time-step limit; the kinetic energy of the landing particle's
+    normal approach is lost, which vanishes as the surface meets the ground tangentially).
+    Same buffers as GroundContactTerm; e_c stays 0."""
+
+    name = "ground"
+
+    def __init__(self, model, chunk: int, dt_array):
+        super().__init__(model, 0.0, 0.5, chunk, 0.0)
+        self.z0 = 0.5 * model.spacing
+        self.dt = dt_array
+
+    @property
+    def nominal_stiffness(self) -> float:
+        return 0.0
+
+    def apply(self, model, state, slot=0):
+        wp.launch(self.k.ground_constraint, model.count, device=model.device,
+                  inputs=[state.x, state.v, model.mass, model.scalar(self.z0), self.dt, int(slot)],
+                  outputs=[state.f, self.fn, self.e_c, self.ground_force])
+
+
 class FrictionTerm(Term):
     """Coulomb friction coefficient mu_f on the ground (only built when ground.friction > 0)."""
 
@@ -230,7 +256,7 @@ def stable_frequency_sq(model, elastic_terms, iterations: int = 60, seed: int = 
 
 
 def build_terms(scene, model, chunk: int, dt_array):
-    """The terms a scene enables, in application order: elastic, viscosity, ground, friction, gravity."""
+    """The terms a scene enables, in application order: elastic, viscosity, gravity, ground, friction."""
     terms = []
     if scene.material.model == "neo-hookean":
         elastic = NeoHookeanTerm(model, scene.material.stabilization)
@@ -243,11 +269,15 @@ def build_terms(scene, model, chunk: int, dt_array):
 
             raise SceneError("material.viscosity > 0 needs material.model = 'neo-hookean' (it uses the deformation gradient)")
         terms.append(ViscosityTerm(model, scene.material.viscosity, elastic))
-    ground = GroundContactTerm(model, scene.ground_stiffness, scene.ground.ramp, chunk, scene.ground.damping)
+    if scene.gravity > 0:
+        # before the ground: the constraint balances every other normal force
+        terms.append(GravityTerm(model, scene.gravity))
+    if scene.ground.contact == "constraint":
+        ground = GroundConstraintTerm(model, chunk, dt_array)
+    else:
+        ground = GroundContactTerm(model, scene.ground_stiffness, scene.ground.ramp, chunk, scene.ground.damping)
     ground.safety = scene.run.safety
     terms.append(ground)
     if scene.ground.friction > 0:
         terms.append(FrictionTerm(model, scene.ground.friction, ground, dt_array))
-    if scene.gravity > 0:
-        terms.append(GravityTerm(model, scene.gravity))
     return elastic, ground, terms

@@ -97,4 +97,25 @@ def make(scalar, vec3, mat33):
                 ft = wp.min(mu_f * fn[i], cap)
                 f[i] = f[i] - ft * vt / s
 
-    return {"ground_contact": ground_contact, "ground_friction": ground_friction}
+    @wp.kernel(module="unique")
+    def ground_constraint(x: wp.array(dtype=vec3), v: wp.array(dtype=vec3), mass: wp.array(dtype=scalar),
+                          z0: scalar, dt: wp.array(dtype=scalar), slot: int,
+                          f: wp.array(dtype=vec3), fn: wp.array(dtype=scalar), e_c: wp.array(dtype=scalar),
+                          ground_force: wp.array(dtype=scalar)):
+        """Unilateral constraint z_i >= z0 [m] enforced one step ahead: the normal force [N]
+        lambda_i = max(0, m [(z0 - z_i)/dt - v_z]/dt - f_z) is the least push that keeps the
+        particle from going below z0 at the next drift (v holds the half-step velocity here and f the
+        other forces). Added to f, written to fn, summed into ground_force[slot]; no energy (e_c = 0)."""
+        i = wp.tid()
+        h = dt[0]
+        lam = mass[i] * ((z0 - x[i][2]) / h - v[i][2]) / h - f[i][2]
+        fz = zero
+        if lam > zero:
+            fz = lam
+            f[i] = f[i] + vec3(zero, zero, fz)
+            wp.atomic_add(ground_force, slot, fz)
+        fn[i] = fz
+        e_c[i] = zero
+
+    return {"ground_contact": ground_contact, "ground_friction": ground_friction,
+            "ground_constraint": ground_constraint}

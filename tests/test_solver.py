@@ -86,7 +86,7 @@ def test_only_the_terms_a_scene_needs():
     assert d["active_terms"] == ["neo-hookean", "ground"]     # no friction, gravity or damping
     assert d["trajectory_buffer"] is False
     sim = build(make_scene(lattice__resolution=3, ground__friction=0.5, gravity=9.8, material__viscosity=0.1))
-    assert sim.describe()["active_terms"] == ["neo-hookean", "viscosity", "ground", "friction", "gravity"]
+    assert sim.describe()["active_terms"] == ["neo-hookean", "viscosity", "gravity", "ground", "friction"]
     sim = build(make_scene(lattice__resolution=3, material__model="spring"))
     assert sim.describe()["active_terms"] == ["spring", "ground"]
 
