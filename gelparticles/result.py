@@ -78,10 +78,11 @@ class Result:
 
     def peaks_nd(self) -> analysis.Peaks:
         s, f = self.smoothed_nd()
-        return analysis.find_force_peaks(s, f)
+        return analysis.find_force_peaks(s, f, self.scene.analysis.prominence)
 
     def classification(self) -> str:
-        return analysis.classify(*self.smoothed_nd(), window=self.scene.smoothing_nd)
+        return analysis.classify(*self.smoothed_nd(), prominence=self.scene.analysis.prominence,
+                                 window=self.scene.smoothing_nd)
 
     def impulse(self) -> float:
         """int F dt [N s] (trapezoid over the steps: exactly the impulse the kicks applied)."""
@@ -111,7 +112,7 @@ class Result:
             "n_peaks": int(peaks.count),
             "peak_times_nd": [float(x) for x in peaks.times],
             "peak_forces_nd": [float(x) for x in peaks.values],
-            "classification": analysis.classify(s_sm, f_sm, window=self.scene.smoothing_nd) if has else "none",
+            "classification": analysis.classify(s_sm, f_sm, prominence=self.scene.analysis.prominence, window=self.scene.smoothing_nd) if has else "none",
             "contact_time_nd": self.contact_time_nd(),
             "deformation_time_nd": float(self.t_obs[i_low] / sc.time) if len(self.t_obs) else float("nan"),
             "restitution": float(self.vz_cm[-1] / V) if len(self.vz_cm) else float("nan"),

@@ -71,6 +71,8 @@ class Ground(_Section):
 class Analysis(_Section):
     smoothing: float = Field(0.33, gt=0, description="moving-average window of F(t) [tau_c]")
     smoothing_s: Optional[float] = Field(None, gt=0, description="moving-average window [s]")
+    prominence: float = Field(0.05, gt=0, lt=1, description="peak rule: least prominence of a peak, as a "
+                                                            "fraction of the largest smoothed F")
 
 
 class Run(_Section):

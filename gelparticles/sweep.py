@@ -46,15 +46,23 @@ def point_overrides(point: dict) -> list[str]:
 
 
 def run_job(scene_text: str, overrides: list[str], path: str) -> dict:
-    """Run one point (or read it back if its file is complete). Returns the summary row."""
+    """Run one point, or read it back if its file is complete and was run from the same scene
+    (the resolved scene, overrides applied, stored in the file; a file from another scene is run
+    again and replaced). Returns the summary row."""
+    import json
+
     from .result import simulate
     from .scene import Scene
 
+    scene = Scene.from_toml_text(scene_text, overrides)
+    same = False
     if is_complete_result(path):
-        summary = dict(read_result(path).summary)
+        rf = read_result(path)
+        same = bool(rf.scene_json) and json.loads(rf.scene_json) == json.loads(json.dumps(scene.to_dict()))
+    if same:
+        summary = dict(rf.summary)
         summary["reused"] = True
     else:
-        scene = Scene.from_toml_text(scene_text, overrides)
         res = simulate(scene, out=path)
         summary = res.summary()
         summary["reused"] = False
