@@ -303,8 +303,13 @@ def cmd_figures(args) -> int:
     scenes = Path(args.scenes)
     if not (scenes / "fig2c_A10B4_3.0ms.toml").exists():
         raise CLIError(f"--scenes {args.scenes!r}: the shipped Fig. 2 scenes are not there")
+    extra = list(args.set or [])
+    if extra:
+        from .scene import Scene
+
+        Scene.from_toml(scenes / "fig2c_A10B4_3.0ms.toml", extra)   # a bad --set fails here, in one line
     rep = make_figures(scenes, Path(args.out), args.resolution, vels, args.workers or (os.cpu_count() or 1),
-                       progress=not args.json and sys.stderr.isatty())
+                       progress=not args.json and sys.stderr.isatty(), extra=extra)
     if args.json:
         print(jsonout.dumps(rep))
     else:
@@ -458,6 +463,7 @@ def build_parser() -> argparse.ArgumentParser:
     fg.add_argument("--velocity", default="0.05:3.0:16", help="V/Vc of the Fig. 3 sweep (default 0.05:3.0:16)")
     fg.add_argument("--scenes", default="scenes", help="folder with the shipped Fig. 2 scenes")
     fg.add_argument("--out", default="out/figures", help="output folder")
+    fg.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a scene key in every run")
     fg.add_argument("--workers", type=int, help="parallel processes (default: CPU count)")
     fg.add_argument("--json", action="store_true")
     fg.set_defaults(func=cmd_figures)

@@ -147,14 +147,17 @@ def plot_energy(fpath, path):
     plt.close(fig)
 
 
-def make_figures(scenes_dir: Path, out_dir: Path, resolution: int, velocities, workers: int, progress=False):
+def make_figures(scenes_dir: Path, out_dir: Path, resolution: int, velocities, workers: int, progress=False,
+                 extra=()):
+    """``extra``: --set overrides applied to every run (after the resolution and smoothing)."""
     out_dir.mkdir(parents=True, exist_ok=True)
     runs_dir = out_dir / "runs"
-    f2 = fig2_runs(scenes_dir, runs_dir, resolution, workers)
+    f2 = fig2_runs(scenes_dir, runs_dir, resolution, workers, extra=tuple(extra))
     plot_fig2(f2, out_dir / "fig2.png")
     text = _scene_text(scenes_dir, "fig2c_A10B4_3.0ms")
     sw = sweep.execute(text, sweep.grid(velocities), runs_dir / "sweep", "fig2c_A10B4_3.0ms",
-                       [f"lattice.resolution={resolution}", "analysis.smoothing=0.33"], workers=workers, progress=progress)
+                       [f"lattice.resolution={resolution}", "analysis.smoothing=0.33", *extra], workers=workers,
+                       progress=progress)
     sweep.write_summary(sw, runs_dir / "sweep")
     plot_fig3(sw, out_dir / "fig3.png")
     pick = [min(sw, key=lambda r: abs(r["velocity_nd"] - x))["file"] for x in (0.3, 1.0, 3.0)]
@@ -167,6 +170,6 @@ def make_figures(scenes_dir: Path, out_dir: Path, resolution: int, velocities, w
                       "sim_peak_force_nd": r["peak_force_nd"], "sim_n_peaks": r["n_peaks"],
                       "classification": r["classification"], "hertz_peak_force_nd": hertz_impact(v).peak_force_nd,
                       "affine_peak_force_nd": affine_impact(v).peak_force_nd, "wall_time_s": r["wall_time_s"]})
-    report = {"resolution": resolution, "fig2": f2, "sweep": table}
+    report = {"resolution": resolution, "overrides": list(extra), "fig2": f2, "sweep": table}
     (out_dir / "figures.json").write_text(json.dumps(report, indent=1, default=float))
     return report

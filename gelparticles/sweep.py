@@ -45,22 +45,37 @@ def point_overrides(point: dict) -> list[str]:
     return ov
 
 
+#: scene sections that change only the analysis of a run, not the run itself
+ANALYSIS_ONLY = ("analysis", "name", "description")
+
+
+def _physics(scene_dict: dict) -> dict:
+    return {k: v for k, v in scene_dict.items() if k not in ANALYSIS_ONLY}
+
+
 def run_job(scene_text: str, overrides: list[str], path: str) -> dict:
     """Run one point, or read it back if its file is complete and was run from the same scene
     (the resolved scene, overrides applied, stored in the file; a file from another scene is run
-    again and replaced). Returns the summary row."""
+    again and replaced). A file that differs only in the analysis keys (smoothing, peak bar) is
+    re-analysed, not re-run. Returns the summary row."""
     import json
 
-    from .result import simulate
+    from .result import Result, simulate
     from .scene import Scene
 
     scene = Scene.from_toml_text(scene_text, overrides)
-    same = False
+    want = json.loads(json.dumps(scene.to_dict()))
+    summary = None
     if is_complete_result(path):
         rf = read_result(path)
-        same = bool(rf.scene_json) and json.loads(rf.scene_json) == json.loads(json.dumps(scene.to_dict()))
-    if same:
-        summary = dict(rf.summary)
+        have = json.loads(rf.scene_json) if rf.scene_json else None
+        if have == want:
+            summary = dict(rf.summary)
+        elif have is not None and _physics(have) == _physics(want):
+            res = Result.load(path)
+            res.scene = scene
+            summary = res.summary()
+    if summary is not None:
         summary["reused"] = True
     else:
         res = simulate(scene, out=path)

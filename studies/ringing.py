@@ -9,7 +9,8 @@ nondimensional F/Fc(s) (s = t / tau_c, tau_c = R/Vc):
                    contact, relative to the peak of the latter (the slow, physical curve);
   period_tau_c     dominant period of that ripple (FFT), and period_h_over_Vc = it x resolution;
   peaks            number of peaks by the package rule at the scene's smoothing (0.33 tau_c);
-  f_max_nd, contact_time_nd, steps, wall_s.
+  f_max_nd, contact_time_nd, steps, wall_s, energy_change, restitution;
+  l2_to_reference  with --reference FILE.h5: relative L2 distance of the smoothed F(s) from it.
 """
 from __future__ import annotations
 
@@ -35,20 +36,33 @@ def ripple(s, f, short=0.15, long=1.2):
     return rms, period
 
 
+def l2_to(res, ref_path):
+    """Relative L2 distance of the smoothed F/Fc(s) from that of a reference result file."""
+    from gelparticles import load
+    ref = load(ref_path)
+    s0, f0 = ref.smoothed_nd()
+    s, f = res.smoothed_nd()
+    return float(np.sqrt(np.mean((np.interp(s0, s, f, left=0, right=0) - f0) ** 2) / np.mean(f0 ** 2)))
+
+
 def one(args):
-    scene_path, velocity, variant, short, long = args
+    scene_path, velocity, variant, short, long, reference = args
     from gelparticles import Scene, simulate
     sets = [s.strip() for s in variant.split(";") if s.strip()]
     scene = Scene.from_toml(scene_path, sets + [f"impact.velocity_ratio={velocity}"])
     res = simulate(scene)
     rms, period = ripple(res.s, res.force_nd, short, long)
     summ = res.summary()
+    e = res.total_energy
     return {"variant": variant, "velocity_nd": velocity, "resolution": scene.lattice.resolution,
             "ripple_rms_rel": rms, "period_tau_c": period,
             "period_h_over_Vc": period * scene.lattice.resolution,
             "peaks": res.peaks_nd().count, "classification": res.classification(),
             "f_max_nd": summ.get("peak_force_nd"), "contact_time_nd": summ.get("contact_time_nd"),
-            "steps": summ.get("steps"), "wall_s": res.wall_time_s, "status": res.status}
+            "steps": summ.get("steps"), "wall_s": res.wall_time_s, "status": res.status,
+            "energy_change": float((e[-1] - e[0]) / e[0]), "restitution": summ.get("restitution"),
+            "l2_to_reference": l2_to(res, reference) if reference else None,
+            "ground_stiffness": scene.ground_stiffness, "contact": scene.ground.contact}
 
 
 def main():
@@ -59,9 +73,10 @@ def main():
     p.add_argument("--workers", type=int, default=2)
     p.add_argument("--short", type=float, default=0.15, help="short smoothing window [tau_c]")
     p.add_argument("--long", type=float, default=1.2, help="long smoothing window [tau_c]")
+    p.add_argument("--reference", help="result file (.h5) to score the smoothed F(t) against")
     p.add_argument("--json")
     a = p.parse_args()
-    jobs = [(a.scene, a.velocity, v, a.short, a.long) for v in (a.variant or [""])]
+    jobs = [(a.scene, a.velocity, v, a.short, a.long, a.reference) for v in (a.variant or [""])]
     with ProcessPoolExecutor(a.workers) as ex:
         rows = []
         for row in ex.map(one, jobs):

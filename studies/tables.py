@@ -87,11 +87,24 @@ def bench():
         print(f"\nLAMMPS: {lm}")
 
 
-def critical():
-    d = load("critical_res12.json")
+def contact():
+    d = load("contact_study.json")
     if not d:
         return
-    print(f"\ncritical V*/Vc (simulation, resolution 12): {f(d['critical_velocity_nd'], '{:.3f}')} +- "
+    print("\n| resolution | contact | stiffness [E] | L2 to resolution 16 | ripple rms | ripple period [tau_c] | [h/Vc] | peaks | F_m/Fc | energy change | restitution | steps | wall [s] |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    for r in d:
+        k = "—" if r["contact"] == "constraint" else f"{r['ground_stiffness']:.4g}"
+        print(f"| {r['resolution']} | {r['contact']} | {k} | {r['l2_to_reference']:.3f} | {r['ripple_rms_rel']:.3f} | "
+              f"{r['period_tau_c']:.3f} | {r['period_h_over_Vc']:.1f} | {r['peaks']} | {r['f_max_nd']:.3f} | "
+              f"{r['energy_change']:.1e} | {r['restitution']:.3f} | {r['steps']} | {r['wall_s']:.3g} |")
+
+
+def critical(name="critical_res12.json"):
+    d = load(name)
+    if not d:
+        return
+    print(f"\n`{name}`: critical V*/Vc (simulation): {f(d['critical_velocity_nd'], '{:.3f}')} +- "
           f"{f(d['critical_velocity_uncertainty_nd'], '{:.3f}')}; first shoulder: {f(d['shoulder_velocity_nd'], '{:.3f}')}; "
           f"affine: {d['affine_critical_velocity_nd']:.3f}; experiment: shoulder 0.66-0.82, second peak 0.88\n")
     print("| V/Vc | class | peaks | smoothed peak forces F/Fc | peak times t/tau_c | wall [s] |")
@@ -130,7 +143,8 @@ def asymmetry():
 if __name__ == "__main__":
     for title, fn in (("convergence", lambda: (convergence("convergence_v0.3.json"), convergence("convergence_v1.5.json"),
                                                convergence("convergence_horizon_material_v0.3.json"))),
-                      ("nu", nu_study), ("stability", stability), ("bench", bench), ("critical", critical),
+                      ("nu", nu_study), ("stability", stability), ("bench", bench), ("contact", contact),
+                      ("critical", lambda: [critical(n) for n in sorted(os.listdir(D)) if n.startswith("critical_")]),
                       ("figures", figures), ("asymmetry", asymmetry)):
         print(f"\n<!-- {title} -->")
         fn()

@@ -45,3 +45,18 @@ def test_bad_input_one_line_exit_2(args, needle):
     assert p.returncode == 2
     assert needle in p.stderr
     assert "Traceback" not in p.stderr and len(p.stderr.strip().splitlines()) == 1
+
+
+def test_figures_command_with_overrides(tmp_path):
+    # the figures command end to end at the smallest size: four Fig. 2 runs and a two-point sweep,
+    # --set applied to every run (recorded in figures.json); a bad --set is one line, exit 2
+    out = tmp_path / "fig"
+    p = run("figures", "--resolution", "3", "--velocity", "0.3,2.5", "--out", str(out), "--workers", "1",
+            "--set", "analysis.prominence=0.15", "--json")
+    assert p.returncode == 0, p.stderr
+    rep = json.loads(p.stdout)
+    assert rep["overrides"] == ["analysis.prominence=0.15"] and len(rep["sweep"]) == 2 and len(rep["fig2"]) == 4
+    for name in ("fig2.png", "fig3.png", "fig5.png", "energy.png", "figures.json"):
+        assert (out / name).stat().st_size > 1000
+    bad = run("figures", "--resolution", "3", "--out", str(out), "--set", "analysis.prominence=2")
+    assert bad.returncode == 2 and len(bad.stderr.strip().splitlines()) == 1 and "analysis.prominence" in bad.stderr

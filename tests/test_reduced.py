@@ -115,6 +115,12 @@ def test_affine_one_peak_below_and_two_above_critical():
     assert affine_impact(0.81).peaks.count == 2
     assert affine_impact(1.0).peaks.count == 2
     assert affine_impact(2.56).peaks.count == 2
+    # the same rule with the 15 % bar (analysis.prominence = 0.15): the affine dip reaches 15 % of
+    # the peak at V/Vc = 0.9175 (bisection on the rule), so single at 0.90, double at 0.94
+    from gelparticles.analysis import find_force_peaks
+    for v, n in ((0.90, 1), (0.94, 2)):
+        a = affine_impact(v)
+        assert find_force_peaks(a.s, a.force_nd, 0.15).count == n
 
 
 def test_affine_peak_force_grows_faster_than_hertz_at_high_speed():

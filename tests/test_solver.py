@@ -129,3 +129,38 @@ def test_nearly_incompressible_pancake_is_stable():
     assert s["status"] == "completed", s.get("status_message")
     assert math.isfinite(s["peak_force_nd"]) and s["alpha_min"] < 0.5
     assert s["energy_error"] < 0.02
+
+
+def test_ground_stiffness_auto_is_the_rigid_floor_limit():
+    # A rigid floor: F(t) must not depend on the ground stiffness once the ground is no softer
+    # than the gel itself. 'auto' = rho c_d^2 / E (the P-wave modulus, 167 E at nu = 0.499);
+    # x4 or /4 change the smoothed F(t) only by the phase of the lattice ripple (measured 8-9 %
+    # L2 at resolution 8, V/Vc = 0.8), whereas the old soft ground (1 E) adds a contact-layer
+    # mode (period ~7 h/Vc) that changes it by 32 %. Bars: 15 % and 20 %.
+    def curve(**kw):
+        return simulate(make_scene(impact__velocity_ratio=0.8, lattice__resolution=8, **kw))
+    base = curve()
+    k = base.scene.ground_stiffness
+    assert k == pytest.approx(0.501 / (1.499 * 0.002), rel=1e-3)   # (1-nu)/((1+nu)(1-2nu))
+    s0, f0 = base.smoothed_nd()
+
+    def l2(r):
+        s, f = r.smoothed_nd()
+        return np.sqrt(np.mean((np.interp(s0, s, f, left=0, right=0) - f0) ** 2) / np.mean(f0 ** 2))
+    assert l2(curve(ground__stiffness=4 * k)) < 0.15
+    assert l2(curve(ground__stiffness=1.0)) > 0.20
+
+
+def test_constraint_contact_balances_momentum_and_only_dissipates():
+    # ground.contact = 'constraint': z_i >= h/2 enforced one step ahead. Impulse = M (V_in + V_out)
+    # (the force is summed as the kicks apply it; 1 % bar); no particle centre below h/2 (float32
+    # round-off: 1e-3 h); the landing particles' approach energy is lost, never gained.
+    r = simulate(make_scene(impact__velocity_ratio=0.5, lattice__resolution=6, ground__contact="constraint"))
+    assert r.status == "completed"
+    assert r.impulse() == pytest.approx(r.scene.scales.mass * (r.scene.velocity + r.vz_cm[-1]), rel=0.01)
+    h = r.scene.lattice_spacing
+    assert r.min_z.min() > 0.5 * h - 1e-3 * h
+    E = r.total_energy
+    assert np.max(E - E[0]) < 1e-3 * E[0]   # Verlet's O(dt^2) oscillation (1e-4 seen) on top of the loss
+    assert 0.0 < (E[0] - E[-1]) / E[0] < 0.2
+    assert r.vz_cm[-1] > 0

@@ -59,17 +59,20 @@ def test_fig2_scenes_run_at_ci_size(path):
 
 
 def test_single_to_double_peak_transition():
-    # paper Fig. 2: one peak at V/Vc = 0.26, two at 1.5 and 2.56, F between them well below the
-    # first peak at 2.56 (resolution 10, CI size; README records finer runs)
+    # paper Fig. 2: one peak at V/Vc = 0.26, two at 1.5 and 2.56 (the second hill late in the
+    # contact, after the pancake phase), F between them well below the first peak at 2.56.
+    # Resolution 10 (CI size) with a 15 % peak bar: at this resolution the smoothed F carries a
+    # lattice ripple of ~5-10 % of the peak (README "Ground contact"), which the default 5 % bar
+    # would count; README records the 5 % bar at finer resolutions.
     def run(v):
-        return simulate(make_scene(impact__velocity_ratio=v, lattice__resolution=10))
+        return simulate(make_scene(impact__velocity_ratio=v, lattice__resolution=10, analysis__prominence=0.15))
     low = run(0.26).summary()
     assert low["n_peaks"] == 1, low["peak_forces_nd"]
     mid = run(1.5).summary()
-    assert mid["n_peaks"] >= 2
+    assert mid["n_peaks"] >= 2 and mid["peak_times_nd"][-1] > 1.5
     hi = run(2.56)
     s = hi.summary()
-    assert s["n_peaks"] >= 2
+    assert s["n_peaks"] >= 2 and s["peak_times_nd"][-1] > 1.5
     t, f = hi.smoothed_nd()
     t1, t2 = s["peak_times_nd"][0], s["peak_times_nd"][-1]
     between = f[(t > t1) & (t < t2)].min()

@@ -38,6 +38,10 @@ def test_sweep_summary_and_resume(tmp_path):
     other = sweep.execute(SCENE, pts[:1], tmp_path, "tiny", overrides=["ground.stiffness=2.0"], workers=1)
     assert not other[0]["reused"]
     assert other[0]["peak_force_nd"] != rows[0]["peak_force_nd"]
+    # a change of the analysis only (the peak bar) re-analyses the stored run instead of re-running it
+    bar = sweep.execute(SCENE, pts[1:], tmp_path, "tiny", overrides=["analysis.prominence=0.99"], workers=1)
+    assert bar[0]["reused"] and bar[0]["wall_time_s"] == rows[1]["wall_time_s"]
+    assert bar[0]["n_peaks"] == 1
 
 
 def test_killed_run_is_not_a_result(tmp_path):
