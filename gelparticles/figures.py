@@ -92,6 +92,13 @@ def plot_fig3(rows, path):
     c = critical_state()
     ax.annotate("V*/Vc (affine)", xy=(c.velocity_nd, 0.5), xytext=(c.velocity_nd, 0.08),
                 arrowprops={"arrowstyle": "->"}, ha="center", fontsize=8)
+    # the simulated boundary on this sweep's grid: between the fastest run below the first
+    # double-peaked run and that run (geometric midpoint; `sweep --find-critical` refines it)
+    dbl = [i for i, r in enumerate(rows) if r.get("classification") == "double"]
+    if dbl and dbl[0] > 0:
+        vs = float(np.sqrt(v[dbl[0] - 1] * v[dbl[0]]))
+        ax.annotate("V*/Vc (simulation, sweep grid)", xy=(vs, 0.3 * np.nanmax(first)), xytext=(vs, 2.0 * np.nanmax(first)),
+                    arrowprops={"arrowstyle": "->", "color": "C0"}, ha="center", fontsize=8, color="C0")
     ax.axvspan(0.66, 0.82, color="0.85", label="experimental crossover")
     ax.set_xlabel("V / Vc")
     ax.set_ylabel("F_m / (E R^2)")

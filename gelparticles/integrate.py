@@ -193,7 +193,10 @@ class Stepper:
         m, g, k = sim.model, sim.ground, sim.kernels
         run = sim.scene.run
         dt_fixed = m.scalar(sim.fixed_dt if sim.fixed_dt > 0 else (0.0 if sim.adaptive else sim.dt0))
-        self.adapt_args = [g.w2_el, m.scalar(g.nominal_stiffness / m.particle_mass), m.scalar(run.safety), dt_fixed]
+        # the floor of the adaptive step: the barrier where it carries a pressure E (a fixed step
+        # keeps the nominal, stiffer one of dt_crit)
+        floor = g.working_stiffness if sim.adaptive and not sim.fixed_dt else g.nominal_stiffness
+        self.adapt_args = [g.w2_el, m.scalar(floor / m.particle_mass), m.scalar(run.safety), dt_fixed]
         self.adapt_out = [g.dt_next, sim.dt_array]
         self.rate_args = [sim.elastic.s_max, m.scalar(sim.lam_el)]
         wp.launch(k.elastic_rate, 1, device=m.device, inputs=self.rate_args, outputs=[g.w2_el])

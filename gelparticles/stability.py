@@ -27,7 +27,12 @@ def matrix(full: bool = False) -> list[dict]:
         rows.append(dict(BASE, youngs_modulus=E))
     for saf, ad in itertools.product((0.5, 0.9, 1.0, 1.1, 1.5, 3.0), (False, True)):
         rows.append(dict(BASE, safety=saf, adaptive=ad, velocity_nd=0.3))
-    for st in (30.0, 300.0):
+    # the same with a soft ground (1 E), whose stiffness adds ~1 % to omega_max^2: the fixed-step
+    # rows then test the power-iteration estimate of the elastic limit alone (the default ground
+    # adds ~2x to omega^2 at the nominal height, so its fixed step has that margin on top)
+    for saf in (0.9, 1.0, 1.1):
+        rows.append(dict(BASE, safety=saf, adaptive=False, velocity_nd=0.3, ground_stiffness=1.0))
+    for st in (1.0, 30.0, 1000.0):
         rows.append(dict(BASE, ground_stiffness=st))
         rows.append(dict(BASE, ground_stiffness=st, velocity_nd=5.0))
     if full:

@@ -137,6 +137,7 @@ class GroundContactTerm(Term):
         self.damping = damping
         h = model.spacing
         self.kappa = stiffness_factor * model.youngs_modulus * h / 1.19
+        self.youngs_modulus = model.youngs_modulus
         self.g_hat = ramp_factor * h
         self.contact_radius = 0.5 * h
         n, d = model.count, model.device
@@ -155,6 +156,23 @@ class GroundContactTerm(Term):
     def nominal_stiffness(self) -> float:
         """Barrier stiffness at x = 1/2 (a contact pressure ground.stiffness x E) [N/m]."""
         return self.stiffness_at(0.5)
+
+    @property
+    def working_stiffness(self) -> float:
+        """Barrier stiffness at the height where it carries a contact pressure E on a particle's
+        h^2 [N/m]: the adaptive step's floor. (For ground.stiffness = 1 that height is h/2, the
+        nominal one; for the stiff default, 167 E, it is 0.95 g_hat, where the barrier is 20x
+        softer than at h/2: a floor at h/2 would cut every step by ~1.8x for a stiffness no particle
+        feels. Particles pressed deeper propose their own, smaller step.)"""
+        from scipy.optimize import brentq
+
+        h = self.contact_radius * 2.0
+        target = self.youngs_modulus * h * h / (self.kappa * self.g_hat)   # phi(x) = pressure E
+
+        def phi(x):
+            return (1 - x) ** 2 / x - 2 * (1 - x) * math.log(x) - target
+        x = brentq(phi, 1e-9, 1 - 1e-12, xtol=1e-14)   # phi decreases from +inf to -target on (0, 1)
+        return self.stiffness_at(x)
 
     def apply(self, model, state, slot=0):
         S = model.scalar
@@ -182,6 +200,10 @@ class GroundConstraintTerm(GroundContactTerm):
 
     @property
     def nominal_stiffness(self) -> float:
+        return 0.0
+
+    @property
+    def working_stiffness(self) -> float:
         return 0.0
 
     def apply(self, model, state, slot=0):

@@ -119,7 +119,8 @@ def figures():
     d = load("figures.json")
     if not d:
         return
-    print(f"\nFig. 3 sweep (A10B4, resolution {d['resolution']}, smoothing 0.33 tau_c):\n")
+    ov = ", ".join(f"`{o}`" for o in d.get("overrides", [])) or "none"
+    print(f"\nFig. 3 sweep (A10B4, resolution {d['resolution']}, smoothing 0.33 tau_c; overrides: {ov}):\n")
     print("| V/Vc | F_m/Fc simulation (first peak) | largest peak | peaks | class | Hertz (Eq. 1 at Eq. 3) | affine | wall [s] |")
     print("|---|---|---|---|---|---|---|---|")
     for r in d["sweep"]:
