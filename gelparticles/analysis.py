@@ -140,3 +140,33 @@ def classify(t: np.ndarray, f_smooth: np.ndarray, prominence: float = PEAK_PROMI
         if np.any(is_min & (inner < bar) & (before[1:-1] >= bar) & (after[1:-1] >= bar)):
             return "shoulder"
     return "single"
+
+
+#: the late hill is sought after this time [tau_c] (the affine second peak lies at s = 1.6-2.1
+#: for V*/Vc < V/Vc <= 3; the lattice ripple's maxima sit on the plateau before it)
+LATE_HILL_AFTER = 1.5
+
+
+def late_hill(t: np.ndarray, f_smooth: np.ndarray, after: float = LATE_HILL_AFTER) -> tuple[float, float]:
+    """(time, prominence) of the late hill of a smoothed F(t), a figure independent of the peak bar.
+
+    For every local maximum k later than ``after`` (same unit as t): the depth of the dip that
+    separates it from the largest value before it, d_k = min(F_k, max F[:k]) - min F[argmax F[:k]:k],
+    as a fraction of max F; the late hill is the k with the largest d_k. For two equal hills (the
+    affine model) d is the dip between them; for one hill it is ~0; for a ripple on the falling
+    branch it is the ripple's own depth. (nan, 0.0) when there is no maximum after ``after``.
+    The rebound peak of the double-peaked F grows out of zero as V rises; the bar of
+    ``find_force_peaks`` sees it only once it clears the bar."""
+    f = np.asarray(f_smooth, dtype=float)
+    t = np.asarray(t, dtype=float)
+    if len(f) < 3 or not np.isfinite(f).all() or f.max() <= 0:
+        return float("nan"), 0.0
+    idx, _ = find_peaks(np.concatenate([[0.0], f, [0.0]]))
+    idx = idx - 1
+    best_t, best_d = float("nan"), 0.0
+    for i in idx[(t[idx] > after) & (idx > 0)]:
+        j = int(np.argmax(f[:i]))
+        d = (min(f[i], f[j]) - f[j:i + 1].min()) / f.max()
+        if d > best_d:
+            best_t, best_d = float(t[i]), float(d)
+    return best_t, best_d

@@ -101,6 +101,7 @@ class Result:
         peaks = self.peaks_nd()
         s_sm, f_sm = self.smoothed_nd()
         has = len(self.force) > 0 and self.force.max() > 0
+        lh = analysis.late_hill(s_sm, f_sm) if has else (float("nan"), 0.0)
         i_low = int(np.argmin(self.z_cm)) if len(self.z_cm) else 0
         e = self.total_energy
         e_ref = 0.5 * sc.mass * V**2
@@ -113,6 +114,8 @@ class Result:
             "peak_times_nd": [float(x) for x in peaks.times],
             "peak_forces_nd": [float(x) for x in peaks.values],
             "classification": analysis.classify(s_sm, f_sm, prominence=self.scene.analysis.prominence, window=self.scene.smoothing_nd) if has else "none",
+            "late_hill_time_nd": lh[0],
+            "late_hill_prominence": lh[1],
             "contact_time_nd": self.contact_time_nd(),
             "deformation_time_nd": float(self.t_obs[i_low] / sc.time) if len(self.t_obs) else float("nan"),
             "restitution": float(self.vz_cm[-1] / V) if len(self.vz_cm) else float("nan"),

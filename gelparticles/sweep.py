@@ -21,7 +21,8 @@ from .io import is_complete_result, read_result
 
 #: keys of ``run --json`` copied into each summary row (lists are stored as JSON text in the CSV)
 ROW_KEYS = ["status", "peak_force_nd", "peak_force_raw_nd", "n_peaks", "peak_times_nd", "peak_forces_nd",
-            "classification", "contact_time_nd", "deformation_time_nd", "restitution", "alpha_min",
+            "classification", "late_hill_prominence", "late_hill_time_nd", "contact_time_nd",
+            "deformation_time_nd", "restitution", "alpha_min",
             "spreading_radius_max_nd", "velocity_over_wave_speed", "impulse_nd", "energy_error", "min_J",
             "particles", "bonds", "steps", "dt", "resolution", "wall_time_s"]
 

@@ -115,6 +115,23 @@ def critical(name="critical_res12.json"):
               f"{r['wall_time_s']:.3g} |")
 
 
+def late_hill():
+    d = load("late_hill.json")
+    if not d:
+        return
+    seen, rows = set(), []
+    for r in d:
+        k = (r["resolution"], r["damping"], round(r["velocity_nd"], 4))
+        if k not in seen:
+            seen.add(k)
+            rows.append(r)
+    print("\n| resolution | ground damping | V/Vc | late hill (fraction of max F) | at s = t/tau_c |")
+    print("|---|---|---|---|---|")
+    for r in rows:
+        print(f"| {r['resolution']} | {r['damping']:g} | {r['velocity_nd']:.3g} | {r['late_hill_prominence']:.3f} | "
+              f"{f(r['late_hill_time_nd'], '{:.2f}')} |")
+
+
 def figures():
     d = load("figures.json")
     if not d:
@@ -146,6 +163,6 @@ if __name__ == "__main__":
                                                convergence("convergence_horizon_material_v0.3.json"))),
                       ("nu", nu_study), ("stability", stability), ("bench", bench), ("contact", contact),
                       ("critical", lambda: [critical(n) for n in sorted(os.listdir(D)) if n.startswith("critical_")]),
-                      ("figures", figures), ("asymmetry", asymmetry)):
+                      ("late_hill", late_hill), ("figures", figures), ("asymmetry", asymmetry)):
         print(f"\n<!-- {title} -->")
         fn()

@@ -76,3 +76,28 @@ def test_ripple_is_not_a_shoulder():
     ts, fs = analysis.smooth(t, shoulder, 0.33)
     assert analysis.find_force_peaks(ts, fs).count == 1
     assert analysis.classify(ts, fs, window=0.33) == "shoulder"
+
+
+def test_late_hill_is_the_dip_of_two_hills():
+    from scipy.signal import find_peaks
+    from gelparticles.analysis import late_hill
+    from gelparticles.reduced import affine_impact
+    # affine model (symmetric): the late hill's depth is the dip between its two equal peaks,
+    # 1 - F(s_min)/F_max, computed here from the curve directly; zero below V* = 0.650
+    for v in (0.7, 0.795, 0.85, 1.5):
+        a = affine_impact(v)
+        f = a.force_nd
+        i1, i2 = np.sort(find_peaks(f)[0][:2])
+        dip = 1 - f[i1:i2 + 1].min() / f.max()
+        t, d = late_hill(a.s, f)
+        assert d == pytest.approx(dip, rel=1e-6, abs=1e-9) and t == pytest.approx(a.s[i2])
+    assert late_hill(affine_impact(0.6).s, affine_impact(0.6).force_nd)[1] == 0.0
+    # synthetic: one hill -> 0 (also when its top is late); a second hill of height 0.5 over a
+    # dip of ~0 -> 0.5; a ripple on the falling branch -> its own depth
+    s = np.linspace(0, 4, 4001)
+    g = lambda c, w: np.exp(-0.5 * ((s - c) / w) ** 2)   # noqa: E731
+    assert late_hill(s, g(1.0, 0.3))[1] == 0.0 and late_hill(s, g(2.5, 0.5))[1] == 0.0
+    t, d = late_hill(s, g(0.5, 0.2) + 0.5 * g(2.0, 0.2))
+    assert t == pytest.approx(2.0, abs=1e-3) and d == pytest.approx(0.5, abs=2e-3)
+    fall = np.clip(1 - s / 4, 0, None) + 0.02 * np.sin(2 * np.pi * s / 0.3)
+    assert late_hill(s, fall)[1] < 0.05

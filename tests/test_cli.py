@@ -60,3 +60,17 @@ def test_figures_command_with_overrides(tmp_path):
         assert (out / name).stat().st_size > 1000
     bad = run("figures", "--resolution", "3", "--out", str(out), "--set", "analysis.prominence=2")
     assert bad.returncode == 2 and len(bad.stderr.strip().splitlines()) == 1 and "analysis.prominence" in bad.stderr
+
+
+def test_run_json_contract(tmp_path):
+    p = run("run", "scenes/fig2a_A10B30_2.0ms.toml", "--set", "lattice.resolution=3", "--out", str(tmp_path / "a.h5"), "--json")
+    assert p.returncode == 0, p.stderr
+    def no_nan(c):
+        raise ValueError(f"non-JSON constant {c}")
+    d = json.loads(p.stdout, parse_constant=no_nan)   # strict JSON: no NaN/Infinity literals
+    for key in ("status", "velocity_nd", "peak_force_nd", "n_peaks", "peak_times_nd", "peak_forces_nd", "classification",
+                "late_hill_prominence", "late_hill_time_nd", "contact_time_nd", "restitution", "alpha_min",
+                "velocity_over_wave_speed", "impulse_nd", "energy_error", "particles", "bonds", "steps", "dt", "file"):
+        assert key in d, key
+    assert 0.0 <= d["late_hill_prominence"] < 1.0
+    assert d["late_hill_time_nd"] is None or d["late_hill_time_nd"] > 1.5
