@@ -30,7 +30,9 @@ for scene_file, gel in (("scenes/fig2c_A10B4_3.0ms.toml", "A10B4"), ("scenes/fig
         p2 = d["peak_forces_nd"][-1] if d["n_peaks"] >= 2 else None
         row = {"scene": s.name, "gel": gel, "case": label, "velocity_nd": d["velocity_nd"], "resolution": res,
                "n_peaks": d["n_peaks"], "peak_forces_nd": d["peak_forces_nd"], "peak_times_nd": d["peak_times_nd"],
-               "second_over_first": (p2 / p1) if (p1 and p2) else None, "restitution": d["restitution"],
+               "second_over_first": (p2 / p1) if (p1 and p2) else None,
+               "late_hill_prominence": d["late_hill_prominence"], "late_hill_time_nd": d["late_hill_time_nd"],
+               "restitution": d["restitution"],
                "contact_time_nd": d["contact_time_nd"], "deformation_time_nd": d["deformation_time_nd"],
                "status": d["status"], "wall_time_s": d["wall_time_s"]}
         rows.append(row)

@@ -150,12 +150,13 @@ def asymmetry():
     d = load("asymmetry_res12.json")
     if not d:
         return
-    print("\n| scene | V/Vc | ground / damping | peaks | peak forces F/Fc | peak times t/tau_c | 2nd/1st | restitution | t_c/tau_c |")
-    print("|---|---|---|---|---|---|---|---|---|")
+    print("\n| scene | V/Vc | ground / damping | peaks (5 % bar) | peak forces F/Fc | peak times t/tau_c | last/first | late hill (at s) | restitution | t_c/tau_c |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     for r in d:
         print(f"| {r['scene']} | {r['velocity_nd']:.3g} | {r['case']} | {r['n_peaks']} | "
               f"{', '.join(f'{x:.3g}' for x in r['peak_forces_nd'])} | {', '.join(f'{x:.3g}' for x in r['peak_times_nd'])} | "
-              f"{f(r['second_over_first'])} | {r['restitution']:.3f} | {r['contact_time_nd']:.3g} |")
+              f"{f(r['second_over_first'])} | {f(r.get('late_hill_prominence'), '{:.3f}')} ({f(r.get('late_hill_time_nd'), '{:.2f}')}) | "
+              f"{r['restitution']:.3f} | {r['contact_time_nd']:.3g} |")
 
 
 if __name__ == "__main__":
