@@ -39,8 +39,10 @@ lane2() {
       --variant "lattice.resolution=16;ground.damping=0.3" --variant "lattice.resolution=16" --json docs/data/damping_study.json
   log "late res16"; gelparticles sweep $S --velocity 0.9,1.0,1.2,1.3,1.4 --set lattice.resolution=16 --workers 1 \
       --out out/late_res16 --json > docs/data/late_hill_res16_sweep.json
+  log "late res20"; gelparticles sweep $S --velocity 1.1,1.3,1.5 --set lattice.resolution=20 --workers 1 \
+      --out out/late_res20 --json > docs/data/late_hill_res20_sweep.json
   log "late hill";  python studies/late_hill.py docs/figures/runs/sweep/*.h5 out/critical_res16/*.h5 out/critical_res12/*.h5 \
-      out/critical_res12_p15/*.h5 out/late_res16/*.h5 --json docs/data/late_hill.json
+      out/critical_res12_p15/*.h5 out/late_res16/*.h5 out/late_res20/*.h5 --json docs/data/late_hill.json
   log "lane2 done"
 }
 lane1 2> out/logs/lane1.err &
