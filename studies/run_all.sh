@@ -41,6 +41,8 @@ lane2() {
       --out out/late_res16 --json > docs/data/late_hill_res16_sweep.json
   log "late res20"; gelparticles sweep $S --velocity 1.1,1.3,1.5 --set lattice.resolution=20 --workers 1 \
       --out out/late_res20 --json > docs/data/late_hill_res20_sweep.json
+  log "late mu0.5"; gelparticles sweep $S --velocity 1.1,1.3,1.5,1.7 --set lattice.resolution=12 --set ground.friction=0.5 \
+      --workers 1 --out out/late_res12_mu05 --json > docs/data/late_hill_res12_mu05_sweep.json
   log "late hill";  python studies/late_hill.py docs/figures/runs/sweep/*.h5 out/critical_res16/*.h5 out/critical_res12/*.h5 \
       out/critical_res12_p15/*.h5 out/late_res16/*.h5 out/late_res20/*.h5 --json docs/data/late_hill.json
   log "lane2 done"
