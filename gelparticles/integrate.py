@@ -126,6 +126,12 @@ def build(scene: Scene) -> Simulation:
 
             raise SceneError(f"run.device = {device!r}: no CUDA device available (use \"cpu\")")
     lat = build_lattice(scene.ball.radius, scene.lattice.resolution, scene.lattice.horizon)
+    if any(scene.lattice.rotation):
+        # a rigid rotation of the reference ball about its centre (bonds and volumes unchanged)
+        from scipy.spatial.transform import Rotation
+
+        rot = Rotation.from_euler("xyz", scene.lattice.rotation, degrees=True).as_matrix()
+        lat.positions[:] = lat.positions @ rot.T
     model = build_model(lat, scene.youngs_modulus, scene.density, scene.poissons_ratio, device, run.precision)
     k = kernels_loader.get(model.scalar)
     dt_array = wp.zeros(1, dtype=model.scalar, device=device)

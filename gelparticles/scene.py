@@ -47,6 +47,9 @@ class Impact(_Section):
 class Lattice(_Section):
     resolution: int = Field(8, ge=2, le=200, description="particles per radius, R/h")
     horizon: float = Field(2.0, gt=1.0, le=4.0, description="bond horizon in lattice spacings h")
+    rotation: list[float] = Field(
+        [0.0, 0.0, 0.0], min_length=3, max_length=3, description="orientation of the lattice against the ground: extrinsic x, y, z "
+                                     "Euler angles [degrees] (0, 0, 0: lattice planes parallel to the ground)")
 
 
 class Material(_Section):

@@ -70,6 +70,11 @@ def run_job(scene_text: str, overrides: list[str], path: str) -> dict:
     if is_complete_result(path):
         rf = read_result(path)
         have = json.loads(rf.scene_json) if rf.scene_json else None
+        if have is not None:
+            try:   # through the current schema: keys added since the file was written take their defaults
+                have = json.loads(json.dumps(Scene.from_dict(have).to_dict()))
+            except Exception:   # a scene this version no longer accepts: run again
+                have = None
         if have == want:
             summary = dict(rf.summary)
         elif have is not None and _physics(have) == _physics(want):

@@ -23,6 +23,12 @@ lane1() {
   log "horizons";   gelparticles convergence $S --resolution 6,8,10,12,16 --horizon 2.0,1.5 --material neo-hookean,spring \
       --set impact.velocity_ratio=0.3 --workers 1 --json --plot docs/convergence_horizon_material_v0.3.png \
       > docs/data/convergence_horizon_material_v0.3.json
+  log "orientation"; studies/orientation_study.sh
+  R="lattice.rotation=[37.0, 23.0, 11.0]"
+  crit critical_res12_rot 12 0.3,0.5,0.7,0.9,1.2,1.6 --set "$R"
+  crit critical_res16_rot 16 0.5,0.8,1.1,1.5 --set "$R"
+  log "orientation 2"; gelparticles sweep $S --velocity 0.6,0.8,1.0,1.05,1.15,1.3 --set lattice.resolution=16 \
+      --set "lattice.rotation=[53.0, 17.0, 29.0]" --workers 1 --out out/rot2_res16 --json > docs/data/orientation2_res16_sweep.json
   log "stability";  gelparticles stability --workers 1 --json > docs/data/stability.json
   log "lane1 done"
 }

@@ -115,6 +115,18 @@ def critical(name="critical_res12.json"):
               f"{r['wall_time_s']:.3g} |")
 
 
+def orientation():
+    rows = (load("orientation_v0.15.json") or []) + (load("orientation_v0.8.json") or [])
+    if not rows:
+        return
+    print("\n| V/Vc | resolution | lattice.rotation [deg] | ripple rms | peaks (5 % bar) | F_m/Fc | steps | wall [s] |")
+    print("|---|---|---|---|---|---|---|---|")
+    for r in rows:
+        rot = r["variant"].split("lattice.rotation=")[1] if "lattice.rotation=" in r["variant"] else "[0, 0, 0]"
+        print(f"| {r['velocity_nd']:g} | {r['resolution']} | {rot} | {r['ripple_rms_rel']:.3f} | {r['peaks']} | "
+              f"{r['f_max_nd']:.3f} | {r['steps']} | {r['wall_s']:.3g} |")
+
+
 def late_hill():
     d = load("late_hill.json")
     if not d:
@@ -162,7 +174,7 @@ def asymmetry():
 if __name__ == "__main__":
     for title, fn in (("convergence", lambda: (convergence("convergence_v0.3.json"), convergence("convergence_v1.5.json"),
                                                convergence("convergence_horizon_material_v0.3.json"))),
-                      ("nu", nu_study), ("stability", stability), ("bench", bench), ("contact", contact),
+                      ("nu", nu_study), ("stability", stability), ("bench", bench), ("contact", contact), ("orientation", orientation),
                       ("critical", lambda: [critical(n) for n in sorted(os.listdir(D)) if n.startswith("critical_")]),
                       ("late_hill", late_hill), ("figures", figures), ("asymmetry", asymmetry)):
         print(f"\n<!-- {title} -->")

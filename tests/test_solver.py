@@ -164,3 +164,22 @@ def test_constraint_contact_balances_momentum_and_only_dissipates():
     assert np.max(E - E[0]) < 1e-3 * E[0]   # Verlet's O(dt^2) oscillation (1e-4 seen) on top of the loss
     assert 0.0 < (E[0] - E[-1]) / E[0] < 0.2
     assert r.vz_cm[-1] > 0
+
+
+def test_lattice_rotation():
+    # a cubic lattice turned by 90 degrees about z is the same lattice: the same F(t) up to float32
+    # summation order; a generic orientation keeps the conservation laws (impulse = M (V_in + V_out),
+    # energy without damping, 1 % bars) and changes F_m only by the discretisation (15 % bar at
+    # resolution 6, where the lattice ripple is 20-25 % rms of the peak; measured 11 %)
+    def run(rot):
+        return simulate(make_scene(impact__velocity_ratio=0.5, lattice__resolution=6, lattice__rotation=rot))
+    base, quarter, generic = run([0, 0, 0]), run([0, 0, 90]), run([37, 23, 11])
+    s0, f0 = base.smoothed_nd()
+    s1, f1 = quarter.smoothed_nd()
+    assert np.max(np.abs(np.interp(s0, s1, f1) - f0)) < 2e-3 * f0.max()
+    r = generic
+    assert r.status == "completed"
+    assert r.impulse() == pytest.approx(r.scene.scales.mass * (r.scene.velocity + r.vz_cm[-1]), rel=0.01)
+    E0 = 0.5 * r.scene.scales.mass * r.scene.velocity ** 2
+    assert np.max(np.abs(r.total_energy - E0)) / E0 < 0.01
+    assert r.summary()["peak_force_nd"] == pytest.approx(base.summary()["peak_force_nd"], rel=0.15)
