@@ -29,6 +29,8 @@ lane1() {
   crit critical_res16_rot 16 0.5,0.8,1.1,1.5 --set "$R"
   log "orientation 2"; gelparticles sweep $S --velocity 0.6,0.8,1.0,1.05,1.15,1.3 --set lattice.resolution=16 \
       --set "lattice.rotation=[53.0, 17.0, 29.0]" --workers 1 --out out/rot2_res16 --json > docs/data/orientation2_res16_sweep.json
+  log "orientation res20"; gelparticles sweep $S --velocity 1.05,1.15 --set lattice.resolution=20 --set "$R" \
+      --workers 1 --out out/rot_res20 --json > docs/data/orientation_res20_sweep.json
   log "stability";  gelparticles stability --workers 1 --json > docs/data/stability.json
   log "lane1 done"
 }
