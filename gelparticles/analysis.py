@@ -93,6 +93,13 @@ def find_force_peaks(t: np.ndarray, f: np.ndarray, prominence: float = PEAK_PROM
     return Peaks(t[idx], f[idx])
 
 
+def relative_l2(t_ref: np.ndarray, f_ref: np.ndarray, t: np.ndarray, f: np.ndarray) -> float:
+    """||f - f_ref||_2 / ||f_ref||_2 on the reference grid t_ref (trapezoid rule; f interpolated
+    onto it, 0 outside its record)."""
+    g = np.interp(t_ref, t, f, left=0.0, right=0.0)
+    return float(np.sqrt(np.trapezoid((g - f_ref) ** 2, t_ref) / np.trapezoid(np.asarray(f_ref) ** 2, t_ref)))
+
+
 def contact_interval(t: np.ndarray, f: np.ndarray, threshold: float = 0.0) -> tuple[float, float]:
     """(first, last) time where F > threshold; (nan, nan) if never."""
     on = np.nonzero(np.asarray(f) > threshold)[0]

@@ -36,11 +36,6 @@ def _run_one(args):
     return {"summary": d, "s": s_u, "f": f_u, "s_raw": r.s, "f_raw": r.force_nd}
 
 
-def _l2(s_ref, f_ref, s, f):
-    g = np.interp(s_ref, s, f, left=0.0, right=0.0)
-    return float(np.sqrt(np.trapezoid((g - f_ref) ** 2, s_ref) / np.trapezoid(f_ref**2, s_ref)))
-
-
 def _contact_time(s, f):
     t0, t1 = analysis.contact_interval(s, f, CONTACT_THRESHOLD * f.max())
     return t1 - t0
@@ -95,8 +90,8 @@ def convergence_study(scene_text: str, resolutions, horizons=(None,), materials=
                      "n_peaks": d["n_peaks"],
                      "peak_force_error": abs(d["peak_force_nd"] - fm_ref) / fm_ref,
                      "contact_time_error": abs(d["contact_time_nd"] - tc_ref) / tc_ref,
-                     "force_l2_error": _l2(ref["s"], ref["f"], o["s"], o["f"]),
-                     "raw_force_l2_error": _l2(ref["s_raw"], ref["f_raw"], o["s_raw"], o["f_raw"])})
+                     "force_l2_error": analysis.relative_l2(ref["s"], ref["f"], o["s"], o["f"]),
+                     "raw_force_l2_error": analysis.relative_l2(ref["s_raw"], ref["f_raw"], o["s_raw"], o["f_raw"])})
     coarse = [rows[i] for i in series0 if i != iref and rows[i]["peak_force_error"] > 0]
     order = None
     if len(coarse) >= 2:
@@ -115,7 +110,7 @@ def convergence_study(scene_text: str, resolutions, horizons=(None,), materials=
         reduced.append({"model": name, "wall_time_s": wall,
                         "peak_force_error": abs(fm - fm_ref) / fm_ref,
                         "contact_time_error": abs(_contact_time(m.s, m.force_nd) - tc_ref) / tc_ref,
-                        "force_l2_error": _l2(ref["s"], ref["f"], s_u, f_u)})
+                        "force_l2_error": analysis.relative_l2(ref["s"], ref["f"], s_u, f_u)})
     return {"scene": base.name, "velocity_nd": v, "rows": rows,
             "reference": {"method": "finest", "resolution": settings[iref][0]["resolution"],
                           "material": first["material"], "horizon": first["horizon"]},

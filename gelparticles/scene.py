@@ -129,6 +129,13 @@ class Scene(_Section):
                              "'neo-hookean' (damping uses the deformation gradient)")
         if self.ground.stiffness != "auto" and not self.ground.stiffness > 0:
             raise ValueError(f"ground.stiffness = {self.ground.stiffness}: must be > 0 or 'auto'")
+        g = self.ground
+        if g.contact == "constraint":
+            # the barrier's keys mean nothing to the constraint: say so rather than ignore them
+            for key, value, default in (("stiffness", g.stiffness, "auto"), ("ramp", g.ramp, 1.0), ("damping", g.damping, 0.0)):
+                if value != default:
+                    raise ValueError(f"ground.{key} = {value}: not used with ground.contact = 'constraint' "
+                                     "(a barrier setting; remove it or use 'barrier')")
         if self.analysis.smoothing_s is not None and "smoothing" in self.analysis.model_fields_set:
             raise ValueError("analysis.smoothing and analysis.smoothing_s are both given: give one")
         return self

@@ -138,6 +138,7 @@ class GroundContactTerm(Term):
         h = model.spacing
         self.kappa = stiffness_factor * model.youngs_modulus * h / 1.19
         self.youngs_modulus = model.youngs_modulus
+        self.spacing = h
         self.g_hat = ramp_factor * h
         self.contact_radius = 0.5 * h
         n, d = model.count, model.device
@@ -166,7 +167,7 @@ class GroundContactTerm(Term):
         feels. Particles pressed deeper propose their own, smaller step.)"""
         from scipy.optimize import brentq
 
-        h = self.contact_radius * 2.0
+        h = self.spacing
         target = self.youngs_modulus * h * h / (self.kappa * self.g_hat)   # phi(x) = pressure E
 
         def phi(x):

@@ -38,11 +38,8 @@ def ripple(s, f, short=0.15, long=1.2):
 
 def l2_to(res, ref_path):
     """Relative L2 distance of the smoothed F/Fc(s) from that of a reference result file."""
-    from gelparticles import load
-    ref = load(ref_path)
-    s0, f0 = ref.smoothed_nd()
-    s, f = res.smoothed_nd()
-    return float(np.sqrt(np.mean((np.interp(s0, s, f, left=0, right=0) - f0) ** 2) / np.mean(f0 ** 2)))
+    from gelparticles import analysis, load
+    return analysis.relative_l2(*load(ref_path).smoothed_nd(), *res.smoothed_nd())
 
 
 def one(args):

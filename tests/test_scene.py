@@ -39,6 +39,9 @@ def test_table_one_gels():
     (BASE + "[ball]\n", "not valid TOML"),
     ('[ball]\ngel = "B1"\n[impact]\nvelocity = 1', "ball.gel = 'B1'"),
     ('[ball]\ngel = "A6B6"', "impact"),
+    (BASE + '[ground]\ncontact = "constraint"\ndamping = 0.2', "ground.damping = 0.2: not used with ground.contact"),
+    (BASE + '[ground]\ncontact = "constraint"\nstiffness = 10.0', "ground.stiffness = 10.0: not used"),
+    (BASE + '[lattice]\nrotation = [30.0, 0.0]', "lattice.rotation"),
 ])
 def test_rejections_are_one_line(text, needle):
     with pytest.raises(SceneError) as e:

@@ -142,11 +142,10 @@ def test_ground_stiffness_auto_is_the_rigid_floor_limit():
     base = curve()
     k = base.scene.ground_stiffness
     assert k == pytest.approx(0.501 / (1.499 * 0.002), rel=1e-3)   # (1-nu)/((1+nu)(1-2nu))
-    s0, f0 = base.smoothed_nd()
+    from gelparticles.analysis import relative_l2
 
     def l2(r):
-        s, f = r.smoothed_nd()
-        return np.sqrt(np.mean((np.interp(s0, s, f, left=0, right=0) - f0) ** 2) / np.mean(f0 ** 2))
+        return relative_l2(*base.smoothed_nd(), *r.smoothed_nd())
     assert l2(curve(ground__stiffness=4 * k)) < 0.15
     assert l2(curve(ground__stiffness=1.0)) > 0.20
 
