@@ -1,6 +1,7 @@
 """Error against run time: one scene at several resolutions (and horizons, materials, safety factors).
 
-Each setting is run once; its smoothed F(t) is compared with a reference run:
+Each setting is run once; its smoothed F(t) is compared with a reference run, every curve on one
+clock (s = 0 where the undeformed sphere of radius R would touch the floor, ``Result.touch_time_nd``):
     reference = the finest resolution of the first material/horizon/safety series ("finest").
 Errors are relative fractions:
     peak_force_error   = |F_m - F_m,ref| / F_m,ref          (largest smoothed peak)
@@ -33,7 +34,8 @@ def _run_one(args):
     r = simulate(scene)
     s_u, f_u = r.smoothed_nd()
     d = r.summary()
-    return {"summary": d, "s": s_u, "f": f_u, "s_raw": r.s, "f_raw": r.force_nd}
+    s0 = r.touch_time_nd   # one clock for every run: the undeformed sphere's touch-down
+    return {"summary": d, "s": s_u - s0, "f": f_u, "s_raw": r.s - s0, "f_raw": r.force_nd}
 
 
 def _contact_time(s, f):

@@ -60,6 +60,8 @@ class Simulation:
     obs: wp.array
     obs_init: wp.array
     build_time_s: float
+    initial_height: float = 0.0
+    """z of the ball's centre at t = 0 [m]."""
     frames: dict | None = None
     kernels: object = field(repr=False, default=None)
 
@@ -125,7 +127,8 @@ def build(scene: Scene) -> Simulation:
             from .scene import SceneError
 
             raise SceneError(f"run.device = {device!r}: no CUDA device available (use \"cpu\")")
-    lat = build_lattice(scene.ball.radius, scene.lattice.resolution, scene.lattice.horizon)
+    lat = build_lattice(scene.ball.radius, scene.lattice.resolution, scene.lattice.horizon,
+                        points=scene.lattice.points, seed=scene.lattice.seed)
     if any(scene.lattice.rotation):
         # a rigid rotation of the reference ball about its centre (bonds and volumes unchanged)
         from scipy.spatial.transform import Rotation
@@ -161,7 +164,7 @@ def build(scene: Scene) -> Simulation:
         t_buf=wp.zeros(CHUNK, dtype=wp.float64, device=device),
         dt_buf=wp.zeros(CHUNK, dtype=model.scalar, device=device),
         obs=wp.zeros((n_rows, len(OBS_NAMES)), dtype=wp.float64, device=device), obs_init=obs_init,
-        build_time_s=time.perf_counter() - t0, kernels=k,
+        build_time_s=time.perf_counter() - t0, kernels=k, initial_height=float(z_c),
     )
     if run.save_every > 0:
         # trajectory buffers exist only when the scene asks for positions

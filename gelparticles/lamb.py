@@ -67,3 +67,20 @@ def spheroidal_frequency(l: int, nu: float, xi_max: float = 12.0, n: int = 4000)
                 continue
             return float(root)
     raise RuntimeError("no root found")
+
+
+def breathing_frequency(nu: float) -> float:
+    """Lowest omega R / c_d of the l = 0 (breathing) mode of a free sphere (Lamb 1882).
+
+    u = grad(A j_0(k r)), u_r = -A k j_1(k r); the free surface sigma_rr = (lambda + 2 mu) u_r' +
+    2 lambda u_r / r = 0 at r = R becomes, with x = k R = omega R / c_d and j_1' = j_0 - 2 j_1 / x,
+        (lambda / mu + 2) x j_0(x) - 4 j_1(x) = 0.
+    Incompressible limit: x -> pi (the period -> 2 R / c_d)."""
+    lam = 2 * nu / (1 - 2 * nu)                      # lambda / mu
+
+    def eq(x):
+        return (lam + 2.0) * x * spherical_jn(0, x) - 4.0 * spherical_jn(1, x)
+    xs = np.linspace(0.5, 8.0, 2000)
+    d = eq(xs)
+    i = int(np.nonzero(np.sign(d[:-1]) != np.sign(d[1:]))[0][0])
+    return float(brentq(eq, xs[i], xs[i + 1], xtol=1e-12))

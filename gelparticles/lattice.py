@@ -1,11 +1,21 @@
-"""Reference lattice of the ball: particle positions, volumes, masses and bond lists (built once).
+"""Reference particle set of the ball: positions, volumes, masses and bond lists (built once).
 
-Particles sit on a simple cubic lattice of spacing h = R / resolution, centred on the ball's
+Two point generators (``lattice.points``):
+
+``"shells"`` (default): the ball is a centre particle inside a sphere of volume h^3 plus m concentric
+shells of thickness t = (R - r_0)/m ~ h. Shell k carries n_k = round(V_k / h^3) points spread
+evenly on the sphere of radius r_k (a Fibonacci spiral, turned by a random rotation of its own drawn
+from ``lattice.seed``), and each of them the volume V_k / n_k, so volumes sum exactly to the
+sphere's. The outer shell lies on r = R - t/2: the surface is a sphere by construction, with no
+lattice plane or row that the floor could meet all at once, and the contact patch grows by
+single particles rather than by terraces. Bonds join every pair closer than ``horizon * h``.
+
+``"cubic"``: particles sit on a simple cubic lattice of spacing h = R / resolution, centred on the ball's
 centre (a particle at the centre), keeping the nodes with |x| < R. Each particle's volume is the
 sphere's exact volume divided by the particle count, so volumes and masses sum to the exact
 (4 pi/3) R^3 and M. Bonds join every pair closer than ``horizon * h`` (scipy cKDTree, once).
-Particles are numbered along a Morton (Z-order) curve of their lattice indices so that a particle's
-neighbours are close in memory.
+Particles are numbered along a Morton (Z-order) curve of their (lattice or binned) indices so that
+a particle's neighbours are close in memory.
 
 Surface particles (those missing one of their six face neighbours) are moved radially onto the
 sphere of radius R - h/2 (``project_surface``, on by default): with a contact radius h/2 the ball
@@ -33,8 +43,15 @@ class Lattice:
         horizon: delta [m] = horizon factor x h.
         offsets: (N+1,) int32, CSR row pointers of the neighbour lists.
         neighbors: (nnz,) int32, neighbour indices (each unordered bond appears twice).
-        lattice_index: (N, 3) int32, integer lattice coordinates.
-        surface: (N,) bool, particles on the surface (projected onto r = R - h/2).
+        lattice_index: (N, 3) int32, integer lattice coordinates (cubic) or the cell of side h
+            that holds the particle (shells).
+        surface: (N,) bool, particles on the surface (on the sphere r = R - h/2 for cubic, the
+            outer shell for shells).
+        points: the generator, "cubic" or "shells".
+        seed: the seed of the shells' random rotations (0 for cubic).
+        bond_weights: (nnz,) float64 [1] symmetric bond weights w_ij of the correspondence sums
+            (``patch_weights``; None = 1, the cubic lattice).
+        patch_residual: (before, after) max interior patch-test residual of ``patch_weights`` [m^-2].
     """
 
     positions: np.ndarray
@@ -45,6 +62,14 @@ class Lattice:
     neighbors: np.ndarray
     lattice_index: np.ndarray
     surface: np.ndarray
+    points: str = "cubic"
+    seed: int = 0
+    bond_weights: np.ndarray | None = None
+    patch_residual: tuple[float, float] | None = None
+
+    def weights(self) -> np.ndarray:
+        """(nnz,) float64 [1] the weight w_ij of each CSR entry (symmetric; 1 on the cubic lattice)."""
+        return np.ones(len(self.neighbors)) if self.bond_weights is None else self.bond_weights
 
     @property
     def count(self) -> int:
@@ -89,9 +114,141 @@ def surface_mask(ijk: np.ndarray) -> np.ndarray:
     return out
 
 
-def build_lattice(radius: float, resolution: int, horizon: float, project_surface: bool = True) -> Lattice:
-    """Sphere of radius ``radius`` [m] with ``resolution`` particles per radius, bonds within
-    ``horizon`` lattice spacings (bonds are found on the lattice indices, before projection)."""
+POINT_GENERATORS = ("shells", "cubic")
+
+_GOLDEN_ANGLE = math.pi * (3.0 - math.sqrt(5.0))
+
+
+def fibonacci_sphere(n: int) -> np.ndarray:
+    """(n, 3) unit vectors spread evenly over the sphere: the Fibonacci spiral z_i = 1 - (2i+1)/n,
+    phi_i = i x golden angle (equal area per point, no two on one meridian)."""
+    i = np.arange(n, dtype=np.float64)
+    z = 1.0 - (2.0 * i + 1.0) / n
+    rho = np.sqrt(np.maximum(0.0, 1.0 - z * z))
+    phi = _GOLDEN_ANGLE * i
+    return np.stack([rho * np.cos(phi), rho * np.sin(phi), z], axis=1)
+
+
+def shell_points(radius: float, resolution: int, seed: int = 0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Centre particle plus concentric Fibonacci shells (see the module docstring).
+
+    Returns positions (N, 3) [m], volumes (N,) [m^3] summing exactly to (4 pi/3) R^3, and the
+    surface mask (N,) (the outer shell)."""
+    from scipy.spatial.transform import Rotation
+
+    h = radius / resolution
+    r0 = (3.0 / (4.0 * math.pi)) ** (1.0 / 3.0) * h          # the centre cell holds h^3
+    m = max(1, int(round((radius - r0) / h)))
+    b = r0 + (radius - r0) * np.arange(m + 1) / m             # shell boundaries, b_m = R
+    rng = np.random.default_rng(seed)
+    pts, vols = [np.zeros((1, 3))], [np.array([4.0 / 3.0 * math.pi * r0**3])]
+    for k in range(m):
+        vk = 4.0 / 3.0 * math.pi * (b[k + 1] ** 3 - b[k] ** 3)
+        nk = max(4, int(round(vk / h**3)))
+        rk = 0.5 * (b[k] + b[k + 1])
+        turn = Rotation.random(random_state=rng).as_matrix()
+        pts.append(rk * fibonacci_sphere(nk) @ turn.T)
+        vols.append(np.full(nk, vk / nk))
+    x = np.concatenate(pts)
+    v = np.concatenate(vols)
+    surface = np.zeros(len(x), dtype=bool)
+    surface[-len(pts[-1]):] = True
+    return x, v, surface
+
+
+def _csr(pairs: np.ndarray, n: int, values: np.ndarray | None = None):
+    """CSR neighbour lists (offsets (n+1,), neighbours (2 P,)) of P unordered pairs; with per-pair
+    ``values`` (P,) also the value of each CSR entry (2 P,)."""
+    both = np.concatenate([pairs, pairs[:, ::-1]])
+    order = np.lexsort((both[:, 1], both[:, 0]))
+    both = both[order]
+    counts = np.bincount(both[:, 0], minlength=n)
+    offsets = np.concatenate([[0], np.cumsum(counts)]).astype(np.int32)
+    if values is None:
+        return offsets, both[:, 1].astype(np.int32)
+    return offsets, both[:, 1].astype(np.int32), np.concatenate([values, values])[order]
+
+
+def _patch_residual(X, V, pairs, w):
+    """r_i = sum_j w_ij V_j (K_i^-1 + K_j^-1) xi_ij (N, 3) and its derivatives by w_b at fixed K:
+    ci (P, 3) for the first end of each pair, cj (P, 3) for the second. A uniform first
+    Piola-Kirchhoff stress P gives the correspondence force f_i = V_i P r_i."""
+    n = len(X)
+    xi = X[pairs[:, 1]] - X[pairs[:, 0]]
+    outer = xi[:, :, None] * xi[:, None, :]
+    K = np.zeros((n, 3, 3))
+    np.add.at(K, pairs[:, 0], (w * V[pairs[:, 1]])[:, None, None] * outer)
+    np.add.at(K, pairs[:, 1], (w * V[pairs[:, 0]])[:, None, None] * outer)
+    Kinv = np.linalg.inv(K)
+    Axi = np.einsum("bij,bj->bi", Kinv[pairs[:, 0]] + Kinv[pairs[:, 1]], xi)
+    ci = V[pairs[:, 1]][:, None] * Axi
+    cj = -V[pairs[:, 0]][:, None] * Axi
+    r = np.zeros((n, 3))
+    np.add.at(r, pairs[:, 0], w[:, None] * ci)
+    np.add.at(r, pairs[:, 1], w[:, None] * cj)
+    return r, ci, cj
+
+
+def patch_weights(X: np.ndarray, V: np.ndarray, pairs: np.ndarray, interior: np.ndarray,
+                  iterations: int = 12) -> tuple[np.ndarray, float, float]:
+    """Symmetric bond weights w_ij (P,) that make the correspondence model pass the patch test on
+    irregular points: a uniform stress then exerts no force on an interior particle,
+        r_i = sum_j w_ij V_j (K_i^-1 + K_j^-1) xi_ij = 0   for every interior i
+    (K_i = sum_j w_ij V_j xi (x) xi). On a cubic lattice r_i = 0 by symmetry with w = 1; on shells
+    the unweighted residual drives spurious non-affine motion wherever the gel is under pressure.
+    Each iteration takes the least-norm change of w that zeroes the residual linearised at fixed K
+    (scipy's LSQR on the sparse constraint matrix); returns (w, residual before, residual after) as
+    max |r_i| over interior particles [m^-2]. Symmetric weights keep the model variational."""
+    import scipy.sparse as sp
+    from scipy.sparse.linalg import lsqr
+
+    w = np.ones(len(pairs))
+    idx = -np.ones(len(X), dtype=np.int64)
+    idx[interior] = np.arange(int(interior.sum()))
+    r0 = None
+    for _ in range(iterations):
+        r, ci, cj = _patch_residual(X, V, pairs, w)
+        if r0 is None:
+            r0 = float(np.abs(r[interior]).max())
+        rows, cols, vals = [], [], []
+        for end, c in ((pairs[:, 0], ci), (pairs[:, 1], cj)):
+            m = idx[end] >= 0
+            for d in range(3):
+                rows.append(3 * idx[end][m] + d)
+                cols.append(np.nonzero(m)[0])
+                vals.append(c[m, d])
+        C = sp.csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
+                          shape=(3 * int(interior.sum()), len(pairs)))
+        w = w + lsqr(C, -r[interior].reshape(-1), atol=1e-12, btol=1e-12, iter_lim=3000)[0]
+    r, _, _ = _patch_residual(X, V, pairs, w)
+    return w, r0, float(np.abs(r[interior]).max())
+
+
+def build_lattice(radius: float, resolution: int, horizon: float, project_surface: bool = True,
+                  points: str = "cubic", seed: int = 0) -> Lattice:
+    """Sphere of radius ``radius`` [m] with ``resolution`` particles per radius (spacing
+    h = R/resolution), bonds within ``horizon`` x h. ``points``: "shells" or "cubic" (module
+    docstring); ``seed`` draws the shells' rotations. For cubic points the bonds are found on the
+    lattice indices, before the surface projection."""
+    if points == "shells":
+        h = radius / resolution
+        x, vols, surface = shell_points(radius, resolution, seed)
+        ijk = np.floor(x / h + 0.5).astype(np.int64)
+        order = np.argsort(_morton_key(ijk), kind="stable")
+        x, vols, surface, ijk = x[order], vols[order], surface[order], ijk[order]
+        pairs = cKDTree(x).query_pairs(horizon * h * (1 + 1e-9), output_type="ndarray")
+        interior = np.linalg.norm(x, axis=1) <= radius - horizon * h
+        w, r0, r1 = patch_weights(x, vols, pairs, interior)
+        if w.min() <= 0:
+            raise ValueError(f"lattice.points = 'shells': a bond weight {w.min():.3g} <= 0 at resolution "
+                             f"{resolution}; raise lattice.horizon")
+        offsets, nbrs, wcsr = _csr(pairs, len(x), w)
+        return Lattice(positions=x, volumes=vols, spacing=h, horizon=horizon * h, offsets=offsets,
+                       neighbors=nbrs, lattice_index=ijk.astype(np.int32), surface=surface,
+                       points="shells", seed=int(seed), bond_weights=wcsr,
+                       patch_residual=(r0, r1))
+    if points != "cubic":
+        raise ValueError(f"points = {points!r}: one of {', '.join(POINT_GENERATORS)}")
     h = radius / resolution
     n = int(resolution)
     r = np.arange(-n, n + 1)
@@ -109,11 +266,6 @@ def build_lattice(radius: float, resolution: int, horizon: float, project_surfac
     delta = horizon * h
     tree = cKDTree(ijk.astype(np.float64))
     pairs = tree.query_pairs(horizon * (1 + 1e-9), output_type="ndarray")
-    both = np.concatenate([pairs, pairs[:, ::-1]])
-    order = np.lexsort((both[:, 1], both[:, 0]))
-    both = both[order]
-    counts = np.bincount(both[:, 0], minlength=len(x))
-    offsets = np.concatenate([[0], np.cumsum(counts)]).astype(np.int32)
+    offsets, nbrs = _csr(pairs, len(x))
     return Lattice(positions=x, volumes=vols, spacing=h, horizon=delta, offsets=offsets,
-                   neighbors=both[:, 1].astype(np.int32), lattice_index=ijk.astype(np.int32),
-                   surface=surface)
+                   neighbors=nbrs, lattice_index=ijk.astype(np.int32), surface=surface)

@@ -19,10 +19,10 @@ PRECISIONS = {"float32": wp.float32, "float64": wp.float64}
 
 
 def shape_tensors(lat: Lattice) -> np.ndarray:
-    """K_i = sum_j V_j xi_ij (x) xi_ij [m^5], (N, 3, 3) float64 (influence omega = 1)."""
+    """K_i = sum_j w_ij V_j xi_ij (x) xi_ij [m^5], (N, 3, 3) float64 (w: the lattice's bond weights)."""
     rows = np.repeat(np.arange(lat.count), np.diff(lat.offsets))
     xi = lat.positions[lat.neighbors] - lat.positions[rows]
-    w = lat.volumes[lat.neighbors][:, None, None] * xi[:, :, None] * xi[:, None, :]
+    w = (lat.weights() * lat.volumes[lat.neighbors])[:, None, None] * xi[:, :, None] * xi[:, None, :]
     K = np.zeros((lat.count, 3, 3))
     np.add.at(K, rows, w)
     return K
@@ -35,7 +35,8 @@ class Model:
     Device arrays (N particles, nnz = 2 x bonds):
         X: (N,) vec3 [m] reference positions (ball centre at the origin);
         offsets: (N+1,) int32, nbrs: (nnz,) int32 CSR neighbour lists;
-        vol: (N,) [m^3]; mass, inv_mass: (N,) [kg], [1/kg]; Kinv: (N,) mat33 [m^-5].
+        vol: (N,) [m^3]; mass, inv_mass: (N,) [kg], [1/kg]; Kinv: (N,) mat33 [m^-5];
+        wvol: (nnz,) [m^3] w_ij V_j of each neighbour entry (bond weight x neighbour volume).
     """
 
     lattice: Lattice
@@ -52,6 +53,7 @@ class Model:
     inv_mass: wp.array
     Kinv: wp.array
     K_host: np.ndarray
+    wvol: wp.array = None
 
     @property
     def count(self) -> int:
@@ -67,7 +69,8 @@ class Model:
 
     @property
     def particle_mass(self) -> float:
-        return float(self.density * self.lattice.volumes[0])
+        """The lightest particle's mass [kg] (the stable-step estimates use it)."""
+        return float(self.density * self.lattice.volumes.min())
 
 
 def build_model(lat: Lattice, youngs_modulus: float, density: float, poissons_ratio: float,
@@ -87,6 +90,7 @@ def build_model(lat: Lattice, youngs_modulus: float, density: float, poissons_ra
         poissons_ratio=poissons_ratio, X=arr(lat.positions, vec3), offsets=arr(lat.offsets, wp.int32),
         nbrs=arr(lat.neighbors, wp.int32), vol=arr(lat.volumes, scalar), mass=arr(m, scalar),
         inv_mass=arr(1.0 / m, scalar), Kinv=arr(Kinv, mat33), K_host=K,
+        wvol=arr(lat.weights() * lat.volumes[lat.neighbors], scalar),
     )
 
 

@@ -60,6 +60,18 @@ class Result:
         return self.t / self.scene.scales.time
 
     @property
+    def touch_time_nd(self) -> float:
+        """s at which the undeformed sphere of radius R would touch the floor (from the initial
+        centre height and V): the common time origin for comparing runs whose particles touch at
+        slightly different heights. 0 for files that do not record it."""
+        return float(self.params.get("touch_time", 0.0)) / self.scene.scales.time
+
+    @property
+    def provenance(self) -> dict:
+        """What made this result (gelparticles.provenance): version, commit, points, seed."""
+        return {k[len("provenance_"):]: v for k, v in self.params.items() if k.startswith("provenance_")}
+
+    @property
     def force_nd(self) -> np.ndarray:
         return self.force / self.scene.scales.force
 
@@ -133,7 +145,11 @@ class Result:
             "dt": float(self.dt.min()) if len(self.dt) else float("nan"),
             "dt_initial": float(self.params["dt"]),
             "resolution": int(self.scene.lattice.resolution),
+            "points": self.scene.lattice.points,
+            "poissons_ratio": float(self.scene.poissons_ratio),
+            "touch_time_nd": self.touch_time_nd,
             "wall_time_s": float(self.wall_time_s),
+            "provenance": self.provenance,
         }
         if self.status_message:
             out["status_message"] = self.status_message
@@ -221,6 +237,11 @@ def from_record(sim, record, status, message, wall) -> Result:
     t_first = float(t[on[0]]) if len(on) else 0.0
     params = dict(scene.resolved())
     d = sim.describe()
+    from .provenance import provenance
+
+    params.update({f"provenance_{k}": v for k, v in provenance(scene).items()})
+    # the instant the undeformed sphere of radius R would touch the floor, on this result's clock
+    params["touch_time"] = (sim.initial_height - scene.ball.radius) / scene.velocity - t_first
     params.update({"particles": d["particles"], "bonds": d["bonds"], "dt": d["dt"],
                    "dt_critical": d["dt_critical"], "resolution": d["resolution"], "horizon": d["horizon"],
                    "material": d["material"], "active_terms": ",".join(d["active_terms"]),

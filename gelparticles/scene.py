@@ -16,10 +16,24 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_valida
 
 from .materials import GELS, Scales, lame_parameters, wave_speeds
 
-#: Default Poisson ratio of the neo-Hookean gel (see README "Near incompressibility").
+#: The least Poisson ratio of ``ball.poissons_ratio = "auto"`` (see docs, "Near incompressibility").
 DEFAULT_POISSON_NEO_HOOKEAN = 0.499
+#: ``"auto"`` raises nu until the impact speed is at most this fraction of the dilatational wave
+#: speed (the weakly-compressible convention of SPH: sound at least ten times the flow speed).
+AUTO_MACH = 0.1
 #: Bond-based springs on a lattice have a fixed Poisson ratio of 1/4 (Cauchy relation).
 SPRING_POISSON = 0.25
+
+
+def poisson_for_mach(velocity_nd: float, mach: float) -> float:
+    """The nu at which V/c_d = mach for V/Vc = velocity_nd (Vc = sqrt(E/rho)).
+
+    rho c_d^2 / E = (1 - nu) / ((1 + nu)(1 - 2 nu)) = P with P = (V/Vc / mach)^2, i.e.
+    2 P nu^2 + (P - 1) nu - (P - 1) = 0; the root in [0, 1/2) (P >= 1; 0 below)."""
+    P = (velocity_nd / mach) ** 2
+    if P <= 1.0:
+        return 0.0
+    return (-(P - 1.0) + math.sqrt((P - 1.0) ** 2 + 8.0 * P * (P - 1.0))) / (4.0 * P)
 
 
 class SceneError(ValueError):
@@ -36,7 +50,9 @@ class Ball(_Section):
         None, description="a gel of Table I (sets E and rho)")
     youngs_modulus: Optional[float] = Field(None, gt=0, description="E [Pa]")
     density: Optional[float] = Field(None, gt=0, description="rho [kg/m^3]")
-    poissons_ratio: Optional[float] = Field(None, gt=0, lt=0.5, description="nu (0, 0.5)")
+    poissons_ratio: Optional[float | Literal["auto"]] = Field(
+        None, description="nu in (0, 0.5), or 'auto' (the default for neo-hookean): max(0.499, the nu at "
+                          "which V/c_d = 0.1); the spring material fixes 1/4")
 
 
 class Impact(_Section):
@@ -45,6 +61,10 @@ class Impact(_Section):
 
 
 class Lattice(_Section):
+    points: Literal["shells", "cubic"] = Field(
+        "cubic", description="point generator: 'shells' (concentric Fibonacci shells, a sphere by construction) "
+                             "or 'cubic' (simple cubic lattice, surface projected onto the sphere)")
+    seed: int = Field(0, ge=0, description="seed of the random shell rotations (lattice.points = 'shells')")
     resolution: int = Field(8, ge=2, le=200, description="particles per radius, R/h")
     horizon: float = Field(2.0, gt=1.0, le=4.0, description="bond horizon in lattice spacings h")
     rotation: list[float] = Field(
@@ -120,7 +140,9 @@ class Scene(_Section):
             raise ValueError("impact.velocity and impact.velocity_ratio are both given: give one")
         if i.velocity is None and i.velocity_ratio is None:
             raise ValueError("impact: give impact.velocity [m/s] or impact.velocity_ratio (V/Vc)")
-        if self.material.model == "spring" and b.poissons_ratio is not None \
+        if isinstance(b.poissons_ratio, float) and not 0.0 < b.poissons_ratio < 0.5:
+            raise ValueError(f"ball.poissons_ratio = {b.poissons_ratio}: must be in (0, 0.5) or 'auto'")
+        if self.material.model == "spring" and isinstance(b.poissons_ratio, float) \
                 and not math.isclose(b.poissons_ratio, SPRING_POISSON):
             raise ValueError(f"ball.poissons_ratio = {b.poissons_ratio}: material.model = 'spring' "
                              f"fixes it at {SPRING_POISSON} (bond-based limit)")
@@ -192,9 +214,14 @@ class Scene(_Section):
 
     @property
     def poissons_ratio(self) -> float:
-        if self.ball.poissons_ratio is not None:
-            return float(self.ball.poissons_ratio)
-        return SPRING_POISSON if self.material.model == "spring" else DEFAULT_POISSON_NEO_HOOKEAN
+        """Resolved nu. ``"auto"`` (the neo-Hookean default) = max(0.499, nu_M), nu_M the ratio at
+        which V/c_d = AUTO_MACH: it only ever raises nu, where the gel's compressibility would show."""
+        nu = self.ball.poissons_ratio
+        if isinstance(nu, float):
+            return nu
+        if self.material.model == "spring":
+            return SPRING_POISSON
+        return max(DEFAULT_POISSON_NEO_HOOKEAN, poisson_for_mach(self.velocity_nd, AUTO_MACH))
 
     @property
     def scales(self) -> Scales:

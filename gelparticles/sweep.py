@@ -55,21 +55,24 @@ def _physics(scene_dict: dict) -> dict:
 
 
 def run_job(scene_text: str, overrides: list[str], path: str) -> dict:
-    """Run one point, or read it back if its file is complete and was run from the same scene
-    (the resolved scene, overrides applied, stored in the file; a file from another scene is run
-    again and replaced). A file that differs only in the analysis keys (smoothing, peak bar) is
+    """Run one point, or read it back if its file is complete, was made by the same code and point
+    set (gelparticles.provenance) and run from the same scene (the resolved scene, overrides
+    applied, stored in the file; a file from another scene or other code is run again and replaced). A file that differs only in the analysis keys (smoothing, peak bar) is
     re-analysed, not re-run. Returns the summary row."""
     import json
 
     from .result import Result, simulate
     from .scene import Scene
 
+    from .provenance import provenance, same_provenance
+
     scene = Scene.from_toml_text(scene_text, overrides)
     want = json.loads(json.dumps(scene.to_dict()))
     summary = None
     if is_complete_result(path):
         rf = read_result(path)
-        have = json.loads(rf.scene_json) if rf.scene_json else None
+        stored = {k[len("provenance_"):]: v for k, v in rf.parameters.items() if k.startswith("provenance_")}
+        have = json.loads(rf.scene_json) if rf.scene_json and same_provenance(stored, provenance(scene)) else None
         if have is not None:
             try:   # through the current schema: keys added since the file was written take their defaults
                 have = json.loads(json.dumps(Scene.from_dict(have).to_dict()))

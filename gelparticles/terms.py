@@ -55,11 +55,12 @@ class NeoHookeanTerm(Term):
     def apply(self, model, state, slot=0):
         S = model.scalar
         wp.launch(self.k.nh_deformation, model.count, device=model.device,
-                  inputs=[state.x, model.X, model.offsets, model.nbrs, model.vol, model.Kinv,
+                  inputs=[state.x, model.X, model.offsets, model.nbrs, model.wvol, model.Kinv,
                           S(self.mu), S(self.lam_p), S(self.a_rest), S(self.c_s)],
                   outputs=[self.F, self.A, self.psi, self.J])
         wp.launch(self.k.nh_force, model.count, device=model.device,
-                  inputs=[state.x, model.X, model.offsets, model.nbrs, model.vol, self.F, self.A, S(self.c_s)],
+                  inputs=[state.x, model.X, model.offsets, model.nbrs, model.wvol, model.vol, self.F, self.A,
+                          S(self.c_s)],
                   outputs=[state.f, self.e_extra])
 
     def stiffening(self, model):
@@ -114,10 +115,10 @@ class ViscosityTerm(Term):
 
     def apply(self, model, state, slot=0):
         wp.launch(self.k.visc_stress, model.count, device=model.device,
-                  inputs=[state.v, model.X, model.offsets, model.nbrs, model.vol, model.Kinv,
+                  inputs=[state.v, model.X, model.offsets, model.nbrs, model.wvol, model.Kinv,
                           self.elastic.F, model.scalar(self.eta)], outputs=[self.Av])
         wp.launch(self.k.visc_force, model.count, device=model.device,
-                  inputs=[model.X, model.offsets, model.nbrs, model.vol, self.Av], outputs=[state.f])
+                  inputs=[model.X, model.offsets, model.nbrs, model.wvol, model.vol, self.Av], outputs=[state.f])
 
 
 class GroundContactTerm(Term):

@@ -1,21 +1,22 @@
 """State-based correspondence peridynamics with an inversion-safe neo-Hookean energy.
 
 Per particle i (reference neighbours j, bond xi_ij = X_j - X_i, deformed eta_ij = x_j - x_i,
-influence omega = 1, volumes V):
-    K_i = sum_j V_j xi (x) xi                          (shape tensor, precomputed; Kinv given)
-    F_i = (sum_j V_j eta (x) xi) K_i^{-1}              (deformation gradient)
+volumes V, symmetric bond weights w_ij (1 on the cubic lattice; the patch-test weights of
+gelparticles.lattice on irregular points), wV_ij = w_ij V_j):
+    K_i = sum_j wV_ij xi (x) xi                          (shape tensor, precomputed; Kinv given)
+    F_i = (sum_j wV_ij eta (x) xi) K_i^{-1}              (deformation gradient)
     W(F) = mu/2 (tr F^T F - 3) + lam'/2 (J - a)^2 - mu^2/(2 lam'),   lam' = lambda + mu,
            a = 1 + mu/lam'   (Smith et al. 2018, "stable neo-Hookean" without the log term:
            defined for every J, so an inverted contact layer is pushed back instead of giving NaN;
            its small-strain limit is linear elasticity with Lame constants lambda, mu)
     P(F) = mu F + lam' (J - a) cof(F),     cof(F) = J F^{-T} computed without inverting F
 Force on i (variational, f = -dE/dx):
-    f_i = V_i sum_j V_j [ (P_i K_i^{-1} + P_j K_j^{-1}) xi_ij + c_s (eta_ij - (F_i + F_j) xi_ij / 2) ]
-        = V_i sum_j V_j [ (B_i + B_j) xi_ij + c_s eta_ij ],   B = P K^{-1} - c_s F / 2
+    f_i = V_i sum_j wV_ij [ (P_i K_i^{-1} + P_j K_j^{-1}) xi_ij + c_s (eta_ij - (F_i + F_j) xi_ij / 2) ]
+        = V_i sum_j wV_ij [ (B_i + B_j) xi_ij + c_s eta_ij ],   B = P K^{-1} - c_s F / 2
 (the deformation kernel stores B, so the force pass reads one 3x3 matrix per neighbour, not two).
 The c_s term is the bond-level zero-energy-mode control of Silling (2017) written as the gradient of
-    E_s = sum_i V_i c_s/4 sum_j V_j |eta_ij - F_i xi_ij|^2 ;
-because sum_j V_j z_ij (x) xi_ij = 0 for z = eta - F xi, the F-dependence of E_s drops out of its
+    E_s = sum_i V_i c_s/4 sum_j wV_ij |eta_ij - F_i xi_ij|^2 ;
+because sum_j wV_ij z_ij (x) xi_ij = 0 for z = eta - F xi, the F-dependence of E_s drops out of its
 gradient, so the stabilised model conserves E = sum V W + E_s exactly in time-continuous dynamics.
 """
 import warp as wp
@@ -34,7 +35,7 @@ def make(scalar, vec3, mat33):
 
     @wp.kernel(module="unique")
     def nh_deformation(x: wp.array(dtype=vec3), X: wp.array(dtype=vec3), offsets: wp.array(dtype=wp.int32),
-                       nbrs: wp.array(dtype=wp.int32), vol: wp.array(dtype=scalar),
+                       nbrs: wp.array(dtype=wp.int32), wvol: wp.array(dtype=scalar),
                        Kinv: wp.array(dtype=mat33), mu: scalar, lam_p: scalar, a_rest: scalar, c_s: scalar,
                        F_out: wp.array(dtype=mat33), A_out: wp.array(dtype=mat33),
                        psi_out: wp.array(dtype=scalar), J_out: wp.array(dtype=scalar)):
@@ -45,7 +46,7 @@ def make(scalar, vec3, mat33):
         S = mat33()
         for k in range(offsets[i], offsets[i + 1]):
             j = nbrs[k]
-            S += vol[j] * wp.outer(x[j] - xi_, X[j] - Xi)
+            S += wvol[k] * wp.outer(x[j] - xi_, X[j] - Xi)
         F = S * Kinv[i]
         J = wp.determinant(F)
         C = cofactor(F)
@@ -59,7 +60,8 @@ def make(scalar, vec3, mat33):
 
     @wp.kernel(module="unique")
     def nh_force(x: wp.array(dtype=vec3), X: wp.array(dtype=vec3), offsets: wp.array(dtype=wp.int32),
-                 nbrs: wp.array(dtype=wp.int32), vol: wp.array(dtype=scalar), F: wp.array(dtype=mat33),
+                 nbrs: wp.array(dtype=wp.int32), wvol: wp.array(dtype=scalar), vol: wp.array(dtype=scalar),
+                 F: wp.array(dtype=mat33),
                  A: wp.array(dtype=mat33), c_s: scalar,
                  f: wp.array(dtype=vec3), e_stab: wp.array(dtype=scalar)):
         """Add the correspondence + stabilisation force [N] to f; write E_s per particle [J].
@@ -76,8 +78,8 @@ def make(scalar, vec3, mat33):
             xi = X[j] - Xi
             eta = x[j] - xi_
             z = eta - Fi * xi
-            acc += vol[j] * ((Ai + A[j]) * xi + c_s * eta)
-            es += vol[j] * wp.dot(z, z)
+            acc += wvol[k] * ((Ai + A[j]) * xi + c_s * eta)
+            es += wvol[k] * wp.dot(z, z)
         f[i] = f[i] + vol[i] * acc
         e_stab[i] = quarter * c_s * vol[i] * es
 

@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from gelparticles.io import ResultFileError, ResultWriter, is_complete_result, read_result
+from gelparticles.io.h5md import FORMAT_VERSION
 
 
 def write(path, status="completed"):
@@ -24,7 +25,7 @@ def test_roundtrip_and_h5md_layout(tmp_path):
         assert list(f["h5md"].attrs["version"]) == [1, 1]
         assert "name" in f["h5md/author"].attrs and f["h5md/creator"].attrs["name"] == "gelparticles"
         assert f["observables/ground_force/value"].attrs["unit"] == "N"
-        assert f.attrs["gelparticles_format"] == 1
+        assert f.attrs["gelparticles_format"] == FORMAT_VERSION == 2
     r = read_result(p)
     assert r.status == "completed" and r.summary == {"n_peaks": 1}
     np.testing.assert_array_equal(r.observables["alpha"]["value"], [1.0, 0.9, 0.8])

@@ -6,7 +6,9 @@ Layout (all values SI, a ``unit`` attribute on every ``value``; time 0 at first 
     /h5md                   attrs: version = [1, 1]; groups author (name), creator (name, version)
     /observables/<name>/    step (int64, (n,)), time (float64, (n,)) [s], value ((n, ...)) [unit]
     /particles/ball/...     optional trajectories (H5MD particles group, with box)
-    /parameters/            attrs: the resolved parameters and the scales Vc, Fc, tau_c;
+    /parameters/            attrs: the resolved parameters and the scales Vc, Fc, tau_c, and the
+                            provenance (provenance_package_version, provenance_git_commit,
+                            provenance_points, provenance_seed; gelparticles.provenance);
                             datasets scene_toml (the scene file's text), scene_json (the scene as
                             run, --set overrides applied), summary_json (the run summary)
 
@@ -27,7 +29,7 @@ import numpy as np
 
 from .. import __version__
 
-FORMAT_VERSION = 1
+FORMAT_VERSION = 2
 STATUSES = ("running", "completed", "interrupted", "stopped_by_guard", "failed")
 
 

@@ -1,0 +1,43 @@
+"""What made a result: package version, source commit, point generator and seed.
+
+Every result file stores this record (``/parameters`` attributes ``provenance_*`` and the summary's
+``provenance``); a sweep reuses a stored run only when its record matches the current one, so a run
+made by other code or on another point set is never taken for a new one.
+"""
+from __future__ import annotations
+
+import functools
+import subprocess
+from pathlib import Path
+
+from . import __version__
+
+
+@functools.lru_cache(maxsize=1)
+def source_commit() -> str:
+    """The git commit of the source tree the package runs from ('<sha>', '<sha>-dirty' when the tree
+    has uncommitted changes, '' when the package is not run from a git checkout)."""
+    here = Path(__file__).resolve().parent.parent
+    try:
+        sha = subprocess.run(["git", "-C", str(here), "rev-parse", "HEAD"], capture_output=True,
+                             text=True, timeout=10)
+        if sha.returncode != 0:
+            return ""
+        dirty = subprocess.run(["git", "-C", str(here), "status", "--porcelain", "--untracked-files=no",
+                                "--", "gelparticles", "kernels"], capture_output=True, text=True, timeout=10)
+        return sha.stdout.strip() + ("-dirty" if dirty.stdout.strip() else "")
+    except (OSError, subprocess.SubprocessError):
+        return ""
+
+
+def provenance(scene) -> dict:
+    """{"package_version", "git_commit", "points", "seed"} of a run of ``scene``."""
+    return {"package_version": __version__, "git_commit": source_commit(),
+            "points": scene.lattice.points, "seed": int(scene.lattice.seed)}
+
+
+def same_provenance(stored: dict | None, current: dict) -> bool:
+    """True if a stored record names the same package version, commit, point generator and seed as
+    ``current``. A file without a record never matches. (Uncommitted changes are marked but not told
+    apart: two runs from one dirty tree of the same commit match.)"""
+    return bool(stored) and all(stored.get(k) == v for k, v in current.items())
