@@ -36,6 +36,12 @@ def poisson_for_mach(velocity_nd: float, mach: float) -> float:
     return (-(P - 1.0) + math.sqrt((P - 1.0) ** 2 + 8.0 * P * (P - 1.0))) / (4.0 * P)
 
 
+#: material.stabilization = "auto" by point generator: the G whose free-ball l = 2 frequency is
+#: nearest Lamb's at nu = 0.499 (shells: -1.6 / -0.5 / +0.7 % at G = 0.1 / 0.3 / 1, resolution 12;
+#: cubic: -0.8 % at 0.1, +1.2 % at 1; docs/validation.md).
+STABILIZATION_AUTO = {"shells": 0.3, "cubic": 0.1}
+
+
 class SceneError(ValueError):
     """A scene could not be accepted; ``str(err)`` is one line naming key, value and the rule."""
 
@@ -62,7 +68,7 @@ class Impact(_Section):
 
 class Lattice(_Section):
     points: Literal["shells", "cubic"] = Field(
-        "cubic", description="point generator: 'shells' (concentric Fibonacci shells, a sphere by construction) "
+        "shells", description="point generator: 'shells' (concentric Fibonacci shells, a sphere by construction) "
                              "or 'cubic' (simple cubic lattice, surface projected onto the sphere)")
     seed: int = Field(0, ge=0, description="seed of the random shell rotations (lattice.points = 'shells')")
     resolution: int = Field(8, ge=2, le=200, description="particles per radius, R/h")
@@ -74,7 +80,9 @@ class Lattice(_Section):
 
 class Material(_Section):
     model: Literal["neo-hookean", "spring"] = "neo-hookean"
-    stabilization: float = Field(0.1, ge=0, le=10, description="zero-energy-mode control G (Silling 2017)")
+    stabilization: float | Literal["auto"] = Field(
+        "auto", description="zero-energy-mode control G (Silling 2017), 0 to 10; 'auto' = 0.3 on shells, 0.1 on "
+                            "the cubic lattice (the values whose l = 2 mode of the free ball is closest to Lamb's)")
     viscosity: float = Field(0.0, ge=0, description="Kelvin-Voigt viscosity eta [Pa s] (0 = no damping)")
 
 
@@ -87,7 +95,9 @@ class Ground(_Section):
         "auto", description="barrier stiffness: the contact pressure, in E, that holds a particle centre at "
                             "h/2; 'auto' = rho c_d^2 / E (the gel's P-wave modulus lambda + 2 mu, in E): the "
                             "ground is as stiff as the lattice's own compression, no softer contact layer")
-    ramp: float = Field(1.0, gt=0, le=4.0, description="activation distance of the ground barrier, in h")
+    ramp: float = Field(0.5, gt=0, le=4.0, description="activation distance of the ground barrier, in h "
+                                                       "(0.5: it acts from the ball's nominal surface, h/2 beyond the "
+                                                       "outer particle centres, so the ball touches when the sphere R does)")
     damping: float = Field(0.0, ge=0, le=0.3, description="normal contact damping ratio zeta (0 = none)")
 
 
@@ -149,12 +159,15 @@ class Scene(_Section):
         if self.material.model == "spring" and self.material.viscosity > 0:
             raise ValueError(f"material.viscosity = {self.material.viscosity}: needs material.model = "
                              "'neo-hookean' (damping uses the deformation gradient)")
+        G = self.material.stabilization
+        if G != "auto" and not 0.0 <= G <= 10.0:
+            raise ValueError(f"material.stabilization = {G}: must be in [0, 10] or 'auto'")
         if self.ground.stiffness != "auto" and not self.ground.stiffness > 0:
             raise ValueError(f"ground.stiffness = {self.ground.stiffness}: must be > 0 or 'auto'")
         g = self.ground
         if g.contact == "constraint":
             # the barrier's keys mean nothing to the constraint: say so rather than ignore them
-            for key, value, default in (("stiffness", g.stiffness, "auto"), ("ramp", g.ramp, 1.0), ("damping", g.damping, 0.0)):
+            for key, value, default in (("stiffness", g.stiffness, "auto"), ("ramp", g.ramp, 0.5), ("damping", g.damping, 0.0)):
                 if value != default:
                     raise ValueError(f"ground.{key} = {value}: not used with ground.contact = 'constraint' "
                                      "(a barrier setting; remove it or use 'barrier')")
@@ -224,6 +237,12 @@ class Scene(_Section):
         return max(DEFAULT_POISSON_NEO_HOOKEAN, poisson_for_mach(self.velocity_nd, AUTO_MACH))
 
     @property
+    def stabilization(self) -> float:
+        """Resolved material.stabilization G: 'auto' = STABILIZATION_AUTO of the point generator."""
+        G = self.material.stabilization
+        return STABILIZATION_AUTO[self.lattice.points] if G == "auto" else float(G)
+
+    @property
     def scales(self) -> Scales:
         return Scales(self.ball.radius, self.youngs_modulus, self.density)
 
@@ -276,7 +295,7 @@ class Scene(_Section):
             "mass": sc.mass, "dilatational_wave_speed": cd, "shear_wave_speed": cs,
             "velocity_over_wave_speed": self.velocity / cd, "lattice_spacing": self.lattice_spacing,
             "smoothing_nd": self.smoothing_nd, "gel": self.ball.gel or "",
-            "ground_stiffness_resolved": self.ground_stiffness,
+            "ground_stiffness_resolved": self.ground_stiffness, "stabilization": self.stabilization,
         }
 
 

@@ -283,7 +283,7 @@ def build_terms(scene, model, chunk: int, dt_array):
     """The terms a scene enables, in application order: elastic, viscosity, gravity, ground, friction."""
     terms = []
     if scene.material.model == "neo-hookean":
-        elastic = NeoHookeanTerm(model, scene.material.stabilization)
+        elastic = NeoHookeanTerm(model, scene.stabilization)
     else:
         elastic = SpringTerm(model)
     terms.append(elastic)

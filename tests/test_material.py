@@ -83,7 +83,8 @@ def test_plane_wave_speed_matches_continuum(polar):
     # gives the long-wave speed, which must be the continuum c_d = sqrt((lam + 2 mu)/rho) or
     # c_s = sqrt(mu/rho).
     nu = 0.3
-    sim = build(make_scene(ball__poissons_ratio=nu, run__precision="float64", lattice__resolution=14))
+    sim = build(make_scene(ball__poissons_ratio=nu, run__precision="float64", lattice__resolution=14,
+                           lattice__points="cubic"))   # plane waves are eigenmodes of the interior lattice
     c1, k1 = wave_speed_on_lattice(sim, polar, 16)
     c2, k2 = wave_speed_on_lattice(sim, polar, 24)
     c0 = math.sqrt((c2**2 * k1**2 - c1**2 * k2**2) / (k1**2 - k2**2))
@@ -100,8 +101,10 @@ def checkerboard(lat):
 
 
 def test_hourglass_mode_zero_energy_without_stabilisation():
+    # the cubic lattice's checkerboard (the shells have no such mode: test_points.test_zero_energy_modes)
     for G, expect_zero in ((0.0, True), (0.1, False)):
-        sim = build(make_scene(material__stabilization=G, run__precision="float64", lattice__resolution=8))
+        sim = build(make_scene(material__stabilization=G, run__precision="float64", lattice__resolution=8,
+                               lattice__points="cubic"))
         lat = sim.model.lattice
         u = 1e-4 * lat.spacing * checkerboard(lat)
         f = elastic_forces(sim, lat.positions + u)
@@ -136,7 +139,7 @@ def test_hourglass_mode_stays_bounded_with_stabilisation():
     amps = {}
     for G in (0.0, 0.1):
         sim = build(make_scene(material__stabilization=G, lattice__resolution=10, impact__velocity_ratio=0.01,
-                               run__precision="float64"))
+                               run__precision="float64", lattice__points="cubic"))
         lat = sim.model.lattice
         v0 = 1e-3 * sim.scene.scales.velocity * checkerboard(lat)
         rec, x, X = free_ball(sim, v0=v0, duration_nd=3.0)

@@ -134,9 +134,9 @@ def test_nearly_incompressible_pancake_is_stable():
 def test_ground_stiffness_auto_is_the_rigid_floor_limit():
     # A rigid floor: F(t) must not depend on the ground stiffness once the ground is no softer
     # than the gel itself. 'auto' = rho c_d^2 / E (the P-wave modulus, 167 E at nu = 0.499);
-    # x4 or /4 change the smoothed F(t) only by the phase of the lattice ripple (measured 8-9 %
-    # L2 at resolution 8, V/Vc = 0.8), whereas the old soft ground (1 E) adds a contact-layer
-    # mode (period ~7 h/Vc) that changes it by 32 %. Bars: 15 % and 20 %.
+    # x4 changes the smoothed F(t) by 3.5 % L2 (shells, resolution 8, V/Vc = 0.8; 8-9 % on the
+    # aligned cubic lattice), whereas a soft ground (1 E) adds a contact-layer mode (period ~7 h/Vc)
+    # that changes it by 17 % (32 % with the old activation distance of h). Bars: 8 % and 12 %.
     def curve(**kw):
         return simulate(make_scene(impact__velocity_ratio=0.8, lattice__resolution=8, **kw))
     base = curve()
@@ -146,8 +146,8 @@ def test_ground_stiffness_auto_is_the_rigid_floor_limit():
 
     def l2(r):
         return relative_l2(*base.smoothed_nd(), *r.smoothed_nd())
-    assert l2(curve(ground__stiffness=4 * k)) < 0.15
-    assert l2(curve(ground__stiffness=1.0)) > 0.20
+    assert l2(curve(ground__stiffness=4 * k)) < 0.08
+    assert l2(curve(ground__stiffness=1.0)) > 0.12
 
 
 def test_constraint_contact_balances_momentum_and_only_dissipates():
@@ -166,12 +166,13 @@ def test_constraint_contact_balances_momentum_and_only_dissipates():
 
 
 def test_lattice_rotation():
-    # a cubic lattice turned by 90 degrees about z is the same lattice: the same F(t) up to float32
+    # (the cubic lattice; the shells' orientation independence is in test_points) a cubic lattice turned by 90 degrees about z is the same lattice: the same F(t) up to float32
     # summation order; a generic orientation keeps the conservation laws (impulse = M (V_in + V_out),
     # energy without damping, 1 % bars) and changes F_m only by the discretisation (15 % bar at
     # resolution 6, where the lattice ripple is 20-25 % rms of the peak; measured 11 %)
     def run(rot):
-        return simulate(make_scene(impact__velocity_ratio=0.5, lattice__resolution=6, lattice__rotation=rot))
+        return simulate(make_scene(impact__velocity_ratio=0.5, lattice__resolution=6, lattice__rotation=rot,
+                                   lattice__points="cubic"))
     base, quarter, generic = run([0, 0, 0]), run([0, 0, 90]), run([37, 23, 11])
     s0, f0 = base.smoothed_nd()
     s1, f1 = quarter.smoothed_nd()
