@@ -26,7 +26,6 @@ import time
 
 import numpy as np
 
-GAUSS = np.array([-1.0, 1.0]) / math.sqrt(3.0)
 
 
 def ogrid(R: float, n: int, core: float = 0.5):

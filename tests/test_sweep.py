@@ -42,6 +42,24 @@ def test_sweep_summary_and_resume(tmp_path):
     bar = sweep.execute(SCENE, pts[1:], tmp_path, "tiny", overrides=["analysis.prominence=0.99"], workers=1)
     assert bar[0]["reused"] and bar[0]["wall_time_s"] == rows[1]["wall_time_s"]
     assert bar[0]["n_peaks"] == 1
+    # a file made by other code (another commit, version, point generator or seed in its provenance)
+    # is never reused, even when its stored scene matches the current one after normalisation
+    import h5py as _h5
+
+    fresh = sweep.execute(SCENE, pts[:1], tmp_path, "tiny", workers=1)   # this scene's file again
+    assert not fresh[0]["reused"] and sweep.execute(SCENE, pts[:1], tmp_path, "tiny", workers=1)[0]["reused"]
+    f0 = fresh[0]["file"]
+    with _h5.File(f0, "r+") as f:
+        f["parameters"].attrs["provenance_git_commit"] = "0" * 40
+    stale = sweep.execute(SCENE, pts[:1], tmp_path, "tiny", workers=1)
+    assert not stale[0]["reused"]
+    with _h5.File(f0, "r") as f:
+        from gelparticles.provenance import provenance
+        from gelparticles.scene import Scene
+
+        want = provenance(Scene.from_toml_text(SCENE))
+        assert f["parameters"].attrs["provenance_git_commit"] == want["git_commit"]
+        assert f["parameters"].attrs["provenance_points"] == want["points"] == "shells"
 
 
 def test_killed_run_is_not_a_result(tmp_path):
