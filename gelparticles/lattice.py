@@ -190,7 +190,7 @@ def _patch_residual(X, V, pairs, w):
 
 
 def patch_weights(X: np.ndarray, V: np.ndarray, pairs: np.ndarray, interior: np.ndarray,
-                  iterations: int = 12) -> tuple[np.ndarray, float, float]:
+                  iterations: int = 8) -> tuple[np.ndarray, float, float]:
     """Symmetric bond weights w_ij (P,) that make the correspondence model pass the patch test on
     irregular points: a uniform stress then exerts no force on an interior particle,
         r_i = sum_j w_ij V_j (K_i^-1 + K_j^-1) xi_ij = 0   for every interior i
@@ -219,9 +219,58 @@ def patch_weights(X: np.ndarray, V: np.ndarray, pairs: np.ndarray, interior: np.
                 vals.append(c[m, d])
         C = sp.csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
                           shape=(3 * int(interior.sum()), len(pairs)))
-        w = w + lsqr(C, -r[interior].reshape(-1), atol=1e-12, btol=1e-12, iter_lim=3000)[0]
+        w = w + lsqr(C, -r[interior].reshape(-1), atol=1e-8, btol=1e-8, iter_lim=1000)[0]
     r, _, _ = _patch_residual(X, V, pairs, w)
     return w, r0, float(np.abs(r[interior]).max())
+
+
+#: Bumped whenever patch_weights changes what it returns (invalidates cached weights).
+_WEIGHTS_VERSION = "patch-weights-1"
+
+
+def weights_cache_dir():
+    """Where patch-test weights are cached: $GELPARTICLES_CACHE, else ~/.cache/gelparticles
+    (None if it cannot be created: the weights are then recomputed for every build)."""
+    import os
+    from pathlib import Path
+
+    d = Path(os.environ.get("GELPARTICLES_CACHE") or Path.home() / ".cache" / "gelparticles")
+    try:
+        d.mkdir(parents=True, exist_ok=True)
+    except OSError:
+        return None
+    return d
+
+
+def _cached_patch_weights(X, V, pairs, interior):
+    """patch_weights, cached on disk under a hash of the exact inputs (points, volumes, pairs,
+    interior mask and the algorithm's version): a sweep or a second run of one scene pays for the
+    weights once (seconds at resolution 12, about a minute at 24)."""
+    import hashlib
+    import os
+
+    key = hashlib.sha256()
+    for a in (X, V, pairs, interior):
+        key.update(np.ascontiguousarray(a).tobytes())
+    key.update(_WEIGHTS_VERSION.encode())
+    d = weights_cache_dir()
+    path = d / f"{key.hexdigest()[:32]}.npz" if d is not None else None
+    if path is not None and path.exists():
+        try:
+            with np.load(path) as z:
+                if len(z["w"]) == len(pairs):
+                    return z["w"], float(z["r0"]), float(z["r1"])
+        except (OSError, ValueError, KeyError):
+            pass
+    w, r0, r1 = patch_weights(X, V, pairs, interior)
+    if path is not None:
+        tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp.npz")
+        try:
+            np.savez(tmp, w=w, r0=r0, r1=r1)
+            os.replace(tmp, path)
+        except OSError:
+            pass
+    return w, r0, r1
 
 
 def build_lattice(radius: float, resolution: int, horizon: float, project_surface: bool = True,
@@ -238,7 +287,7 @@ def build_lattice(radius: float, resolution: int, horizon: float, project_surfac
         x, vols, surface, ijk = x[order], vols[order], surface[order], ijk[order]
         pairs = cKDTree(x).query_pairs(horizon * h * (1 + 1e-9), output_type="ndarray")
         interior = np.linalg.norm(x, axis=1) <= radius - horizon * h
-        w, r0, r1 = patch_weights(x, vols, pairs, interior)
+        w, r0, r1 = _cached_patch_weights(x, vols, pairs, interior)
         if w.min() <= 0:
             raise ValueError(f"lattice.points = 'shells': a bond weight {w.min():.3g} <= 0 at resolution "
                              f"{resolution}; raise lattice.horizon")

@@ -36,10 +36,11 @@ def poisson_for_mach(velocity_nd: float, mach: float) -> float:
     return (-(P - 1.0) + math.sqrt((P - 1.0) ** 2 + 8.0 * P * (P - 1.0))) / (4.0 * P)
 
 
-#: material.stabilization = "auto" by point generator: the G whose free-ball l = 2 frequency is
-#: nearest Lamb's at nu = 0.499 (shells: -1.6 / -0.5 / +0.7 % at G = 0.1 / 0.3 / 1, resolution 12;
-#: cubic: -0.8 % at 0.1, +1.2 % at 1; docs/validation.md).
-STABILIZATION_AUTO = {"shells": 0.3, "cubic": 0.1}
+#: material.stabilization = "auto" by point generator. Shells: G = 1, the value whose smoothed F(t)
+#: at resolution 12 is nearest the continuum (studies/axisym_fe.py: 5.4 % L2 at V/Vc = 0.8 against
+#: 7.0 % at G = 0.3 and 5.7 % at G = 2) with the free ball's l = 2 frequency within 0.7 % of Lamb's
+#: (-1.6 / -0.5 / +0.7 % at G = 0.1 / 0.3 / 1). Cubic: 0.1 (l = 2 within 0.8 %; +1.2 % at G = 1).
+STABILIZATION_AUTO = {"shells": 1.0, "cubic": 0.1}
 
 
 class SceneError(ValueError):
@@ -81,8 +82,8 @@ class Lattice(_Section):
 class Material(_Section):
     model: Literal["neo-hookean", "spring"] = "neo-hookean"
     stabilization: float | Literal["auto"] = Field(
-        "auto", description="zero-energy-mode control G (Silling 2017), 0 to 10; 'auto' = 0.3 on shells, 0.1 on "
-                            "the cubic lattice (the values whose l = 2 mode of the free ball is closest to Lamb's)")
+        "auto", description="zero-energy-mode control G (Silling 2017), 0 to 10; 'auto' = 1 on shells, 0.1 on "
+                            "the cubic lattice (docs/convergence.md)")
     viscosity: float = Field(0.0, ge=0, description="Kelvin-Voigt viscosity eta [Pa s] (0 = no damping)")
 
 

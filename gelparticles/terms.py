@@ -124,8 +124,8 @@ class ViscosityTerm(Term):
 class GroundContactTerm(Term):
     """Barrier ground at z = 0 (kernels/contact.py).
 
-    kappa = ground.stiffness x E h / 1.19 [N/m] (a pressure ground.stiffness x E holds a particle
-    centre at h/2, the nominal surface); activation distance g_hat = ground.ramp x h [m].
+    kappa = ground.stiffness x E h / 1.19 [N/m]; activation distance g_hat = ground.ramp x h [m]
+    (h/2 by default: the ball's nominal surface, h/2 beyond the outer particle centres).
     Buffers: fn (N,) [N] normal force per particle, e_c (N,) [J]; ground_force (C,) [N] the summed
     reaction per step of the current chunk; dt_next (1,) [s] step proposed by the contacts;
     w2_el (1,) [1/s^2] elastic part of omega_max^2 (written by the integrator).
@@ -156,16 +156,16 @@ class GroundContactTerm(Term):
 
     @property
     def nominal_stiffness(self) -> float:
-        """Barrier stiffness at x = 1/2 (a contact pressure ground.stiffness x E) [N/m]."""
+        """Barrier stiffness at x = 1/2 [N/m] (the initial step estimate adds it to the elastic omega^2)."""
         return self.stiffness_at(0.5)
 
     @property
     def working_stiffness(self) -> float:
         """Barrier stiffness at the height where it carries a contact pressure E on a particle's
-        h^2 [N/m]: the adaptive step's floor. (For ground.stiffness = 1 that height is h/2, the
-        nominal one; for the stiff default, 167 E, it is 0.95 g_hat, where the barrier is 20x
-        softer than at h/2: a floor at h/2 would cut every step by ~1.8x for a stiffness no particle
-        feels. Particles pressed deeper propose their own, smaller step.)"""
+        h^2 [N/m]: the adaptive step's floor. (For the stiff default, 167 E, that height is
+        0.93-0.95 g_hat, where the barrier is ~20x softer than at g_hat/2: a floor there would cut
+        every step for a stiffness no particle feels. Particles pressed deeper propose their own,
+        smaller step.)"""
         from scipy.optimize import brentq
 
         h = self.spacing

@@ -4,10 +4,12 @@ Normal force: the IPC-style log barrier (Li et al. 2020) on the height g = z_i o
 centre, active below the activation distance g_hat = ramp x h:
     b(g) = -(g - g_hat)^2 ln(g / g_hat),  U_i = kappa b(g),  x = g / g_hat,
     f_n = -kappa db/dg = kappa g_hat [ (1 - x)^2 / x - 2 (1 - x) ln x ]   for 0 < x < 1
-It ramps in smoothly (C2 at g = g_hat) over a distance of order h, so a lattice touching down
-gives a smooth summed F(t), and it grows without bound as g -> 0: no particle can pass through the
-ground with a stable step. With kappa = E h / 1.19 a contact pressure E holds a particle at
-x = 1/2, i.e. the ball's surface (particle centres + h/2) sits on the ground.
+It ramps in smoothly (C2 at g = g_hat) over the activation distance g_hat (ground.ramp x h, h/2 by
+default: the ball's nominal surface, h/2 beyond the outer particle centres), so particles touching
+down give a smooth summed F(t), and it grows without bound as g -> 0: no particle can pass through
+the ground with a stable step. kappa = ground.stiffness x E h / 1.19 (the stiffness of the
+gel's P-wave modulus by default): with g_hat = h/2 a contact pressure E holds a particle centre at
+0.47 h, the ball's surface on the ground.
 The barrier stiffness k = kappa b''(g) = kappa (-2 ln x + 4 (1-x)/x + (1-x)^2/x^2) grows without
 bound too, so each touching particle proposes a stable step for the next step, ``dt_next``
 (atomic min): dt_1 = safety 2 / sqrt(w_el^2 + k(g)/m) from its current height, then the same at the

@@ -171,11 +171,36 @@ def asymmetry():
               f"{r['restitution']:.3f} | {r['contact_time_nd']:.3g} |")
 
 
+def continuum():
+    d = load("continuum_study.json")
+    if not d:
+        return
+    print("| V/Vc | run | nu | L2 to FE (finest) | L2 to particle res 24 | F_m/Fc | at s | peaks (5 % bar) | class | steps | wall [s] | energy error |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+    for blk in d["velocities"]:
+        v = blk["velocity_nd"]
+        for r in blk["rows"]:
+            tag = f"FE {r['cells']} cells" if r["kind"] == "fe" else f"particles, res {r['resolution']}"
+            nu = f(r.get("poissons_ratio"), "{:.5g}") if r["kind"] != "fe" else "0.499"
+            print(f"| {v:.3g} | {tag} | {nu} | {f(r['l2_to_fe'], '{:.3f}')} | {f(r['l2_to_finest_particle'], '{:.3f}')} | "
+                  f"{r['f_max_nd']:.3f} | {r['t_max_nd']:.2f} | {r['n_peaks']} | {r['classification']} | {r['steps']} | "
+                  f"{r['wall_s']:.3g} | {f(r['energy_error'], '{:.1e}')} |")
+        if blk.get("fe_failed_cells"):
+            print(f"| {v:.3g} | FE {', '.join(map(str, blk['fe_failed_cells']))} cells | — | mesh tangled in the pancake (no reference) | | | | | | | | |")
+    print("\n| V/Vc | set (resolution 12) | runs | worst L2 to the mean | median | peaks (5 % bar) |")
+    print("|---|---|---|---|---|---|")
+    for blk in d["velocities"]:
+        for name, st in blk["sets"].items():
+            print(f"| {blk['velocity_nd']:.3g} | {name} | {st['count']} | {st['worst_l2_to_mean']:.3f} | "
+                  f"{st['median_l2_to_mean']:.3f} | {', '.join(map(str, st['n_peaks']))} |")
+
+
 if __name__ == "__main__":
     for title, fn in (("convergence", lambda: (convergence("convergence_v0.3.json"), convergence("convergence_v1.5.json"),
                                                convergence("convergence_horizon_material_v0.3.json"))),
                       ("nu", nu_study), ("stability", stability), ("bench", bench), ("contact", contact), ("orientation", orientation),
                       ("critical", lambda: [critical(n) for n in sorted(os.listdir(D)) if n.startswith("critical_")]),
-                      ("late_hill", late_hill), ("figures", figures), ("asymmetry", asymmetry)):
+                      ("late_hill", late_hill), ("figures", figures), ("asymmetry", asymmetry),
+                      ("continuum", continuum)):
         print(f"\n<!-- {title} -->")
         fn()

@@ -37,10 +37,12 @@ CASES = {
 }
 
 
+@pytest.mark.parametrize("points", ["shells", "cubic"])
 @pytest.mark.parametrize("name", list(CASES))
-def test_homogeneous_deformation_gives_analytic_stress(name):
+def test_homogeneous_deformation_gives_analytic_stress(name, points):
     F = CASES[name]
-    sim = build(make_scene(ball__poissons_ratio=0.49, run__precision="float64", lattice__resolution=4))
+    sim = build(make_scene(ball__poissons_ratio=0.49, run__precision="float64", lattice__resolution=4,
+                           lattice__points=points))
     E = sim.scene.youngs_modulus
     X = sim.model.lattice.positions
     elastic_forces(sim, X @ F.T)

@@ -146,17 +146,21 @@ def test_zero_energy_modes():
 
 def test_orientation_and_seed_independence():
     # Shells have no lattice planes: turning the ball or drawing other shell rotations changes the
-    # smoothed F(t) only by the discretisation noise. Resolution 6, V/Vc = 0.5 (CI size); measured
-    # worst L2 to the mean 2-3 % here (1.75 % at resolution 12, V/Vc = 0.8, docs/convergence.md);
-    # the cubic lattice aligned vs turned differs by ~9 % at this resolution. Bar 6 %.
-    runs = []
-    for rot, seed in (([0.0, 0.0, 0.0], 0), ([37.0, 23.0, 11.0], 0), ([0.0, 0.0, 0.0], 1), ([53.0, 17.0, 29.0], 2)):
-        r = simulate(make_scene(impact__velocity_ratio=0.5, lattice__resolution=6, lattice__rotation=rot,
-                                lattice__seed=seed))
+    # smoothed F(t) only by the discretisation noise. Resolution 8, V/Vc = 0.5 (CI size): measured
+    # worst L2 to the mean of the four runs 2.8 % (shells), 6.8 % for the same turns of the cubic
+    # lattice, whose aligned and turned runs differ by ~12 %. Bars: 4.5 % and 9 %.
+    def curve(points, rot, seed=0):
+        r = simulate(make_scene(impact__velocity_ratio=0.5, lattice__resolution=8, lattice__rotation=rot,
+                                lattice__seed=seed, lattice__points=points))
         s, f = r.smoothed_nd()
-        runs.append((s - r.touch_time_nd, f))
+        return s - r.touch_time_nd, f
+    runs = [curve("shells", rot, seed) for rot, seed in
+            (([0.0, 0.0, 0.0], 0), ([37.0, 23.0, 11.0], 0), ([0.0, 0.0, 0.0], 1), ([53.0, 17.0, 29.0], 2))]
     s0 = runs[0][0]
     F = np.array([np.interp(s0, s, f, left=0, right=0) for s, f in runs])
     mean = F.mean(axis=0)
     errs = [relative_l2(s0, mean, s0, f) for f in F]
-    assert max(errs) < 0.06, errs
+    assert max(errs) < 0.045, errs
+    # the same test on the cubic lattice fails: its F(t) depends on the orientation
+    aligned, turned = curve("cubic", [0.0, 0.0, 0.0]), curve("cubic", [37.0, 23.0, 11.0])
+    assert relative_l2(*aligned, *turned) > 0.09
