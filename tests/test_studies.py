@@ -77,3 +77,24 @@ def test_single_to_double_peak_transition():
     t1, t2 = s["peak_times_nd"][0], s["peak_times_nd"][-1]
     between = f[(t > t1) & (t < t2)].min()
     assert between < 0.25 * s["peak_forces_nd"][0]
+
+
+def test_low_speed_run_has_one_peak_by_the_default_rule():
+    # V/Vc = 0.26 (the paper's single-peak Fig. 2a) with the default 5 % bar and 0.33 tau_c window at
+    # resolution 12, the shipped scenes' default: one peak (the continuum's answer too,
+    # studies/axisym_fe.py); at resolution 8-10 a bump on the rising branch still passes the bar.
+    r = simulate(make_scene(impact__velocity_ratio=0.26, lattice__resolution=12))
+    s = r.summary()
+    assert s["n_peaks"] == 1, s["peak_forces_nd"]
+    assert s["classification"] in ("single", "shoulder")
+
+
+def test_first_peak_follows_the_affine_model_in_the_pancake():
+    # Fig. 3: above V/Vc ~ 1.3 the first peak follows the affine model (Eqs. 9-11, F = (4 pi/3) Fc
+    # alpha''), not Hertz. V/Vc = 1.5 at resolution 10: measured 7.96 against affine 7.88 (+1 %) and
+    # Hertz 5.53; 10 % bar (the first peak converges from above, ~3 % per resolution step).
+    from gelparticles.reduced import affine_impact, hertz_impact
+
+    s = simulate(make_scene(impact__velocity_ratio=1.5, lattice__resolution=10)).summary()
+    assert s["peak_force_nd"] == pytest.approx(affine_impact(1.5).peak_force_nd, rel=0.10)
+    assert s["peak_force_nd"] > 1.25 * hertz_impact(1.5).peak_force_nd
