@@ -148,9 +148,10 @@ def build(scene: Scene) -> Simulation:
     fixed = float(run.dt) if run.dt else 0.0
     dt0 = fixed if fixed > 0 else run.safety * dt_crit
     dt_array.assign(np.array([dt0]))
-    # place the ball just above the activation height: lowest particle at g_hat + 1e-3 h
+    # place the ball above the activation height: lowest particle at 2 g_hat + 1e-3 h, so that the
+    # contact's step proposals (active within 2 g_hat) see every particle before it meets the barrier
     zmin = lat.positions[:, 2].min()
-    z_c = ground.g_hat + 1e-3 * model.spacing - zmin
+    z_c = 2.0 * ground.g_hat + 1e-3 * model.spacing - zmin
     state = State.at_rest(model, offset=(0.0, 0.0, z_c), velocity=(0.0, 0.0, -scene.velocity))
     n_rows = CHUNK // run.observe_every + 2
     init = np.zeros((n_rows, len(OBS_NAMES)))

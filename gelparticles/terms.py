@@ -246,18 +246,22 @@ class GravityTerm(Term):
 
 
 def stable_frequency_sq(model, elastic_terms, iterations: int = 60, seed: int = 0) -> float:
-    """Largest eigenvalue of M^{-1} K [1/s^2] of the elastic operator at the reference state, by
-    power iteration on finite differences of the force (K u ~ -(f(X + eps u) - f(X)) / eps).
+    """Largest eigenvalue of M^{-1} K [1/s^2] of the elastic operator at the reference state.
 
-    Power iteration approaches the largest eigenvalue from below; the returned value is the
-    Rayleigh quotient of the last iterate (a lower bound; see README on the safety factor).
+    K is applied matrix-free by finite differences of the force, K u ~ -(f(X + s u) - f(X)) / s
+    (s scaled so that the largest displacement is 1e-3 h), and the largest eigenvalue of the
+    symmetric M^{-1/2} K M^{-1/2} is found by ARPACK's Lanczos iteration (scipy ``eigsh``), which
+    converges in a few dozen force evaluations where power iteration can stall on the irregular
+    spectrum of an irregular point set (a stiff mode localised on a few particles). If ARPACK does
+    not converge, the best of its estimate and ``iterations`` power iterations is returned (a lower
+    bound; see README on the safety factor).
     """
+    from scipy.sparse.linalg import ArpackNoConvergence, LinearOperator, eigsh
+
     from .model import State
 
     lat = model.lattice
     eps = 1e-3 * model.spacing
-    rng = np.random.default_rng(seed)
-    u = rng.choice([-1.0, 1.0], size=(model.count, 3))
     st = State.at_rest(model)
     vec3 = wp.types.vector(3, model.scalar)
 
@@ -270,12 +274,32 @@ def stable_frequency_sq(model, elastic_terms, iterations: int = 60, seed: int = 
 
     f0 = force(lat.positions)
     m = model.density * lat.volumes[:, None]
+    msq = np.sqrt(np.repeat(m[:, 0], 3))
+
+    def K(u):
+        scale = eps / max(np.abs(u).max(), 1e-300)
+        return -(force(lat.positions + scale * u) - f0) / scale
+
+    def matvec(v):
+        v = np.asarray(v).reshape(-1)
+        return (K((v / msq).reshape(-1, 3)).reshape(-1)) / msq
+
+    n3 = 3 * model.count
+    rng = np.random.default_rng(seed)
+    start = rng.choice([-1.0, 1.0], size=n3)
     lam = 0.0
-    for _ in range(iterations):
-        u /= np.sqrt((u * u).sum())
-        Ku = -(force(lat.positions + eps * u) - f0) / eps
-        lam = float((u * Ku).sum() / (u * m * u).sum())
-        u = Ku / m
+    try:
+        op = LinearOperator((n3, n3), matvec=matvec, dtype=np.float64)
+        lam = float(eigsh(op, k=1, which="LA", v0=start, tol=1e-4, ncv=min(n3 - 1, 32),
+                          maxiter=20 * n3, return_eigenvectors=False)[0])
+    except ArpackNoConvergence as err:
+        lam = float(err.eigenvalues[0]) if len(err.eigenvalues) else 0.0
+        u = start.reshape(-1, 3)
+        for _ in range(iterations):
+            u = u / np.sqrt((u * u).sum())
+            Ku = K(u)
+            lam = max(lam, float((u * Ku).sum() / (u * m * u).sum()))
+            u = Ku / m
     return lam
 
 
