@@ -63,6 +63,9 @@ def test_plot_command_draws_file(tmp_path):
 
 
 def test_sigint_leaves_a_valid_file(tmp_path):
+    from gelparticles.lattice import build_lattice
+
+    build_lattice(0.025, 12, 2.0, points="shells")   # the run's patch-test weights, cached: it builds fast
     out = tmp_path / "int.h5"
     cmd = [sys.executable, "-m", "gelparticles.cli", "run", "scenes/fig2d_A6B6_6.0ms.toml", "--set", "lattice.resolution=12",
            "--set", "run.duration=1.0", "--out", str(out)]
