@@ -127,15 +127,23 @@ def build(scene: Scene) -> Simulation:
             from .scene import SceneError
 
             raise SceneError(f"run.device = {device!r}: no CUDA device available (use \"cpu\")")
-    lat = build_lattice(scene.ball.radius, scene.lattice.resolution, scene.lattice.horizon,
-                        points=scene.lattice.points, seed=scene.lattice.seed)
+    from .scene import SceneError
+
+    try:
+        lat = build_lattice(scene.ball.radius, scene.lattice.resolution, scene.lattice.horizon,
+                            points=scene.lattice.points, seed=scene.lattice.seed)
+    except ValueError as err:       # a point set the model cannot use: one line naming the key
+        raise SceneError(str(err)) from None
     if any(scene.lattice.rotation):
         # a rigid rotation of the reference ball about its centre (bonds and volumes unchanged)
         from scipy.spatial.transform import Rotation
 
         rot = Rotation.from_euler("xyz", scene.lattice.rotation, degrees=True).as_matrix()
         lat.positions[:] = lat.positions @ rot.T
-    model = build_model(lat, scene.youngs_modulus, scene.density, scene.poissons_ratio, device, run.precision)
+    try:
+        model = build_model(lat, scene.youngs_modulus, scene.density, scene.poissons_ratio, device, run.precision)
+    except ValueError as err:
+        raise SceneError(f"lattice.horizon = {scene.lattice.horizon}: {err}") from None
     k = kernels_loader.get(model.scalar)
     dt_array = wp.zeros(1, dtype=model.scalar, device=device)
     elastic, ground, terms = build_terms(scene, model, CHUNK, dt_array)

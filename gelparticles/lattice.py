@@ -203,6 +203,8 @@ def patch_weights(X: np.ndarray, V: np.ndarray, pairs: np.ndarray, interior: np.
     from scipy.sparse.linalg import lsqr
 
     w = np.ones(len(pairs))
+    if not interior.any():          # a ball too small for an interior: nothing to correct
+        return w, 0.0, 0.0
     idx = -np.ones(len(X), dtype=np.int64)
     idx[interior] = np.arange(int(interior.sum()))
     r0 = None
@@ -286,6 +288,14 @@ def build_lattice(radius: float, resolution: int, horizon: float, project_surfac
         order = np.argsort(_morton_key(ijk), kind="stable")
         x, vols, surface, ijk = x[order], vols[order], surface[order], ijk[order]
         pairs = cKDTree(x).query_pairs(horizon * h * (1 + 1e-9), output_type="ndarray")
+        xi = x[pairs[:, 1]] - x[pairs[:, 0]]
+        outer = xi[:, :, None] * xi[:, None, :]
+        K = np.zeros((len(x), 3, 3))
+        np.add.at(K, pairs[:, 0], vols[pairs[:, 1]][:, None, None] * outer)
+        np.add.at(K, pairs[:, 1], vols[pairs[:, 0]][:, None, None] * outer)
+        if np.any(np.linalg.det(K) <= 1e-12 * (horizon * h) ** 6 * h ** 6):
+            raise ValueError(f"lattice.horizon = {horizon}: a particle has coplanar neighbours (degenerate shape "
+                             f"tensor) at lattice.resolution = {resolution}; raise lattice.horizon")
         interior = np.linalg.norm(x, axis=1) <= radius - horizon * h
         w, r0, r1 = _cached_patch_weights(x, vols, pairs, interior)
         if w.min() <= 0:

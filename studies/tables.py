@@ -195,12 +195,32 @@ def continuum():
                   f"{st['median_l2_to_mean']:.3f} | {', '.join(map(str, st['n_peaks']))} |")
 
 
+def peaks():
+    """The 5 % rule's verdict at resolution 12 against resolution 24 (default model)."""
+    a, b = load("peaks_res12_sweep.json"), load("peaks_res24_sweep.json")
+    if not a:
+        return
+    fine = {round(r["velocity_nd"], 6): r for r in (b or {}).get("runs", [])}
+    print("| V/Vc | res 12: class | peaks | peak times t/tau_c | res 24: class | peaks | peak times t/tau_c |")
+    print("|---|---|---|---|---|---|---|")
+    for r in a["runs"]:
+        q = fine.get(round(r["velocity_nd"], 6))
+        tail = (f"{q['classification']} | {q['n_peaks']} | {', '.join(f'{x:.2f}' for x in q['peak_times_nd'])}"
+                if q else "— | — | —")
+        print(f"| {r['velocity_nd']:.3g} | {r['classification']} | {r['n_peaks']} | "
+              f"{', '.join(f'{x:.2f}' for x in r['peak_times_nd'])} | {tail} |")
+    for v, q in sorted(fine.items()):
+        if not any(abs(r["velocity_nd"] - v) < 1e-6 for r in a["runs"]):
+            print(f"| {v:.3g} | — | — | — | {q['classification']} | {q['n_peaks']} | "
+                  f"{', '.join(f'{x:.2f}' for x in q['peak_times_nd'])} |")
+
+
 if __name__ == "__main__":
     for title, fn in (("convergence", lambda: (convergence("convergence_v0.3.json"), convergence("convergence_v1.5.json"),
                                                convergence("convergence_horizon_material_v0.3.json"))),
                       ("nu", nu_study), ("stability", stability), ("bench", bench), ("contact", contact), ("orientation", orientation),
                       ("critical", lambda: [critical(n) for n in sorted(os.listdir(D)) if n.startswith("critical_")]),
                       ("late_hill", late_hill), ("figures", figures), ("asymmetry", asymmetry),
-                      ("continuum", continuum)):
+                      ("continuum", continuum), ("peaks", peaks)):
         print(f"\n<!-- {title} -->")
         fn()
