@@ -91,6 +91,7 @@ class Simulation:
             "scene": s.name, "resolved": r, "material": s.material.model,
             "dt_silling_askari": silling_askari_dt(self.model),
             "resolution": s.lattice.resolution, "horizon": s.lattice.horizon,
+            "points": s.lattice.points, "seed": s.lattice.seed,
             "particles": self.model.count, "bonds": self.model.lattice.bond_count,
             "dt": self.dt0, "dt_critical": self.dt_crit, "dt_nd": self.dt0 / tau,
             "safety": s.run.safety, "adaptive": self.adaptive, "estimated_steps": est_steps,
