@@ -164,3 +164,32 @@ def test_orientation_and_seed_independence():
     # the same test on the cubic lattice fails: its F(t) depends on the orientation
     aligned, turned = curve("cubic", [0.0, 0.0, 0.0]), curve("cubic", [37.0, 23.0, 11.0])
     assert relative_l2(*aligned, *turned) > 0.09
+
+
+def test_p_wave_speed_on_shells_at_nu_0499():
+    # A longitudinal plane wave u = a e_x sin(k X_x) in the interior of the shell ball at nu = 0.499:
+    # omega(k)^2 from the interior Rayleigh quotient -sum f.u / sum m u^2 at wavelengths 16 h and 24 h,
+    # Richardson-extrapolated in k^2 (omega^2 = c^2 k^2 (1 - beta k^2)), must be the continuum
+    # c_d = sqrt((lambda + 2 mu)/rho): the ball honours its bulk modulus in an inhomogeneous
+    # deformation. Measured -0.14 % at resolution 14 (cubic lattice at nu = 0.3: test_material);
+    # neglected O(k^4): 1.5 % bar.
+    from gelparticles.materials import wave_speeds
+
+    nu = 0.499
+    sim = build(make_scene(ball__poissons_ratio=nu, run__precision="float64", lattice__resolution=14))
+    lat = sim.model.lattice
+    h, X = lat.spacing, lat.positions
+    inner = np.linalg.norm(X, axis=1) < R - 4.5 * h
+    speeds = []
+    for wavelength_h in (16, 24):
+        k = 2 * math.pi / (wavelength_h * h)
+        u = 1e-4 * h * np.sin(k * X[:, 0])[:, None] * np.array([1.0, 0.0, 0.0])[None, :]
+        f = elastic_forces(sim, X + u)
+        m = sim.scene.density * lat.volumes[inner][:, None]
+        w2 = -(f[inner] * u[inner]).sum() / (m * u[inner] ** 2).sum()
+        speeds.append((math.sqrt(w2) / k, k))
+    (c1, k1), (c2, k2) = speeds
+    c0 = math.sqrt((c2**2 * k1**2 - c1**2 * k2**2) / (k1**2 - k2**2))
+    cd, _ = wave_speeds(sim.scene.youngs_modulus, sim.scene.density, nu)
+    assert c0 == pytest.approx(cd, rel=0.015)
+    assert abs(c2 - cd) < abs(c1 - cd)          # the longer wave is the closer one
