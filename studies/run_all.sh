@@ -28,7 +28,7 @@ critical_res12() { crit critical_res12 12 0.5,0.8,1.1,1.5; }
 critical_res16() { crit critical_res16 16 0.5,0.8,1.1,1.5; }
 peaks_res12() { log "peaks res12"; gelparticles sweep $S --velocity 0.2,0.4,0.6,0.8,1.0,1.2,1.4,1.6,1.8,2.0 \
       --set lattice.resolution=12 --workers 1 --out out/peaks_res12 --json > docs/data/peaks_res12_sweep.json; }
-peaks_res24() { log "peaks res24"; gelparticles sweep $S --velocity 0.5,1.0,1.2 \
+peaks_res24() { log "peaks res24"; gelparticles sweep $S --velocity 0.5,1.0,1.12,1.2 \
       --set lattice.resolution=24 --workers 1 --out out/peaks_res24 --json > docs/data/peaks_res24_sweep.json; }
 figures() { log "figures"; gelparticles figures --resolution 12 --velocity 0.05:3.0:16 --out docs/figures --workers 1 \
       --set analysis.prominence=0.15 --json > docs/data/figures.json; }

@@ -196,23 +196,26 @@ def continuum():
 
 
 def peaks():
-    """The 5 % rule's verdict at resolution 12 against resolution 24 (default model)."""
+    """The 5 % rule's verdict and the rule-free late-hill depth at resolution 12 against 24."""
     a, b = load("peaks_res12_sweep.json"), load("peaks_res24_sweep.json")
     if not a:
         return
     fine = {round(r["velocity_nd"], 6): r for r in (b or {}).get("runs", [])}
-    print("| V/Vc | res 12: class | peaks | peak times t/tau_c | res 24: class | peaks | peak times t/tau_c |")
-    print("|---|---|---|---|---|---|---|")
-    for r in a["runs"]:
-        q = fine.get(round(r["velocity_nd"], 6))
-        tail = (f"{q['classification']} | {q['n_peaks']} | {', '.join(f'{x:.2f}' for x in q['peak_times_nd'])}"
-                if q else "— | — | —")
-        print(f"| {r['velocity_nd']:.3g} | {r['classification']} | {r['n_peaks']} | "
-              f"{', '.join(f'{x:.2f}' for x in r['peak_times_nd'])} | {tail} |")
-    for v, q in sorted(fine.items()):
-        if not any(abs(r["velocity_nd"] - v) < 1e-6 for r in a["runs"]):
-            print(f"| {v:.3g} | — | — | — | {q['classification']} | {q['n_peaks']} | "
-                  f"{', '.join(f'{x:.2f}' for x in q['peak_times_nd'])} |")
+    coarse = {round(r["velocity_nd"], 6): r for r in a["runs"]}
+    crit = load("critical_res12.json")
+    for r in (crit or {}).get("runs", []):
+        coarse.setdefault(round(r["velocity_nd"], 6), r)
+
+    def cells(r):
+        if r is None:
+            return "— | — | — | —"
+        return (f"{r['classification']} | {r['n_peaks']} | {', '.join(f'{x:.2f}' for x in r['peak_times_nd'])} | "
+                f"{r['late_hill_prominence']:.3f}")
+    print("| V/Vc | res 12: class | peaks | peak times t/tau_c | late-hill depth | res 24: class | peaks | "
+          "peak times t/tau_c | late-hill depth |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for v in sorted(set(coarse) | set(fine)):
+        print(f"| {v:.4g} | {cells(coarse.get(v))} | {cells(fine.get(v))} |")
 
 
 if __name__ == "__main__":
