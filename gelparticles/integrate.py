@@ -18,7 +18,7 @@ import warp as wp
 from . import kernels_loader
 from .lattice import build_lattice
 from .model import Model, State, build_model
-from .scene import Scene
+from .scene import Scene, SceneError
 from .terms import build_terms, stable_frequency_sq
 
 CHUNK = 256
@@ -125,11 +125,7 @@ def build(scene: Scene) -> Simulation:
     device = run.device
     if device != "cpu":
         if not any(str(d).startswith("cuda") for d in wp.get_devices()):
-            from .scene import SceneError
-
             raise SceneError(f"run.device = {device!r}: no CUDA device available (use \"cpu\")")
-    from .scene import SceneError
-
     try:
         lat = build_lattice(scene.ball.radius, scene.lattice.resolution, scene.lattice.horizon,
                             points=scene.lattice.points, seed=scene.lattice.seed)

@@ -169,17 +169,24 @@ def _csr(pairs: np.ndarray, n: int, values: np.ndarray | None = None):
     return offsets, both[:, 1].astype(np.int32), np.concatenate([values, values])[order]
 
 
+def pair_shape_tensors(X: np.ndarray, V: np.ndarray, pairs: np.ndarray, w: np.ndarray) -> np.ndarray:
+    """K_i = sum_j w_ij V_j xi_ij (x) xi_ij [m^5], (N, 3, 3), from unordered pairs (P, 2) with
+    weights w (P,) (the same tensor as model.shape_tensors, before the CSR lists exist)."""
+    xi = X[pairs[:, 1]] - X[pairs[:, 0]]
+    outer = xi[:, :, None] * xi[:, None, :]
+    K = np.zeros((len(X), 3, 3))
+    np.add.at(K, pairs[:, 0], (w * V[pairs[:, 1]])[:, None, None] * outer)
+    np.add.at(K, pairs[:, 1], (w * V[pairs[:, 0]])[:, None, None] * outer)
+    return K
+
+
 def _patch_residual(X, V, pairs, w):
     """r_i = sum_j w_ij V_j (K_i^-1 + K_j^-1) xi_ij (N, 3) and its derivatives by w_b at fixed K:
     ci (P, 3) for the first end of each pair, cj (P, 3) for the second. A uniform first
     Piola-Kirchhoff stress P gives the correspondence force f_i = V_i P r_i."""
     n = len(X)
     xi = X[pairs[:, 1]] - X[pairs[:, 0]]
-    outer = xi[:, :, None] * xi[:, None, :]
-    K = np.zeros((n, 3, 3))
-    np.add.at(K, pairs[:, 0], (w * V[pairs[:, 1]])[:, None, None] * outer)
-    np.add.at(K, pairs[:, 1], (w * V[pairs[:, 0]])[:, None, None] * outer)
-    Kinv = np.linalg.inv(K)
+    Kinv = np.linalg.inv(pair_shape_tensors(X, V, pairs, w))
     Axi = np.einsum("bij,bj->bi", Kinv[pairs[:, 0]] + Kinv[pairs[:, 1]], xi)
     ci = V[pairs[:, 1]][:, None] * Axi
     cj = -V[pairs[:, 0]][:, None] * Axi
@@ -288,11 +295,7 @@ def build_lattice(radius: float, resolution: int, horizon: float, project_surfac
         order = np.argsort(_morton_key(ijk), kind="stable")
         x, vols, surface, ijk = x[order], vols[order], surface[order], ijk[order]
         pairs = cKDTree(x).query_pairs(horizon * h * (1 + 1e-9), output_type="ndarray")
-        xi = x[pairs[:, 1]] - x[pairs[:, 0]]
-        outer = xi[:, :, None] * xi[:, None, :]
-        K = np.zeros((len(x), 3, 3))
-        np.add.at(K, pairs[:, 0], vols[pairs[:, 1]][:, None, None] * outer)
-        np.add.at(K, pairs[:, 1], vols[pairs[:, 0]][:, None, None] * outer)
+        K = pair_shape_tensors(x, vols, pairs, np.ones(len(pairs)))
         if np.any(np.linalg.det(K) <= 1e-12 * (horizon * h) ** 6 * h ** 6):
             raise ValueError(f"lattice.horizon = {horizon}: a particle has coplanar neighbours (degenerate shape "
                              f"tensor) at lattice.resolution = {resolution}; raise lattice.horizon")

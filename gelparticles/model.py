@@ -53,7 +53,7 @@ class Model:
     inv_mass: wp.array
     Kinv: wp.array
     K_host: np.ndarray
-    wvol: wp.array = None
+    wvol: wp.array
 
     @property
     def count(self) -> int:

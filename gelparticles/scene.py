@@ -168,7 +168,8 @@ class Scene(_Section):
         g = self.ground
         if g.contact == "constraint":
             # the barrier's keys mean nothing to the constraint: say so rather than ignore them
-            for key, value, default in (("stiffness", g.stiffness, "auto"), ("ramp", g.ramp, 0.5), ("damping", g.damping, 0.0)):
+            for key in ("stiffness", "ramp", "damping"):
+                value, default = getattr(g, key), Ground.model_fields[key].default
                 if value != default:
                     raise ValueError(f"ground.{key} = {value}: not used with ground.contact = 'constraint' "
                                      "(a barrier setting; remove it or use 'barrier')")
