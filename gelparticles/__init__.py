@@ -2,23 +2,16 @@
 
 Reduced models (Hertz, affine) live in ``gelparticles.reduced``; scenes in ``gelparticles.scene``.
 """
-__version__ = "0.1.0"
+from ._version import __version__
 
+from .result import Result  # noqa: E402
+from .runner import simulate  # noqa: E402
 from .scene import Scene, SceneError  # noqa: E402
 
 
-def simulate(scene, progress: bool = False, out=None):
-    """Run a scene (see gelparticles.result.simulate); returns a Result."""
-    from .result import simulate as _simulate
-
-    return _simulate(scene, progress=progress, out=out)
-
-
-def load(path):
+def load(path) -> Result:
     """Read a result file written by ``simulate(..., out=...)`` or ``Result.save``."""
-    from .result import Result
-
     return Result.load(path)
 
 
-__all__ = ["Scene", "SceneError", "simulate", "load", "__version__"]
+__all__ = ["Scene", "SceneError", "Result", "simulate", "load", "__version__"]

@@ -25,7 +25,8 @@ def run_case(resolution: int, repeats: int = 5, steps: int = 50, precision: str 
     import warp as wp
 
     from .scene import Scene
-    from .integrate import CHUNK, Stepper, build
+    from .build import CHUNK, build
+    from .stepper import Stepper
 
     scene = Scene.from_dict({"name": "bench", "ball": {"gel": "A10B4"}, "impact": {"velocity_ratio": 1.0},
                              "lattice": {"resolution": resolution}, "run": {"precision": precision, "device": device}})

@@ -9,6 +9,7 @@ import argparse
 import sys
 
 from . import jsonout
+from .paper import EXPERIMENT_CROSSOVER_ND, EXPERIMENT_SECOND_PEAK_ND
 from .scene import Scene, SceneError
 
 EXIT_USAGE = 2
@@ -99,7 +100,7 @@ SUMMARY_ORDER = ["status", "velocity_nd", "peak_force_nd", "peak_force_raw_nd", 
 def cmd_run(args) -> int:
     from pathlib import Path
 
-    from .integrate import WAVE_SPEED_WARN, build
+    from .build import WAVE_SPEED_WARN, build
 
     scene = _load_scene(args.scene, args.set)
     r = scene.resolved()
@@ -120,7 +121,7 @@ def cmd_run(args) -> int:
                 else:
                     print(f"{k:28s} {v}")
         return 0
-    from .result import simulate
+    from .runner import simulate
 
     out = args.out or str(Path("out") / f"{scene.name}.h5")
     res = simulate(scene, progress=not args.json and sys.stderr.isatty(), out=out)
@@ -240,7 +241,8 @@ def cmd_sweep(args) -> int:
     sweep.write_summary(rows, out_dir)
     c = critical_state()
     out.update({"out": str(out_dir), "affine_critical_velocity_nd": c.velocity_nd,
-                "experimental_crossover_nd": [0.66, 0.82], "experimental_second_peak_nd": 0.88})
+                "experimental_crossover_nd": list(EXPERIMENT_CROSSOVER_ND),
+                "experimental_second_peak_nd": EXPERIMENT_SECOND_PEAK_ND})
     if args.json:
         print(jsonout.dumps(out))
         return 0
@@ -253,7 +255,9 @@ def cmd_sweep(args) -> int:
         cv = out["critical_velocity_nd"]
         print("critical V*/Vc (simulation): " + (f"{cv:.4g} +- {out['critical_velocity_uncertainty_nd']:.2g}"
                                                 if cv else "not bracketed"))
-        print(f"  affine model: {c.velocity_nd:.3f}; experiment: shoulder 0.66-0.82, second peak 0.88; "
+        lo, hi = EXPERIMENT_CROSSOVER_ND
+        print(f"  affine model: {c.velocity_nd:.3f}; experiment: shoulder {lo}-{hi}, second peak "
+              f"{EXPERIMENT_SECOND_PEAK_ND}; "
               f"first shoulder in the simulation: {out['shoulder_velocity_nd']}")
     print(f"summary: {out_dir / 'summary.csv'}, {out_dir / 'summary.h5'}")
     return 0

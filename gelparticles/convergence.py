@@ -27,7 +27,7 @@ from .result import CONTACT_THRESHOLD
 
 def _run_one(args):
     text, overrides = args
-    from .result import simulate
+    from .runner import simulate
     from .scene import Scene
 
     scene = Scene.from_toml_text(text, overrides)

@@ -16,11 +16,11 @@ from pathlib import Path
 import numpy as np
 
 from . import sweep
+from .paper import EXPERIMENT_CROSSOVER_ND, FIG2_SCENES
 from .reduced import affine_impact, critical_state, hertz_impact, hertz_peak_force_printed
 from .result import Result
+from .scene import Scene
 
-FIG2 = [("fig2a_A10B30_2.0ms", 0.26), ("fig2b_A10B15_5.0ms", 0.82), ("fig2c_A10B4_3.0ms", 0.88),
-        ("fig2d_A6B6_6.0ms", 2.56)]
 
 
 def _scene_text(scenes_dir: Path, name: str) -> str:
@@ -30,10 +30,8 @@ def _scene_text(scenes_dir: Path, name: str) -> str:
 def fig2_runs(scenes_dir, out_dir, resolution, workers, save_every=25, extra=()):
     """Run the four Fig. 2 scenes (physical speeds of the scene files) with trajectories."""
     rows = []
-    for name, _ in FIG2:
+    for name in FIG2_SCENES:
         text = _scene_text(scenes_dir, name)
-        from .scene import Scene
-
         v = Scene.from_toml_text(text).velocity_nd
         ov = [f"lattice.resolution={resolution}", f"run.save_every={save_every}", *extra]
         rows += sweep.execute(text, [{"velocity_nd": v}], out_dir, name, ov, workers=1)
@@ -99,7 +97,7 @@ def plot_fig3(rows, path):
         vs = float(np.sqrt(v[dbl[0] - 1] * v[dbl[0]]))
         ax.annotate("V*/Vc (simulation, sweep grid)", xy=(vs, 0.3 * np.nanmax(first)), xytext=(vs, 2.0 * np.nanmax(first)),
                     arrowprops={"arrowstyle": "->", "color": "C0"}, ha="center", fontsize=8, color="C0")
-    ax.axvspan(0.66, 0.82, color="0.85", label="experimental crossover")
+    ax.axvspan(*EXPERIMENT_CROSSOVER_ND, color="0.85", label="experimental crossover")
     ax.set_xlabel("V / Vc")
     ax.set_ylabel("F_m / (E R^2)")
     ax.legend(fontsize=7)

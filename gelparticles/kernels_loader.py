@@ -1,4 +1,5 @@
-"""Access to the warp kernels (``kernels/``, installed as ``gelparticles.kernels``)."""
+"""Access to the warp kernels (``kernels/`` at the top of the source tree, installed as
+``gelparticles.kernels`` by the package mapping in pyproject.toml)."""
 from __future__ import annotations
 
 import warp as wp
@@ -8,12 +9,5 @@ wp.config.quiet = True
 if hasattr(wp, "LOG_WARNING"):
     wp.config.log_level = wp.LOG_WARNING
 
-try:  # installed package: kernels/ is mapped to gelparticles.kernels
-    from .kernels import get  # type: ignore  # noqa: F401
-except ImportError:  # pragma: no cover - running from a source tree without install
-    import importlib
-    import sys
-    from pathlib import Path
-
-    sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-    get = importlib.import_module("kernels").get
+from .kernels import get  # noqa: E402,F401
+from .kernels.observe import KINEMATIC_COLUMNS  # noqa: E402,F401

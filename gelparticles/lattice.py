@@ -89,6 +89,11 @@ class Lattice:
     def neighbor_counts(self) -> np.ndarray:
         return np.diff(self.offsets)
 
+    def interior_index(self) -> int:
+        """A particle with a full neighbourhood (the first with the most neighbours): the one the
+        calibrations and stable-step estimates read."""
+        return int(np.argmax(self.neighbor_counts()))
+
 
 def _morton_key(idx: np.ndarray) -> np.ndarray:
     """Interleave the bits of non-negative (N, 3) integer coordinates (up to 2^20 each)."""

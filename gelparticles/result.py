@@ -1,7 +1,8 @@
 """The result of a run: F(t) raw and smoothed, peaks, energies, alpha(t), R_m(t), the summary.
 
 SI arrays with nondimensional views; ``summary()`` is the dict printed by ``run --json``.
-Times are measured from first contact (the first step with a non-zero ground force).
+Times are measured from first contact (the first step with a non-zero ground force). A data
+module: runs are made by gelparticles.runner (``simulate``), files by gelparticles.io.
 """
 from __future__ import annotations
 
@@ -12,9 +13,12 @@ from pathlib import Path
 import numpy as np
 
 from . import analysis
+from .io import ResultWriter, read_result
+from .io.xdmf import write_xdmf
+from .plotting import plot_result
 from .scene import Scene
 
-#: contact time threshold: F > CONTACT_THRESHOLD x max(F) on the raw curve (see README)
+#: contact time threshold: F > CONTACT_THRESHOLD x max(F) on the raw curve
 CONTACT_THRESHOLD = 0.01
 
 
@@ -22,9 +26,11 @@ CONTACT_THRESHOLD = 0.01
 class Result:
     """Arrays (SI):
         t (n,) [s], force (n,) [N], dt (n,) [s]: per step (t from first contact);
-        t_obs (m,) [s]; k_vertical, k_lateral, elastic, contact, gravity (m,) [J];
+        t_obs (m,) [s]; k_vertical, k_lateral (m,) [J]; energies {column: (m,) [J]}: the energy of
+        each term that stores one (elastic_energy, contact_energy, gravity_energy, ...);
         z_cm (m,) [m] mass-centre height above the ground; vz_cm (m,) [m/s];
-        spreading_radius (m,) [m] (outermost particle centre from the axis + h/2); min_J (m,).
+        spreading_radius (m,) [m] (outermost particle centre from the axis + h/2); min_J (m,);
+        min_z (m,) [m] lowest particle centre.
     """
 
     scene: Scene
@@ -37,9 +43,7 @@ class Result:
     step_obs: np.ndarray
     k_vertical: np.ndarray
     k_lateral: np.ndarray
-    elastic: np.ndarray
-    contact: np.ndarray
-    gravity: np.ndarray
+    energies: dict
     z_cm: np.ndarray
     vz_cm: np.ndarray
     spreading_radius: np.ndarray
@@ -47,7 +51,6 @@ class Result:
     status: str = "completed"
     status_message: str = ""
     wall_time_s: float = float("nan")
-    extra: dict = field(default_factory=dict)
     min_z: np.ndarray | None = None
     guard: str = ""
     trajectory: dict | None = None
@@ -75,9 +78,21 @@ class Result:
     def force_nd(self) -> np.ndarray:
         return self.force / self.scene.scales.force
 
+    def energy(self, column: str) -> np.ndarray:
+        """A term's energy [J] at the observation times (zeros if no term of the run stores it)."""
+        return self.energies.get(column, np.zeros_like(self.k_vertical))
+
+    @property
+    def elastic(self) -> np.ndarray:
+        return self.energy("elastic_energy")
+
+    @property
+    def contact(self) -> np.ndarray:
+        return self.energy("contact_energy")
+
     @property
     def total_energy(self) -> np.ndarray:
-        return self.k_vertical + self.k_lateral + self.elastic + self.contact + self.gravity
+        return self.k_vertical + self.k_lateral + sum(self.energies.values(), np.zeros_like(self.k_vertical))
 
     @property
     def alpha(self) -> np.ndarray:
@@ -155,26 +170,19 @@ class Result:
             out["status_message"] = self.status_message
         if self.guard:
             out["guard"] = self.guard
-        out.update(self.extra)
         return out
 
     # ---- files ------------------------------------------------------------------------------
     def save(self, path) -> Path:
-        from .io import ResultWriter
-
         w = ResultWriter(path, self.params, self.scene.source_text, json.dumps(self.scene.to_dict()))
         write_into(w, self)
         final = w.close(self.status, self.status_message)
         if self.trajectory is not None and len(self.trajectory["time"]):
-            from .io.xdmf import write_xdmf
-
             write_xdmf(final)
         return final
 
     @classmethod
     def load(cls, path) -> "Result":
-        from .io import read_result
-
         rf = read_result(path)
         scene = Scene.from_dict(json.loads(rf.scene_json)) if rf.scene_json else Scene.from_toml_text(rf.scene_text)
         scene.source_text = rf.scene_text
@@ -183,16 +191,14 @@ class Result:
         return cls(scene=scene, params=rf.parameters, t=o["ground_force"]["time"], force=g("ground_force"),
                    dt=g("time_step"), steps=o["ground_force"]["step"], t_obs=o["alpha"]["time"],
                    step_obs=o["alpha"]["step"], k_vertical=g("kinetic_energy_vertical"),
-                   k_lateral=g("kinetic_energy_lateral"), elastic=g("elastic_energy"),
-                   contact=g("contact_energy"), gravity=g("gravity_energy") if "gravity_energy" in o else np.zeros_like(g("alpha")),
-                   z_cm=g("alpha") * scene.ball.radius, vz_cm=g("center_of_mass_velocity"),
-                   spreading_radius=g("spreading_radius"), min_J=g("min_J"), status=rf.status,
-                   status_message=rf.status_message,
+                   k_lateral=g("kinetic_energy_lateral"),
+                   energies={n: g(n) for n in str(rf.parameters.get("energy_columns", "")).split(",") if n},
+                   z_cm=g("center_of_mass_height"), vz_cm=g("center_of_mass_velocity"),
+                   spreading_radius=g("spreading_radius"), min_J=g("min_J"), min_z=g("min_height"),
+                   status=rf.status, status_message=rf.status_message, guard=rf.summary.get("guard", ""),
                    wall_time_s=float(rf.summary.get("wall_time_s", float("nan"))), trajectory=rf.trajectory)
 
     def plot(self, path=None, ax=None):
-        from .plotting import plot_result
-
         return plot_result(self, path, ax)
 
 
@@ -201,14 +207,14 @@ def write_into(w, res: Result):
     w.write_series("ground_force", res.steps, res.t, res.force, "N")
     w.write_series("time_step", res.steps, res.t, res.dt, "s")
     so, to = res.step_obs, res.t_obs
-    for name, val, unit in (("kinetic_energy_vertical", res.k_vertical, "J"),
-                            ("kinetic_energy_lateral", res.k_lateral, "J"),
-                            ("elastic_energy", res.elastic, "J"), ("contact_energy", res.contact, "J"),
-                            ("gravity_energy", res.gravity, "J"),
-                            ("total_energy", res.total_energy, "J"), ("alpha", res.alpha, "1"),
-                            ("center_of_mass_height", res.z_cm, "m"),
-                            ("center_of_mass_velocity", res.vz_cm, "m/s"),
-                            ("spreading_radius", res.spreading_radius, "m"), ("min_J", res.min_J, "1")):
+    series = [("kinetic_energy_vertical", res.k_vertical, "J"), ("kinetic_energy_lateral", res.k_lateral, "J")]
+    series += [(name, val, "J") for name, val in res.energies.items()]
+    series += [("total_energy", res.total_energy, "J"), ("alpha", res.alpha, "1"),
+               ("center_of_mass_height", res.z_cm, "m"), ("center_of_mass_velocity", res.vz_cm, "m/s"),
+               ("spreading_radius", res.spreading_radius, "m"), ("min_J", res.min_J, "1")]
+    if res.min_z is not None:
+        series.append(("min_height", res.min_z, "m"))
+    for name, val, unit in series:
         w.write_series(name, so, to, val, unit)
     tr = res.trajectory
     if tr is not None and len(tr["time"]):
@@ -220,86 +226,3 @@ def write_into(w, res: Result):
             w.write_series(name, tr["step"], tr["time"], tr[key], unit, group="particles/ball")
     s = res.summary()
     w.set_summary(s)
-
-
-def from_record(sim, record, status, message, wall) -> Result:
-    """Assemble a Result from the host records of a run (time 0 at first contact)."""
-    scene = sim.scene
-    M = scene.scales.mass
-    cat = lambda xs: np.concatenate(xs) if xs else np.zeros(0)  # noqa: E731
-    t = cat(record.t)
-    force = cat(record.force)
-    dt = cat(record.dt)
-    steps = cat(record.steps).astype(np.int64)
-    obs = np.concatenate(record.obs) if record.obs else np.zeros((0, 11))
-    t_obs = cat(record.t_obs)
-    on = np.nonzero(force > 0)[0]
-    t_first = float(t[on[0]]) if len(on) else 0.0
-    params = dict(scene.resolved())
-    d = sim.describe()
-    from .provenance import provenance
-
-    params.update({f"provenance_{k}": v for k, v in provenance(scene).items()})
-    # the instant the undeformed sphere of radius R would touch the floor, on this result's clock
-    params["touch_time"] = (sim.initial_height - scene.ball.radius) / scene.velocity - t_first
-    params.update({"particles": d["particles"], "bonds": d["bonds"], "dt": d["dt"],
-                   "dt_critical": d["dt_critical"], "resolution": d["resolution"], "horizon": d["horizon"],
-                   "material": d["material"], "active_terms": ",".join(d["active_terms"]),
-                   "precision": d["precision"], "device": d["device"], "ground_kappa": sim.ground.kappa,
-                   "ground_activation_distance": sim.ground.g_hat, "contact_radius": sim.ground.contact_radius})
-    h = sim.model.spacing
-    traj = None
-    if record.frame_pos:
-        traj = {"step": np.asarray(record.frame_steps, dtype=np.int64),
-                "time": np.asarray(record.frame_t) - t_first,
-                "position": np.concatenate(record.frame_pos).astype(np.float64),
-                "velocity": np.concatenate(record.frame_vel).astype(np.float64),
-                "J": np.concatenate(record.frame_J).astype(np.float64)}
-    return Result(
-        scene=scene, params=params, t=t - t_first, force=force, dt=dt, steps=steps,
-        t_obs=t_obs - t_first, step_obs=np.asarray(record.step_obs[:len(t_obs)], dtype=np.int64),
-        k_vertical=obs[:, 0], k_lateral=obs[:, 1], elastic=obs[:, 2], contact=obs[:, 3],
-        gravity=obs[:, 10], z_cm=obs[:, 4] / M, vz_cm=obs[:, 5] / M, spreading_radius=obs[:, 6] + 0.5 * h,
-        min_J=obs[:, 7], min_z=obs[:, 8], guard=record.guard, status=status, status_message=message,
-        wall_time_s=wall, trajectory=traj,
-    )
-
-
-def simulate(scene: Scene, progress: bool = False, out=None) -> Result:
-    """Build and run ``scene``; optionally write the H5MD result to ``out``. Ctrl-C or a guard ends
-    the run early with everything computed so far (status ``interrupted`` / ``stopped_by_guard``)."""
-    import time
-
-    from .integrate import RawRecord, build, run_loop
-
-    t0 = time.perf_counter()
-    sim = build(scene)
-    record = RawRecord()
-    bar = None
-    cb = None
-    if progress:
-        from tqdm import tqdm
-
-        from .reduced import affine_impact, hertz_impact
-
-        v = scene.velocity_nd
-        # expected simulated time: the shorter reduced-model contact time, +30 % (progress only)
-        est = (scene.run.duration or 1.3 * min(hertz_impact(v).contact_time_nd, affine_impact(v).contact_time_nd)
-               * scene.scales.time)
-        bar = tqdm(total=100, unit="%", desc=scene.name, leave=False, mininterval=0.5)
-
-        def cb(t_now, t_cap):
-            bar.n = min(99, int(100 * t_now / est))
-            bar.refresh()
-    status, message = "completed", ""
-    try:
-        status, message = run_loop(sim, record, progress=cb)
-    except KeyboardInterrupt:
-        status, message = "interrupted", "interrupted by the user (SIGINT)"
-    finally:
-        if bar is not None:
-            bar.close()
-    res = from_record(sim, record, status, message, time.perf_counter() - t0)
-    if out is not None:
-        res.save(out)
-    return res

@@ -1,6 +1,6 @@
 """Scene files: schema, validation with one-line messages, ``--set`` overrides.
 
-A scene is a TOML file (see README.md, "Scene keys"). Values are SI unless the key says otherwise.
+A scene is a TOML file (keys: README.md and the Field descriptions below). Values are SI unless the key says otherwise.
 Everything is checked on load; a bad value raises ``SceneError`` whose message is one line naming
 the key, the value and what is allowed.
 """
@@ -100,6 +100,10 @@ class Ground(_Section):
                                                        "(0.5: it acts from the ball's nominal surface, h/2 beyond the "
                                                        "outer particle centres, so the ball touches when the sphere R does)")
     damping: float = Field(0.0, ge=0, le=0.3, description="normal contact damping ratio zeta (0 = none)")
+    adhesion: float = Field(0.0, ge=0, description="work of adhesion gamma [J/m^2] between gel and floor "
+                                                   "(0 = none; a short-range pull, docs/adding-a-term.md)")
+    adhesion_range: float = Field(0.5, gt=0, le=4.0, description="range of the adhesive pull beyond the ball's "
+                                                                 "nominal surface, in h (at most ground.ramp)")
 
 
 class Analysis(_Section):
@@ -173,6 +177,10 @@ class Scene(_Section):
                 if value != default:
                     raise ValueError(f"ground.{key} = {value}: not used with ground.contact = 'constraint' "
                                      "(a barrier setting; remove it or use 'barrier')")
+        if g.adhesion > 0 and g.adhesion_range > g.ramp:
+            # the ball starts 2 g_hat above the floor: outside the well only if its range <= g_hat
+            raise ValueError(f"ground.adhesion_range = {g.adhesion_range}: must not exceed ground.ramp = {g.ramp} "
+                             "(the ball must start outside the adhesive well)")
         if self.analysis.smoothing_s is not None and "smoothing" in self.analysis.model_fields_set:
             raise ValueError("analysis.smoothing and analysis.smoothing_s are both given: give one")
         return self
@@ -271,8 +279,8 @@ class Scene(_Section):
         """Resolved ground.stiffness (in E): 'auto' = rho c_d^2 / E = (1 - nu) / ((1 + nu)(1 - 2 nu)),
         the P-wave modulus lambda + 2 mu of the gel in E (167 at nu = 0.499; 1.2 for the spring
         lattice's nu = 1/4). A softer ground adds a contact layer of compliance ~ h/E under the
-        surface particles, whose spurious mode (period ~ 7-9 h/Vc) rings through F(t) (README,
-        "Contact stiffness"); this one is no softer than the gel's own lattice, so it costs no time
+        surface particles, whose spurious mode (period ~ 7-9 h/Vc) rings through F(t);
+        this one is no softer than the gel's own lattice, so it costs no time
         step of its own."""
         if self.ground.stiffness != "auto":
             return float(self.ground.stiffness)

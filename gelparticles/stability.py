@@ -42,7 +42,7 @@ def matrix(full: bool = False) -> list[dict]:
 
 
 def run_case(case: dict) -> dict:
-    from .result import simulate
+    from .runner import simulate
     from .scene import Scene
 
     st = case["ground_stiffness"]

@@ -61,7 +61,8 @@ def run_job(scene_text: str, overrides: list[str], path: str) -> dict:
     re-analysed, not re-run. Returns the summary row."""
     import json
 
-    from .result import Result, simulate
+    from .result import Result
+    from .runner import simulate
     from .scene import Scene
 
     from .provenance import provenance, same_provenance

@@ -1,41 +1,101 @@
-"""Physical terms: one class per term, each with its kernel launches and its own buffers.
+"""Physical terms: one class per term, each with its kernel launches, its own buffers and its
+declarations (the term protocol).
 
-Every term has ``name`` and ``apply(model, state, slot)``, which adds its force to ``state.f``.
-``build_terms(scene, model)`` makes only the terms a scene enables.
+A term is a kernel file in ``kernels/``, one class here and one section (or key) of the scene
+schema (gelparticles/scene.py); ``build_terms`` makes only the terms a scene enables. The stepper,
+the observables, the guards and the result read what each term declares, never its name:
+
+* ``apply(model, state, slot)`` adds the term's force [N] to ``state.f`` (``slot``: the step's index
+  in the current chunk, for terms that record per step);
+* ``energy_column`` / ``energy``: the name of the observable column that holds the term's energy and
+  its per-particle energy (N,) [J], valid after ``apply``; the energy guard and ``Result`` add every
+  such column to the total energy (None: the term stores no energy, e.g. a dissipative one);
+* ``columns()``: further observable columns (gelparticles.observables.Column);
+* ``elastic``: part of the elastic operator whose largest eigenvalue sets the stable step; such a
+  term may keep ``s_max`` (1,), the factor by which that eigenvalue's root grows with the
+  deformation, which ``stiffening(model)`` re-measures (None: it does not stiffen);
+* ``nominal_stiffness`` / ``working_stiffness`` [N/m]: a contact-like stiffness per particle added to
+  omega^2 (as k/m) for the first step and as the floor of the adaptive step; a term that proposes a
+  step writes it into ``control.dt_next`` (atomic min) during ``apply``;
+* ``reaction``: the term carries the ground reaction: it sums its normal force of each step into
+  ``ground_force`` (chunk,) [N] at ``slot``, which is F(t), and gives ``g_hat`` [m], the height
+  of a particle centre where it starts to act (the ball starts 2 g_hat above it). Exactly one term
+  of a scene does.
+
+The recipe, worked for ground adhesion: docs/adding-a-term.md.
 """
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 import warp as wp
+from scipy.optimize import brentq
+from scipy.sparse.linalg import ArpackNoConvergence, LinearOperator, eigsh
 
 from . import kernels_loader
+from .model import State
+from .observables import Column
+from .scene import SceneError
+
+
+@dataclass
+class StepControl:
+    """Device scalars the stepper and the terms share (each (1,)): dt [s], the step in use;
+    dt_next [s], the smallest step a term proposes during a step (reset by the stepper);
+    w2_el [1/s^2], the elastic part of omega_max^2 (written by the stepper)."""
+
+    dt: wp.array
+    dt_next: wp.array
+    w2_el: wp.array
+
+    @classmethod
+    def create(cls, scalar, device) -> "StepControl":
+        return cls(wp.zeros(1, dtype=scalar, device=device), wp.array([1e30], dtype=scalar, device=device),
+                   wp.zeros(1, dtype=scalar, device=device))
 
 
 class Term:
+    """Base of every term; the defaults declare nothing (see the module docstring)."""
+
     name = "term"
+    energy_column: str | None = None
+    energy = None
+    elastic = False
+    reaction = False
+    nominal_stiffness = 0.0
+    working_stiffness = 0.0
+    g_hat = 0.0
+    s_max = None
 
     def apply(self, model, state, slot: int = 0):  # pragma: no cover - interface
         raise NotImplementedError
 
+    def columns(self) -> list[Column]:
+        return []
+
+    def stiffening(self, model):
+        """Re-measure ``s_max`` (elastic terms that stiffen)."""
+
 
 def interior_moment(model) -> float:
     """m_omega = tr K of a full (interior) neighbourhood [m^5]."""
-    counts = model.lattice.neighbor_counts()
-    return float(np.trace(model.K_host[int(np.argmax(counts))]))
+    return float(np.trace(model.K_host[model.lattice.interior_index()]))
 
 
 class NeoHookeanTerm(Term):
     """Correspondence neo-Hookean solid with bond-level stabilisation (kernels/neohookean.py).
 
-    Buffers: F (N,) mat33 [1]; A (N,) mat33 [Pa m^-5] holding B = P K^-1 - c_s F/2; psi (N,) [Pa];
-    J (N,) [1]; e_extra (N,) [J] (E_s).
+    Buffers: F (N,) mat33 [1]; B (N,) mat33 [Pa m^-5] = P K^-1 - c_s F/2; psi (N,) [Pa] strain-energy
+    density; J (N,) [1]; energy (N,) [J] = V psi + E_s; s_max (1,) the stiffening factor.
     Stabilisation constant c_s = G 6 mu / m_omega [Pa m^-5] (G = material.stabilization), so that
     E_s = G mu |grad u|^2 / 2 per volume for a non-affine displacement field of gradient ~ grad u.
     """
 
     name = "neo-hookean"
+    energy_column = "elastic_energy"
+    elastic = True
 
     def __init__(self, model, stabilization: float):
         self.k = kernels_loader.get(model.scalar)
@@ -46,10 +106,10 @@ class NeoHookeanTerm(Term):
         self.a_rest = 1.0 + mu / self.lam_p
         self.c_s = stabilization * 6.0 * mu / interior_moment(model)
         self.F = wp.zeros(n, dtype=self.k.mat33, device=d)
-        self.A = wp.zeros(n, dtype=self.k.mat33, device=d)
+        self.B = wp.zeros(n, dtype=self.k.mat33, device=d)
         self.psi = wp.zeros(n, dtype=model.scalar, device=d)
         self.J = wp.ones(n, dtype=model.scalar, device=d)
-        self.e_extra = wp.zeros(n, dtype=model.scalar, device=d)
+        self.energy = wp.zeros(n, dtype=model.scalar, device=d)
         self.s_max = wp.zeros(1, dtype=model.scalar, device=d)
 
     def apply(self, model, state, slot=0):
@@ -57,11 +117,14 @@ class NeoHookeanTerm(Term):
         wp.launch(self.k.nh_deformation, model.count, device=model.device,
                   inputs=[state.x, model.X, model.offsets, model.nbrs, model.wvol, model.Kinv,
                           S(self.mu), S(self.lam_p), S(self.a_rest), S(self.c_s)],
-                  outputs=[self.F, self.A, self.psi, self.J])
+                  outputs=[self.F, self.B, self.psi, self.J])
         wp.launch(self.k.nh_force, model.count, device=model.device,
-                  inputs=[state.x, model.X, model.offsets, model.nbrs, model.wvol, model.vol, self.F, self.A,
-                          S(self.c_s)],
-                  outputs=[state.f, self.e_extra])
+                  inputs=[state.x, model.X, model.offsets, model.nbrs, model.wvol, model.vol, self.F, self.B,
+                          self.psi, S(self.c_s)],
+                  outputs=[state.f, self.energy])
+
+    def columns(self):
+        return [Column("min_J", self.J, "min", "1")]
 
     def stiffening(self, model):
         """Launch the stiffening reduction (max sigma_1 sigma_2 of F) into ``s_max``."""
@@ -72,14 +135,17 @@ class NeoHookeanTerm(Term):
 
 class SpringTerm(Term):
     """Bond-based springs, c = 2 mu / sum_j V_j |xi| xhat_x^2 xhat_y^2 (interior particle), so the
-    lattice's shear modulus C_1212 equals mu = E/2.5 (nu = 1/4)."""
+    lattice's shear modulus C_1212 equals mu = E/2.5 (nu = 1/4). energy (N,) [J]: half the pair
+    energies of each particle; J (N,) stays 1 (central springs carry no deformation gradient)."""
 
     name = "spring"
+    energy_column = "elastic_energy"
+    elastic = True
 
     def __init__(self, model):
         self.k = kernels_loader.get(model.scalar)
         lat = model.lattice
-        i = int(np.argmax(lat.neighbor_counts()))
+        i = lat.interior_index()
         nb = lat.neighbors[lat.offsets[i]:lat.offsets[i + 1]]
         xi = lat.positions[nb] - lat.positions[i]
         L = np.linalg.norm(xi, axis=1)
@@ -87,68 +153,70 @@ class SpringTerm(Term):
         mu = model.youngs_modulus / 2.5
         self.c = 2.0 * mu / float(np.sum(lat.volumes[nb] * L * hat[:, 0] ** 2 * hat[:, 1] ** 2))
         n, d = model.count, model.device
-        self.psi = wp.zeros(n, dtype=model.scalar, device=d)
         self.J = wp.ones(n, dtype=model.scalar, device=d)
-        self.e_extra = wp.zeros(n, dtype=model.scalar, device=d)
-        self.s_max = wp.zeros(1, dtype=model.scalar, device=d)
-
-    def stiffening(self, model):
-        """Central springs do not stiffen in compression: s_max stays 0 (factor 1)."""
-        return self.s_max
+        self.energy = wp.zeros(n, dtype=model.scalar, device=d)
 
     def apply(self, model, state, slot=0):
         wp.launch(self.k.spring_force, model.count, device=model.device,
                   inputs=[state.x, model.X, model.offsets, model.nbrs, model.vol, model.scalar(self.c)],
-                  outputs=[state.f, self.e_extra])
+                  outputs=[state.f, self.energy])
 
 
 class ViscosityTerm(Term):
-    """Kelvin-Voigt viscosity eta_v [Pa s] (kernels/damping.py); needs the F of the neo-Hookean term."""
+    """Kelvin-Voigt viscosity eta_v [Pa s] (kernels/damping.py); needs the F of the neo-Hookean term.
+    Buffer Bv (N,) mat33 [Pa s m^-5] = P_v K^-1. Dissipative: no energy column."""
 
     name = "viscosity"
 
     def __init__(self, model, eta_v: float, elastic: NeoHookeanTerm):
         self.k = kernels_loader.get(model.scalar)
         self.eta = eta_v
-        self.elastic = elastic
-        self.Av = wp.zeros(model.count, dtype=self.k.mat33, device=model.device)
+        self.elastic_term = elastic
+        self.Bv = wp.zeros(model.count, dtype=self.k.mat33, device=model.device)
 
     def apply(self, model, state, slot=0):
         wp.launch(self.k.visc_stress, model.count, device=model.device,
                   inputs=[state.v, model.X, model.offsets, model.nbrs, model.wvol, model.Kinv,
-                          self.elastic.F, model.scalar(self.eta)], outputs=[self.Av])
+                          self.elastic_term.F, model.scalar(self.eta)], outputs=[self.Bv])
         wp.launch(self.k.visc_force, model.count, device=model.device,
-                  inputs=[model.X, model.offsets, model.nbrs, model.wvol, model.vol, self.Av], outputs=[state.f])
+                  inputs=[model.X, model.offsets, model.nbrs, model.wvol, model.vol, self.Bv], outputs=[state.f])
+
+
+#: kappa = ground.stiffness x E h / BARRIER_HOLD: with g_hat = h/2 a contact pressure
+#: ground.stiffness x E on a particle's h^2 holds its centre at 0.47 h (phi(0.94) = 1 / 1.19 in
+#: GroundContactTerm.working_stiffness's notation), i.e. the ball's surface on the ground.
+BARRIER_HOLD = 1.19
 
 
 class GroundContactTerm(Term):
-    """Barrier ground at z = 0 (kernels/contact.py).
+    """Barrier ground at z = 0 (kernels/contact.py); carries the ground reaction.
 
-    kappa = ground.stiffness x E h / 1.19 [N/m]; activation distance g_hat = ground.ramp x h [m]
-    (h/2 by default: the ball's nominal surface, h/2 beyond the outer particle centres).
-    Buffers: fn (N,) [N] normal force per particle, e_c (N,) [J]; ground_force (C,) [N] the summed
-    reaction per step of the current chunk; dt_next (1,) [s] step proposed by the contacts;
-    w2_el (1,) [1/s^2] elastic part of omega_max^2 (written by the integrator).
+    kappa = ground.stiffness x E h / BARRIER_HOLD [N/m]; activation distance g_hat = ground.ramp x h
+    [m] (h/2 by default: the ball's nominal surface, h/2 beyond the outer particle centres).
+    Buffers: fn (N,) [N] normal force per particle, energy (N,) [J] barrier energy; ground_force (C,)
+    [N] the summed reaction per step of the current chunk. Proposes a step into control.dt_next.
     """
 
     name = "ground"
+    energy_column = "contact_energy"
+    reaction = True
 
-    def __init__(self, model, stiffness_factor: float, ramp_factor: float, chunk: int, damping: float = 0.0):
+    def __init__(self, model, control: StepControl, stiffness_factor: float, ramp_factor: float, chunk: int,
+                 damping: float = 0.0, safety: float = 0.7):
         self.k = kernels_loader.get(model.scalar)
+        self.control = control
         self.damping = damping
+        self.safety = safety
         h = model.spacing
-        self.kappa = stiffness_factor * model.youngs_modulus * h / 1.19
+        self.kappa = stiffness_factor * model.youngs_modulus * h / BARRIER_HOLD
         self.youngs_modulus = model.youngs_modulus
         self.spacing = h
         self.g_hat = ramp_factor * h
         self.contact_radius = 0.5 * h
         n, d = model.count, model.device
         self.fn = wp.zeros(n, dtype=model.scalar, device=d)
-        self.e_c = wp.zeros(n, dtype=model.scalar, device=d)
+        self.energy = wp.zeros(n, dtype=model.scalar, device=d)
         self.ground_force = wp.zeros(chunk, dtype=model.scalar, device=d)
-        self.dt_next = wp.array([1e30], dtype=model.scalar, device=d)
-        self.w2_el = wp.zeros(1, dtype=model.scalar, device=d)
-        self.safety = 0.7  # set by the integrator
 
     def stiffness_at(self, x: float) -> float:
         """df_n/d(-g) = kappa b''(x g_hat) [N/m] at relative height x = g / g_hat."""
@@ -166,8 +234,6 @@ class GroundContactTerm(Term):
         0.93-0.95 g_hat, where the barrier is ~20x softer than at g_hat/2: a floor there would cut
         every step for a stiffness no particle feels. Particles pressed deeper propose their own,
         smaller step.)"""
-        from scipy.optimize import brentq
-
         h = self.spacing
         target = self.youngs_modulus * h * h / (self.kappa * self.g_hat)   # phi(x) = pressure E
 
@@ -178,10 +244,11 @@ class GroundContactTerm(Term):
 
     def apply(self, model, state, slot=0):
         S = model.scalar
+        c = self.control
         wp.launch(self.k.ground_contact, model.count, device=model.device,
-                  inputs=[state.x, state.v, model.inv_mass, self.w2_el, S(self.kappa), S(self.g_hat),
+                  inputs=[state.x, state.v, model.inv_mass, c.w2_el, S(self.kappa), S(self.g_hat),
                           S(self.safety), S(self.damping), int(slot)],
-                  outputs=[state.f, self.fn, self.e_c, self.ground_force, self.dt_next])
+                  outputs=[state.f, self.fn, self.energy, self.ground_force, c.dt_next])
 
 
 class GroundConstraintTerm(GroundContactTerm):
@@ -191,58 +258,88 @@ class GroundConstraintTerm(GroundContactTerm):
     plane at the next step, so a particle that lands is stopped within one step (no contact spring,
     no stiffness of its own, no time-step limit; the kinetic energy of the landing particle's
     normal approach is lost, which vanishes as the surface meets the ground tangentially).
-    Same buffers as GroundContactTerm; e_c stays 0."""
+    Same buffers as GroundContactTerm; its energy stays 0."""
 
     name = "ground"
+    nominal_stiffness = 0.0
+    working_stiffness = 0.0
 
-    def __init__(self, model, chunk: int, dt_array):
-        super().__init__(model, 0.0, 0.5, chunk, 0.0)
+    def __init__(self, model, control: StepControl, chunk: int):
+        super().__init__(model, control, 0.0, 0.5, chunk, 0.0)
         self.z0 = 0.5 * model.spacing
-        self.dt = dt_array
-
-    @property
-    def nominal_stiffness(self) -> float:
-        return 0.0
-
-    @property
-    def working_stiffness(self) -> float:
-        return 0.0
 
     def apply(self, model, state, slot=0):
         wp.launch(self.k.ground_constraint, model.count, device=model.device,
-                  inputs=[state.x, state.v, model.mass, model.scalar(self.z0), self.dt, int(slot)],
-                  outputs=[state.f, self.fn, self.e_c, self.ground_force])
+                  inputs=[state.x, state.v, model.mass, model.scalar(self.z0), self.control.dt, int(slot)],
+                  outputs=[state.f, self.fn, self.energy, self.ground_force])
 
 
 class FrictionTerm(Term):
-    """Coulomb friction coefficient mu_f on the ground (only built when ground.friction > 0)."""
+    """Coulomb friction coefficient mu_f on the ground (only built when ground.friction > 0);
+    reads the normal forces of the ground term. Dissipative: no energy column."""
 
     name = "friction"
 
-    def __init__(self, model, mu_f: float, ground: GroundContactTerm, dt_array):
+    def __init__(self, model, mu_f: float, ground: GroundContactTerm, control: StepControl):
         self.k = kernels_loader.get(model.scalar)
         self.mu_f = mu_f
         self.ground = ground
-        self.dt = dt_array
+        self.control = control
 
     def apply(self, model, state, slot=0):
         wp.launch(self.k.ground_friction, model.count, device=model.device,
-                  inputs=[state.v, self.ground.fn, model.mass, model.scalar(self.mu_f), self.dt],
+                  inputs=[state.v, self.ground.fn, model.mass, model.scalar(self.mu_f), self.control.dt],
                   outputs=[state.f])
 
 
+class AdhesionTerm(Term):
+    """Ground adhesion (kernels/adhesion.py; only built when ground.adhesion > 0): a work of adhesion
+    gamma = ground.adhesion [J/m^2] per area h^2, full strength at the ground term's g_hat and gone
+    at g_hat + d, d = ground.adhesion_range x h [m]. Its pull is added to the ground reaction.
+    energy (N,) [J]: -gamma h^2 phi(z) per particle; its stiffness, at most 6 gamma h^2 / d^2 [N/m],
+    joins the step estimate."""
+
+    name = "adhesion"
+    energy_column = "adhesion_energy"
+
+    def __init__(self, model, gamma: float, range_factor: float, ground: GroundContactTerm):
+        self.k = kernels_loader.get(model.scalar)
+        h = model.spacing
+        self.gamma_area = gamma * h * h
+        self.d = range_factor * h
+        self.ground = ground
+        self.energy = wp.zeros(model.count, dtype=model.scalar, device=model.device)
+
+    @property
+    def nominal_stiffness(self) -> float:
+        return 6.0 * self.gamma_area / self.d**2
+
+    @property
+    def working_stiffness(self) -> float:
+        return self.nominal_stiffness
+
+    def apply(self, model, state, slot=0):
+        S = model.scalar
+        wp.launch(self.k.ground_adhesion, model.count, device=model.device,
+                  inputs=[state.x, S(self.gamma_area), S(self.ground.g_hat), S(self.d), int(slot)],
+                  outputs=[state.f, self.energy, self.ground.ground_force])
+
+
 class GravityTerm(Term):
-    """Weight m g pointing down (only built when gravity > 0)."""
+    """Weight m g pointing down (kernels/gravity.py; only built when gravity > 0).
+    energy (N,) [J]: m g z per particle."""
 
     name = "gravity"
+    energy_column = "gravity_energy"
 
     def __init__(self, model, g: float):
         self.k = kernels_loader.get(model.scalar)
         self.g = g
+        self.energy = wp.zeros(model.count, dtype=model.scalar, device=model.device)
 
     def apply(self, model, state, slot=0):
         wp.launch(self.k.gravity, model.count, device=model.device,
-                  inputs=[model.mass, model.scalar(self.g)], outputs=[state.f])
+                  inputs=[state.x, model.mass, model.scalar(self.g)], outputs=[state.f, self.energy])
 
 
 def stable_frequency_sq(model, elastic_terms, iterations: int = 60, seed: int = 0) -> float:
@@ -254,12 +351,8 @@ def stable_frequency_sq(model, elastic_terms, iterations: int = 60, seed: int = 
     converges in a few dozen force evaluations where power iteration can stall on the irregular
     spectrum of an irregular point set (a stiff mode localised on a few particles). If ARPACK does
     not converge, the best of its estimate and ``iterations`` power iterations is returned (a lower
-    bound; see README on the safety factor).
+    bound, which run.safety < 1 covers).
     """
-    from scipy.sparse.linalg import ArpackNoConvergence, LinearOperator, eigsh
-
-    from .model import State
-
     lat = model.lattice
     eps = 1e-3 * model.spacing
     st = State.at_rest(model)
@@ -303,9 +396,10 @@ def stable_frequency_sq(model, elastic_terms, iterations: int = 60, seed: int = 
     return lam
 
 
-def build_terms(scene, model, chunk: int, dt_array):
-    """The terms a scene enables, in application order: elastic, viscosity, gravity, ground, friction."""
-    terms = []
+def build_terms(scene, model, chunk: int, control: StepControl) -> list[Term]:
+    """The terms a scene enables, in application order: elastic, viscosity, gravity, ground, adhesion,
+    friction."""
+    terms: list[Term] = []
     if scene.material.model == "neo-hookean":
         elastic = NeoHookeanTerm(model, scene.stabilization)
     else:
@@ -313,19 +407,19 @@ def build_terms(scene, model, chunk: int, dt_array):
     terms.append(elastic)
     if scene.material.viscosity > 0:
         if not isinstance(elastic, NeoHookeanTerm):
-            from .scene import SceneError
-
             raise SceneError("material.viscosity > 0 needs material.model = 'neo-hookean' (it uses the deformation gradient)")
         terms.append(ViscosityTerm(model, scene.material.viscosity, elastic))
     if scene.gravity > 0:
         # before the ground: the constraint balances every other normal force
         terms.append(GravityTerm(model, scene.gravity))
     if scene.ground.contact == "constraint":
-        ground = GroundConstraintTerm(model, chunk, dt_array)
+        ground = GroundConstraintTerm(model, control, chunk)
     else:
-        ground = GroundContactTerm(model, scene.ground_stiffness, scene.ground.ramp, chunk, scene.ground.damping)
-    ground.safety = scene.run.safety
+        ground = GroundContactTerm(model, control, scene.ground_stiffness, scene.ground.ramp, chunk,
+                                   scene.ground.damping, scene.run.safety)
     terms.append(ground)
+    if scene.ground.adhesion > 0:
+        terms.append(AdhesionTerm(model, scene.ground.adhesion, scene.ground.adhesion_range, ground))
     if scene.ground.friction > 0:
-        terms.append(FrictionTerm(model, scene.ground.friction, ground, dt_array))
-    return elastic, ground, terms
+        terms.append(FrictionTerm(model, scene.ground.friction, ground, control))
+    return terms

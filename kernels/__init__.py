@@ -1,17 +1,20 @@
 """Warp kernels of gelparticles, one file per physical term (inputs first, outputs last).
 
-Kernels are generated for one floating-point precision by ``get(scalar)`` (``wp.float32`` or
-``wp.float64``) and cached; the same kernels run on the CPU and on CUDA devices.
-Installed as ``gelparticles.kernels`` (setuptools package-dir).
+Every module here defines ``make(scalar, vec3, mat33) -> {name: kernel}``; ``get(scalar)`` builds
+the kernels of all of them for one floating-point precision (``wp.float32`` or ``wp.float64``) and
+caches them, so a new term's kernel file is found without being listed. The same kernels run on
+the CPU and on CUDA devices. Installed as ``gelparticles.kernels`` (setuptools package-dir).
 """
 from __future__ import annotations
 
 import functools
+import importlib
+import pkgutil
 from types import SimpleNamespace
 
 import warp as wp
 
-from . import contact, integrate, neohookean, observe, spring, damping
+MODULES = sorted(m.name for m in pkgutil.iter_modules(__path__) if not m.name.startswith("_"))
 
 
 @functools.lru_cache(maxsize=None)
@@ -20,7 +23,10 @@ def get(scalar=wp.float32) -> SimpleNamespace:
     vec3 = wp.types.vector(3, scalar)
     mat33 = wp.types.matrix((3, 3), scalar)
     ns = SimpleNamespace(scalar=scalar, vec3=vec3, mat33=mat33)
-    for mod in (neohookean, spring, contact, integrate, observe, damping):
-        for name, k in mod.make(scalar, vec3, mat33).items():
-            setattr(ns, name, k)
+    for name in MODULES:
+        mod = importlib.import_module(f"{__name__}.{name}")
+        for kname, k in mod.make(scalar, vec3, mat33).items():
+            if hasattr(ns, kname):
+                raise RuntimeError(f"kernel {kname!r} of kernels/{name}.py is defined twice")
+            setattr(ns, kname, k)
     return ns

@@ -23,17 +23,6 @@ def make(scalar, vec3, mat33):
         v[i] = v[i] + (half * dt[0] * inv_mass[i]) * f[i]
 
     @wp.kernel(module="unique")
-    def zero_vec(f: wp.array(dtype=vec3)):
-        i = wp.tid()
-        f[i] = vec3()
-
-    @wp.kernel(module="unique")
-    def gravity(mass: wp.array(dtype=scalar), g: scalar, f: wp.array(dtype=vec3)):
-        """Add the weight -m g e_z [N]."""
-        i = wp.tid()
-        f[i] = f[i] + vec3(scalar(0.0), scalar(0.0), -mass[i] * g)
-
-    @wp.kernel(module="unique")
     def clock(dt: wp.array(dtype=scalar), slot: int, t: wp.array(dtype=wp.float64),
               t_buf: wp.array(dtype=wp.float64), dt_buf: wp.array(dtype=scalar)):
         """t += dt (float64); record t and dt of this step."""
@@ -60,6 +49,5 @@ def make(scalar, vec3, mat33):
             dt[0] = wp.min(safety * scalar(2.0) / wp.sqrt(w2_el[0] + w2_floor), dt_next[0])
         dt_next[0] = scalar(1e30)
 
-    return {"kick_drift": kick_drift, "kick": kick, "zero_vec": zero_vec, "gravity": gravity,
-            "clock": clock, "adapt_dt": adapt_dt,
+    return {"kick_drift": kick_drift, "kick": kick, "clock": clock, "adapt_dt": adapt_dt,
             "elastic_rate": elastic_rate}

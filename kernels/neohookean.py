@@ -37,7 +37,7 @@ def make(scalar, vec3, mat33):
     def nh_deformation(x: wp.array(dtype=vec3), X: wp.array(dtype=vec3), offsets: wp.array(dtype=wp.int32),
                        nbrs: wp.array(dtype=wp.int32), wvol: wp.array(dtype=scalar),
                        Kinv: wp.array(dtype=mat33), mu: scalar, lam_p: scalar, a_rest: scalar, c_s: scalar,
-                       F_out: wp.array(dtype=mat33), A_out: wp.array(dtype=mat33),
+                       F_out: wp.array(dtype=mat33), B_out: wp.array(dtype=mat33),
                        psi_out: wp.array(dtype=scalar), J_out: wp.array(dtype=scalar)):
         """F_i, B_i = P(F_i) K_i^{-1} - c_s F_i / 2 [Pa m^-5], energy density psi_i [Pa] and J_i."""
         i = wp.tid()
@@ -52,7 +52,7 @@ def make(scalar, vec3, mat33):
         C = cofactor(F)
         P = mu * F + lam_p * (J - a_rest) * C
         F_out[i] = F
-        A_out[i] = P * Kinv[i] - (half * c_s) * F
+        B_out[i] = P * Kinv[i] - (half * c_s) * F
         trC = wp.ddot(F, F)
         dJ = J - a_rest
         psi_out[i] = half * mu * (trC - scalar(3.0)) + half * lam_p * dJ * dJ - half * mu * mu / lam_p
@@ -61,15 +61,14 @@ def make(scalar, vec3, mat33):
     @wp.kernel(module="unique")
     def nh_force(x: wp.array(dtype=vec3), X: wp.array(dtype=vec3), offsets: wp.array(dtype=wp.int32),
                  nbrs: wp.array(dtype=wp.int32), wvol: wp.array(dtype=scalar), vol: wp.array(dtype=scalar),
-                 F: wp.array(dtype=mat33),
-                 A: wp.array(dtype=mat33), c_s: scalar,
-                 f: wp.array(dtype=vec3), e_stab: wp.array(dtype=scalar)):
-        """Add the correspondence + stabilisation force [N] to f; write E_s per particle [J].
-        A holds B = P K^{-1} - c_s F / 2 of every particle (from nh_deformation)."""
+                 F: wp.array(dtype=mat33), B: wp.array(dtype=mat33), psi: wp.array(dtype=scalar), c_s: scalar,
+                 f: wp.array(dtype=vec3), energy: wp.array(dtype=scalar)):
+        """Add the correspondence + stabilisation force [N] to f; write the particle's energy
+        V_i psi_i + E_s,i [J]. B holds P K^{-1} - c_s F / 2 of every particle (from nh_deformation)."""
         i = wp.tid()
         xi_ = x[i]
         Xi = X[i]
-        Ai = A[i]
+        Bi = B[i]
         Fi = F[i]
         acc = vec3()
         es = scalar(0.0)
@@ -78,10 +77,10 @@ def make(scalar, vec3, mat33):
             xi = X[j] - Xi
             eta = x[j] - xi_
             z = eta - Fi * xi
-            acc += wvol[k] * ((Ai + A[j]) * xi + c_s * eta)
+            acc += wvol[k] * ((Bi + B[j]) * xi + c_s * eta)
             es += wvol[k] * wp.dot(z, z)
         f[i] = f[i] + vol[i] * acc
-        e_stab[i] = quarter * c_s * vol[i] * es
+        energy[i] = vol[i] * psi[i] + quarter * c_s * vol[i] * es
 
     @wp.kernel(module="unique")
     def stiffening(F: wp.array(dtype=mat33), s_max: wp.array(dtype=scalar)):

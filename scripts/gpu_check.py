@@ -13,7 +13,7 @@ import numpy as np
 import warp as wp
 
 from gelparticles.bench import run_case
-from gelparticles.result import simulate
+from gelparticles.runner import simulate
 from gelparticles.scene import Scene
 
 

@@ -11,7 +11,7 @@ import math
 import sys
 
 from gelparticles.materials import GELS
-from gelparticles.result import simulate
+from gelparticles.runner import simulate
 from gelparticles.scene import Scene
 
 res = int(sys.argv[1])

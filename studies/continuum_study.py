@@ -30,7 +30,7 @@ ROTATIONS = [[0.0, 0.0, 0.0], [37.0, 23.0, 11.0], [53.0, 17.0, 29.0], [12.0, 71.
 
 def particle(job):
     v, res, extra = job
-    from gelparticles.result import simulate
+    from gelparticles.runner import simulate
     from gelparticles.scene import Scene
     from gelparticles import analysis
 

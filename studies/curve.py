@@ -22,7 +22,7 @@ def main(argv=None):
     p.add_argument("out")
     p.add_argument("--set", action="append", default=[])
     a = p.parse_args(argv)
-    from gelparticles.result import simulate
+    from gelparticles.runner import simulate
     from gelparticles.scene import Scene
 
     scene = Scene.from_toml(a.scene, a.set)

@@ -3,7 +3,7 @@ nu = 0.45, 0.49, 0.495, 0.499. Usage: python studies/nu_study.py RESOLUTION OUT.
 import json
 import sys
 
-from gelparticles.result import simulate
+from gelparticles.runner import simulate
 from gelparticles.scene import Scene
 
 res = int(sys.argv[1])

@@ -5,6 +5,8 @@ Usage: python studies/tables.py > docs/tables.md
 import json
 import os
 
+from gelparticles.paper import EXPERIMENT_CROSSOVER_ND, EXPERIMENT_SECOND_PEAK_ND
+
 D = "docs/data"
 
 
@@ -106,7 +108,8 @@ def critical(name="critical_res12.json"):
         return
     print(f"\n`{name}`: critical V*/Vc (simulation): {f(d['critical_velocity_nd'], '{:.3f}')} +- "
           f"{f(d['critical_velocity_uncertainty_nd'], '{:.3f}')}; first shoulder: {f(d['shoulder_velocity_nd'], '{:.3f}')}; "
-          f"affine: {d['affine_critical_velocity_nd']:.3f}; experiment: shoulder 0.66-0.82, second peak 0.88\n")
+          f"affine: {d['affine_critical_velocity_nd']:.3f}; experiment: shoulder "
+          f"{EXPERIMENT_CROSSOVER_ND[0]}-{EXPERIMENT_CROSSOVER_ND[1]}, second peak {EXPERIMENT_SECOND_PEAK_ND}\n")
     print("| V/Vc | class | peaks | smoothed peak forces F/Fc | peak times t/tau_c | wall [s] |")
     print("|---|---|---|---|---|---|")
     for r in d["runs"]:

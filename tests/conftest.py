@@ -3,7 +3,7 @@ import pytest
 import warp as wp
 
 from gelparticles.scene import Scene
-from gelparticles.integrate import build
+from gelparticles.build import build
 
 wp.config.quiet = True
 

@@ -11,17 +11,49 @@ import pytest
 
 from conftest import make_scene
 from gelparticles.io import read_result
-from gelparticles.result import Result, simulate
+from gelparticles.result import Result
+from gelparticles.runner import simulate
+
+
+def _same(a, b):
+    """Equal, with NaN equal to NaN (summaries carry NaN where a figure is undefined)."""
+    if isinstance(a, float) and isinstance(b, float):
+        return a == b or (np.isnan(a) and np.isnan(b))
+    if isinstance(a, list) and isinstance(b, list):
+        return len(a) == len(b) and all(_same(x, y) for x, y in zip(a, b))
+    if isinstance(a, dict) and isinstance(b, dict):
+        return a.keys() == b.keys() and all(_same(a[k], b[k]) for k in a)
+    return a == b
 
 
 def test_api_save_load_roundtrip(tmp_path):
-    r = simulate(make_scene(lattice__resolution=3, run__save_every=40))
+    # gravity and adhesion on: every energy column the run records must come back by name
+    r = simulate(make_scene(lattice__resolution=3, run__save_every=40, gravity=9.8, ground__adhesion=0.05))
     p = r.save(tmp_path / "r.h5")
     back = Result.load(p)
-    assert back.scene.lattice.resolution == 3
+    # the whole summary and the resolved scene survive the file
+    s0, s1 = r.summary(), back.summary()
+    assert s0.keys() == s1.keys()
+    assert [k for k in s0 if not _same(s0[k], s1[k])] == []
+    assert np.isfinite(s1["max_penetration_nd"])
+    assert back.scene.resolved() == r.scene.resolved()
+    assert back.scene.to_dict() == r.scene.to_dict()
     np.testing.assert_array_equal(back.force, r.force)
-    assert back.summary()["n_peaks"] == r.summary()["n_peaks"]
+    assert back.energies.keys() == r.energies.keys() == {"elastic_energy", "contact_energy", "gravity_energy",
+                                                         "adhesion_energy"}
+    for k in r.energies:
+        np.testing.assert_array_equal(back.energies[k], r.energies[k])
+    np.testing.assert_array_equal(back.min_z, r.min_z)
     assert back.trajectory["position"].shape[1:] == (r.params["particles"], 3)
+
+
+def test_guarded_run_roundtrip(tmp_path):
+    # a run a guard stopped keeps its status, message and the guard's name through the file
+    r = simulate(make_scene(lattice__resolution=4, run__safety=3.0, run__adaptive=False))
+    assert r.status == "stopped_by_guard" and r.guard
+    back = Result.load(r.save(tmp_path / "g.h5"))
+    assert (back.status, back.status_message, back.guard) == (r.status, r.status_message, r.guard)
+    assert back.summary()["guard"] == r.guard
 
 
 def test_xdmf_sidecar_names_existing_datasets(tmp_path):

@@ -6,9 +6,10 @@ import numpy as np
 import pytest
 
 from conftest import elastic_forces, make_scene
-from gelparticles.lamb import spheroidal_frequency
+from lamb import spheroidal_frequency
 from gelparticles.materials import lame_parameters, wave_speeds
-from gelparticles.integrate import RawRecord, build, run_loop
+from gelparticles.build import build
+from gelparticles.runner import RawRecord, run_loop
 
 
 def analytic_P(F, E, nu):
@@ -157,7 +158,7 @@ def test_hourglass_mode_stays_bounded_with_stabilisation():
 
 def test_lamb_fundamental_spheroidal_mode():
     # free ball in the l = 2 shape (v = a (x, y, -2z)): elastic energy oscillates at 2 omega, with
-    # omega R / c_s from Lamb's frequency equation (gelparticles.lamb)
+    # omega R / c_s from Lamb's frequency equation (tests/lamb.py)
     nu = 0.45
     res = 7
     sim = build(make_scene(ball__poissons_ratio=nu, lattice__resolution=res, impact__velocity_ratio=0.01,

@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 
 from conftest import elastic_forces, make_scene
-from gelparticles.integrate import build
+from gelparticles.build import build
 from gelparticles.lattice import _patch_residual, build_lattice
-from gelparticles.result import simulate
+from gelparticles.runner import simulate
 from gelparticles.analysis import relative_l2
 
 R = 0.025
@@ -78,13 +78,13 @@ def test_patch_test_on_shells(deformation):
 
 def test_breathing_mode_honours_the_bulk_modulus():
     # Free ball in the l = 0 shape (v = a X) at nu = 0.499: the breathing frequency from Lamb's
-    # equation (lambda/mu + 2) x j0(x) = 4 j1(x), x = omega R / c_d (gelparticles.lamb), probes the
+    # equation (lambda/mu + 2) x j0(x) = 4 j1(x), x = omega R / c_d (tests/lamb.py), probes the
     # bulk modulus in an inhomogeneous (radially varying) deformation. Kinetic energy oscillates at
     # twice the mode frequency; its dominant spectral line gives omega. Measured at resolution 8:
     # -1.0 % (shells), -2.4 % (cubic); a 1 % error in lambda + 2 mu moves it by 0.5 %, and an
     # unweighted shell ball gives x ~ 0.4 (a spurious shear response dominates): 3 % bar.
     from test_material import free_ball
-    from gelparticles.lamb import breathing_frequency
+    from lamb import breathing_frequency
     from gelparticles.materials import wave_speeds
 
     nu = 0.499

@@ -1,12 +1,16 @@
 """Scene validation: one-line errors naming the key; resolution of gels and speeds."""
-import glob
 import math
+from pathlib import Path
 
 import pytest
 
 from gelparticles.materials import GELS
+from pydantic import ValidationError
+
 from gelparticles.scene import Scene, SceneError
 
+#: the shipped scenes, found from this file (the tests may run from any folder)
+SHIPPED = sorted((Path(__file__).resolve().parent.parent / "scenes").glob("*.toml"))
 BASE = '[ball]\ngel = "A10B4"\n[impact]\nvelocity_ratio = 0.5\n'
 
 
@@ -71,7 +75,7 @@ def test_overrides_parse_toml_values():
 def test_keyword_construction_validates():
     s = Scene(ball={"gel": "A6B6"}, impact={"velocity": 6.0})
     assert s.velocity_nd == pytest.approx(2.5)  # Table I Vc: 6.0 / 2.40 = 2.50 (caption says 2.56)
-    with pytest.raises(Exception):
+    with pytest.raises(ValidationError, match="impact.velocity"):
         Scene(ball={"gel": "A6B6"})
 
 
@@ -82,7 +86,8 @@ def test_smoothing_in_seconds():
     assert 0.0024 / load(BASE).scales.time == pytest.approx(0.33, abs=0.005)
 
 
-@pytest.mark.parametrize("path", sorted(glob.glob("scenes/*.toml")))
+@pytest.mark.parametrize("path", SHIPPED, ids=lambda p: p.name)
 def test_shipped_scenes_load(path):
+    assert len(SHIPPED) >= 6
     s = Scene.from_toml(path)
     assert s.velocity > 0 and math.isfinite(s.velocity_nd)

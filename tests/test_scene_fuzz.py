@@ -6,7 +6,8 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from gelparticles.scene import Scene, SceneError
-from gelparticles.integrate import RawRecord, build, run_loop
+from gelparticles.build import build
+from gelparticles.runner import RawRecord, run_loop
 
 KEYS = {
     "ball": ["radius", "gel", "youngs_modulus", "density", "poissons_ratio", "color"],
@@ -70,7 +71,12 @@ def scene_texts(draw):
 def run_one_step(scene):
     scene = scene.with_overrides(["lattice.resolution=2", "run.max_duration_nd=1e-6"])
     sim = build(scene)
-    status, _ = run_loop(sim, RawRecord())
+    rec = RawRecord()
+    status, message = run_loop(sim, rec)
+    # a guard names itself and says why in one line; a completed run names none
+    assert (status == "stopped_by_guard") == bool(rec.guard), (status, rec.guard)
+    assert "\n" not in message
+    assert sum(len(t) for t in rec.t) >= 1      # the step ran and was recorded
     return status
 
 

@@ -8,8 +8,9 @@ import pytest
 from conftest import make_scene
 from gelparticles import analysis
 from gelparticles.reduced import hertz_impact
-from gelparticles.result import CONTACT_THRESHOLD, simulate
-from gelparticles.integrate import build
+from gelparticles.result import CONTACT_THRESHOLD
+from gelparticles.runner import simulate
+from gelparticles.build import build
 
 
 @pytest.fixture(scope="module")

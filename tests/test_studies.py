@@ -1,15 +1,17 @@
 """Study commands at toy size: convergence (work-precision), stability matrix, bench; the Fig. 2
 scenes run; the single/double-peak transition at CI resolution."""
-import glob
 import json
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 
 from conftest import make_scene
-from gelparticles.result import simulate
+from gelparticles.runner import simulate
 from gelparticles.scene import Scene
+
+SCENES = Path(__file__).resolve().parent.parent / "scenes"
 
 
 def cli(*args):
@@ -51,10 +53,10 @@ def test_bench_command_json():
         assert k in c and c[k] > 0
 
 
-@pytest.mark.parametrize("path", sorted(glob.glob("scenes/fig2*.toml")))
+@pytest.mark.parametrize("path", sorted(SCENES.glob("fig2*.toml")), ids=lambda p: p.name)
 def test_fig2_scenes_run_at_ci_size(path):
     r = simulate(Scene.from_toml(path, ["lattice.resolution=4"]))
-    assert r.status in ("completed", "stopped_by_guard")
+    assert r.status == "completed", r.status_message
     assert r.summary()["peak_force_nd"] > 0
 
 

@@ -27,7 +27,7 @@ from typing import Any
 import h5py
 import numpy as np
 
-from .. import __version__
+from .._version import __version__
 
 FORMAT_VERSION = 2
 STATUSES = ("running", "completed", "interrupted", "stopped_by_guard", "failed")
@@ -127,15 +127,6 @@ class ResultWriter:
         os.replace(self.tmp_path, self.path)
         self.closed = True
         return self.path
-
-    def abandon(self):
-        """Close and delete the temporary file (nothing is left behind)."""
-        if not self.closed:
-            try:
-                self.file.close()
-            finally:
-                self.tmp_path.unlink(missing_ok=True)
-                self.closed = True
 
     def __enter__(self):
         return self
