@@ -16,12 +16,11 @@ from __future__ import annotations
 
 import itertools
 import time
-from concurrent.futures import ProcessPoolExecutor
-import multiprocessing as mp
 
 import numpy as np
 
 from . import analysis
+from .parallel import map_jobs
 from .result import CONTACT_THRESHOLD
 
 
@@ -63,19 +62,7 @@ def convergence_study(scene_text: str, resolutions, horizons=(None,), materials=
         settings.append(({"material": mat or base.material.model, "horizon": float(hor or base.lattice.horizon),
                           "safety": float(saf or base.run.safety), "resolution": int(res)}, ov))
     jobs = [(scene_text, ov) for _, ov in settings]
-    if workers > 1:
-        with ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("spawn")) as ex:
-            outs = []
-            for i, o in enumerate(ex.map(_run_one, jobs)):
-                outs.append(o)
-                if progress:
-                    progress(i + 1, len(jobs))
-    else:
-        outs = []
-        for i, j in enumerate(jobs):
-            outs.append(_run_one(j))
-            if progress:
-                progress(i + 1, len(jobs))
+    outs = map_jobs(_run_one, [(j,) for j in jobs], workers, progress)
     first = settings[0][0]
     series0 = [i for i, (st, _) in enumerate(settings)
                if (st["material"], st["horizon"], st["safety"]) == (first["material"], first["horizon"], first["safety"])]

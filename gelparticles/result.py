@@ -7,7 +7,7 @@ module: runs are made by gelparticles.runner (``simulate``), files by gelparticl
 from __future__ import annotations
 
 import json
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np

@@ -10,8 +10,8 @@ surface; max_penetration_nd = max(0, h/2 - min z) / R.
 from __future__ import annotations
 
 import itertools
-import multiprocessing as mp
-from concurrent.futures import ProcessPoolExecutor
+
+from .parallel import map_jobs
 
 BASE = {"nu": 0.499, "youngs_modulus": 1.0e4, "velocity_nd": 1.5, "resolution": 3, "safety": 0.7,
         "ground_stiffness": "auto", "adaptive": True}
@@ -64,12 +64,4 @@ def run_case(case: dict) -> dict:
 
 
 def run_matrix(cases, workers=1, progress=None):
-    if workers > 1:
-        with ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("spawn")) as ex:
-            return list(ex.map(run_case, cases))
-    out = []
-    for i, c in enumerate(cases):
-        out.append(run_case(c))
-        if progress:
-            progress(i + 1, len(cases))
-    return out
+    return map_jobs(run_case, [(c,) for c in cases], workers, progress)

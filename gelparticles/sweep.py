@@ -10,14 +10,13 @@ from __future__ import annotations
 import csv
 import itertools
 import json
-import multiprocessing as mp
 import os
-from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 
 import numpy as np
 
 from .io import is_complete_result, read_result
+from .parallel import map_jobs
 
 #: keys of ``run --json`` copied into each summary row (lists are stored as JSON text in the CSV)
 ROW_KEYS = ["status", "peak_force_nd", "peak_force_raw_nd", "n_peaks", "peak_times_nd", "peak_forces_nd",
@@ -133,18 +132,8 @@ def execute(scene_text: str, points: list[dict], out_dir: Path, scene_name: str,
                     bar.update(1)
             if isinstance(scheduler, str):
                 client.close()
-        elif (workers or 1) > 1 and len(jobs) > 1:
-            with ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("spawn")) as ex:
-                futs = {ex.submit(run_job, *j): i for i, j in enumerate(jobs)}
-                for fut in as_completed(futs):
-                    results[futs[fut]] = fut.result()
-                    if bar:
-                        bar.update(1)
         else:
-            for i, j in enumerate(jobs):
-                results[i] = run_job(*j)
-                if bar:
-                    bar.update(1)
+            results[:] = map_jobs(run_job, jobs, workers, (lambda done, total: bar.update(1)) if bar else None)
     finally:
         if bar:
             bar.close()
