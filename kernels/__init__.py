@@ -15,6 +15,7 @@ from types import SimpleNamespace
 import warp as wp
 
 MODULES = sorted(m.name for m in pkgutil.iter_modules(__path__) if not m.name.startswith("_"))
+_PACKAGE = __name__
 
 
 @functools.lru_cache(maxsize=None)
@@ -24,7 +25,7 @@ def get(scalar=wp.float32) -> SimpleNamespace:
     mat33 = wp.types.matrix((3, 3), scalar)
     ns = SimpleNamespace(scalar=scalar, vec3=vec3, mat33=mat33)
     for name in MODULES:
-        mod = importlib.import_module(f"{__name__}.{name}")
+        mod = importlib.import_module(f"{_PACKAGE}.{name}")
         for kname, k in mod.make(scalar, vec3, mat33).items():
             if hasattr(ns, kname):
                 raise RuntimeError(f"kernel {kname!r} of kernels/{name}.py is defined twice")
