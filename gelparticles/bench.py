@@ -14,6 +14,12 @@ import subprocess
 import sys
 import time
 
+import warp as wp
+
+from .build import CHUNK, build
+from .scene import Scene
+from .stepper import Stepper
+
 
 def resolution_for(particles: int) -> int:
     """Lattice resolution whose ball holds about ``particles`` particles: N ~ (4 pi/3) res^3."""
@@ -22,11 +28,7 @@ def resolution_for(particles: int) -> int:
 
 def run_case(resolution: int, repeats: int = 5, steps: int = 50, precision: str = "float32",
              device: str = "cpu") -> dict:
-    import warp as wp
 
-    from .scene import Scene
-    from .build import CHUNK, build
-    from .stepper import Stepper
 
     scene = Scene.from_dict({"name": "bench", "ball": {"gel": "A10B4"}, "impact": {"velocity_ratio": 1.0},
                              "lattice": {"resolution": resolution}, "run": {"precision": precision, "device": device}})

@@ -6,11 +6,26 @@ one line on stderr and exit status 2.
 from __future__ import annotations
 
 import argparse
+import os
 import sys
+from pathlib import Path
 
-from . import jsonout
+import numpy as np
+
+from . import jsonout, sweep
+from .bench import resolution_for, run_isolated
+from .build import WAVE_SPEED_WARN, build
+from .convergence import convergence_study, plot_work_precision
+from .figures import make_figures
+from .io import ResultFileError, read_result
+from .io.xdmf import write_xdmf
 from .paper import EXPERIMENT_CROSSOVER_ND, EXPERIMENT_SECOND_PEAK_ND
+from .plotting import plot_file, plot_models
+from .reduced import affine_impact, critical_state, hertz_impact
+from .result import SUMMARY_KEYS, Result
+from .runner import simulate
 from .scene import Scene, SceneError
+from .stability import matrix, run_matrix
 
 EXIT_USAGE = 2
 
@@ -21,8 +36,6 @@ class CLIError(Exception):
 
 def _parse_velocities(text: str) -> list[float]:
     """``a,b,c`` or ``start:stop:count`` (count geometrically spaced values)."""
-    import numpy as np
-
     text = text.strip()
     try:
         if ":" in text:
@@ -47,7 +60,6 @@ def _load_scene(path, overrides) -> Scene:
 
 # ---- models ---------------------------------------------------------------------------------
 def cmd_models(args) -> int:
-    from .reduced import affine_impact, critical_state, hertz_impact
 
     scene = _load_scene(args.scene, args.set) if args.scene else None
     if args.velocity:
@@ -67,7 +79,6 @@ def cmd_models(args) -> int:
         sc = scene.scales
         out["scene"] = {"name": scene.name, "Vc": sc.velocity, "Fc": sc.force, "tau_c": sc.time}
     if args.plot:
-        from .plotting import plot_models
 
         plot_models(vels, args.plot)
         out["plot"] = args.plot
@@ -91,16 +102,8 @@ def cmd_models(args) -> int:
 
 
 # ---- run ------------------------------------------------------------------------------------
-SUMMARY_ORDER = ["status", "velocity_nd", "peak_force_nd", "peak_force_raw_nd", "n_peaks", "peak_times_nd",
-                 "peak_forces_nd", "classification", "contact_time_nd", "deformation_time_nd", "restitution",
-                 "alpha_min", "spreading_radius_max_nd", "velocity_over_wave_speed", "impulse_nd",
-                 "energy_error", "min_J", "particles", "bonds", "steps", "dt", "wall_time_s"]
-
-
 def cmd_run(args) -> int:
-    from pathlib import Path
 
-    from .build import WAVE_SPEED_WARN, build
 
     scene = _load_scene(args.scene, args.set)
     r = scene.resolved()
@@ -121,10 +124,14 @@ def cmd_run(args) -> int:
                 else:
                     print(f"{k:28s} {v}")
         return 0
-    from .runner import simulate
 
     out = args.out or str(Path("out") / f"{scene.name}.h5")
-    res = simulate(scene, progress=not args.json and sys.stderr.isatty(), out=out)
+    def started(sim):
+        print(f"{scene.name}: {sim.model.count} particles, dt {sim.dt0:.3g} s; running "
+              "(Ctrl-C stops and keeps what was computed)", file=sys.stderr, flush=True)
+
+    res = simulate(scene, progress=not args.json and sys.stderr.isatty(), out=out,
+                   on_start=None if args.json else started)
     summary = res.summary()
     summary["file"] = out
     if args.plot:
@@ -134,7 +141,7 @@ def cmd_run(args) -> int:
         print(jsonout.dumps(summary))
     else:
         print(f"{scene.name}: {summary['status']}" + (f" ({res.status_message})" if res.status_message else ""))
-        for k in SUMMARY_ORDER:
+        for k in SUMMARY_KEYS[1:]:
             v = summary.get(k)
             if isinstance(v, float):
                 v = f"{v:.5g}"
@@ -161,9 +168,7 @@ def _list(text, conv, key):
 
 
 def cmd_convergence(args) -> int:
-    from pathlib import Path
 
-    from .convergence import convergence_study, plot_work_precision
 
     try:
         text = Path(args.scene).read_text()
@@ -204,11 +209,7 @@ def cmd_convergence(args) -> int:
 
 # ---- sweep ----------------------------------------------------------------------------------
 def cmd_sweep(args) -> int:
-    import os
-    from pathlib import Path
 
-    from . import sweep
-    from .reduced import critical_state
 
     try:
         text = Path(args.scene).read_text()
@@ -265,10 +266,7 @@ def cmd_sweep(args) -> int:
 
 # ---- plot / export --------------------------------------------------------------------------
 def cmd_plot(args) -> int:
-    from pathlib import Path
 
-    from .plotting import plot_file
-    from .result import Result
 
     res = Result.load(args.file)
     out = args.out or str(Path(args.file).with_suffix(".png"))
@@ -282,8 +280,6 @@ def cmd_plot(args) -> int:
 
 
 def cmd_export(args) -> int:
-    from .io import read_result
-    from .io.xdmf import write_xdmf
 
     read_result(args.file)  # clear error for foreign/truncated files
     if not args.xdmf:
@@ -298,10 +294,7 @@ def cmd_export(args) -> int:
 
 # ---- figures --------------------------------------------------------------------------------
 def cmd_figures(args) -> int:
-    import os
-    from pathlib import Path
 
-    from .figures import make_figures
 
     vels = _parse_velocities(args.velocity)
     scenes = Path(args.scenes)
@@ -309,7 +302,6 @@ def cmd_figures(args) -> int:
         raise CLIError(f"--scenes {args.scenes!r}: the shipped Fig. 2 scenes are not there")
     extra = list(args.set or [])
     if extra:
-        from .scene import Scene
 
         Scene.from_toml(scenes / "fig2c_A10B4_3.0ms.toml", extra)   # a bad --set fails here, in one line
     rep = make_figures(scenes, Path(args.out), args.resolution, vels, args.workers or (os.cpu_count() or 1),
@@ -323,9 +315,7 @@ def cmd_figures(args) -> int:
 
 # ---- stability ------------------------------------------------------------------------------
 def cmd_stability(args) -> int:
-    import os
 
-    from .stability import matrix, run_matrix
 
     cases = matrix(full=args.full)
     if args.resolution:
@@ -347,7 +337,6 @@ def cmd_stability(args) -> int:
 
 # ---- bench ----------------------------------------------------------------------------------
 def cmd_bench(args) -> int:
-    from .bench import resolution_for, run_isolated
 
     sizes = [args.particles] if args.particles else [4000, 30000, 250000]
     cases = []
@@ -372,7 +361,6 @@ def cmd_bench(args) -> int:
 
 # ---- info -----------------------------------------------------------------------------------
 def cmd_info(args) -> int:
-    from .io import read_result
 
     res = read_result(args.file)
     out = {"file": str(res.path), "format": res.format, "status": res.status,
@@ -498,7 +486,6 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv=None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
-    from .io import ResultFileError
 
     try:
         return int(args.func(args) or 0)
@@ -509,7 +496,6 @@ def main(argv=None) -> int:
         print(f"gelparticles {args.command}: interrupted", file=sys.stderr)
         return 130
     except BrokenPipeError:  # e.g. `gelparticles info F.h5 | head`: stop quietly
-        import os
 
         devnull = os.open(os.devnull, os.O_WRONLY)
         os.dup2(devnull, sys.stdout.fileno())

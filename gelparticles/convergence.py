@@ -21,13 +21,15 @@ import numpy as np
 
 from . import analysis
 from .parallel import map_jobs
+from .plotting import plt
+from .reduced import affine_impact, hertz_impact
 from .result import CONTACT_THRESHOLD
+from .runner import simulate
+from .scene import Scene
 
 
 def _run_one(args):
     text, overrides = args
-    from .runner import simulate
-    from .scene import Scene
 
     scene = Scene.from_toml_text(text, overrides)
     r = simulate(scene)
@@ -45,9 +47,6 @@ def _contact_time(s, f):
 def convergence_study(scene_text: str, resolutions, horizons=(None,), materials=(None,), safeties=(None,),
                       overrides=(), workers: int = 1, progress=None) -> dict:
     """Run the grid of settings; return {"rows", "reference", "observed_order", "reduced_models"}."""
-    from .reduced import affine_impact, hertz_impact
-    from .scene import Scene
-
     base = Scene.from_toml_text(scene_text, list(overrides))
     settings = []
     for mat, hor, saf, res in itertools.product(materials, horizons, safeties, sorted(resolutions)):
@@ -107,7 +106,6 @@ def convergence_study(scene_text: str, resolutions, horizons=(None,), materials=
 
 
 def plot_work_precision(study: dict, path: str):
-    from .plotting import plt
 
     fig, axes = plt.subplots(1, 2, figsize=(10, 4))
     ref = study["reference"]

@@ -17,10 +17,10 @@ import numpy as np
 
 from . import sweep
 from .paper import EXPERIMENT_CROSSOVER_ND, FIG2_SCENES
+from .plotting import plt, side_view, snapshot_frames
 from .reduced import affine_impact, critical_state, hertz_impact, hertz_peak_force_printed
 from .result import Result
 from .scene import Scene
-
 
 
 def _scene_text(scenes_dir: Path, name: str) -> str:
@@ -39,7 +39,6 @@ def fig2_runs(scenes_dir, out_dir, resolution, workers, save_every=25, extra=())
 
 
 def plot_fig2(rows, path):
-    from .plotting import plt, side_view, snapshot_frames
 
     fig = plt.figure(figsize=(16, 7.5))
     gs = fig.add_gridspec(2, 12, height_ratios=[2.2, 1.4], hspace=0.35, wspace=0.15)
@@ -74,7 +73,6 @@ def plot_fig2(rows, path):
 
 
 def plot_fig3(rows, path):
-    from .plotting import plt
 
     v = np.array([r["velocity_nd"] for r in rows])
     first = np.array([r["peak_forces_nd"][0] if r["peak_forces_nd"] else np.nan for r in rows])
@@ -107,7 +105,6 @@ def plot_fig3(rows, path):
 
 
 def plot_fig5(files, path):
-    from .plotting import plt
 
     fig, axes = plt.subplots(2, len(files), figsize=(4.5 * len(files), 6), squeeze=False)
     for k, fpath in enumerate(files):
@@ -129,7 +126,6 @@ def plot_fig5(files, path):
 
 
 def plot_energy(fpath, path):
-    from .plotting import plt
 
     res = Result.load(fpath)
     E0 = 0.5 * res.scene.scales.mass * res.scene.velocity**2

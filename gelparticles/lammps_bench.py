@@ -16,6 +16,11 @@ import subprocess
 import sys
 import time
 
+import numpy as np
+
+from .lattice import build_lattice
+from .materials import GELS, lame_parameters
+
 
 def _load_lammps():
     for lib in glob.glob(os.path.join(sys.prefix, "lib", "libmpi.so.12*")):
@@ -42,10 +47,7 @@ def lammps_available() -> str | None:
 
 
 def run_lammps_case(resolution: int, horizon: float = 2.0, steps: int = 20, repeats: int = 3) -> dict:
-    import numpy as np
 
-    from .lattice import build_lattice
-    from .materials import GELS, lame_parameters
 
     lammps = _load_lammps()
     gel = GELS["A10B4"]

@@ -25,11 +25,17 @@ cubic lattice makes F(t) jump each time a layer lands). Interior particles stay 
 """
 from __future__ import annotations
 
+import hashlib
 import math
+import os
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
+import scipy.sparse as sp
+from scipy.sparse.linalg import lsqr
 from scipy.spatial import cKDTree
+from scipy.spatial.transform import Rotation
 
 
 @dataclass
@@ -53,7 +59,6 @@ class Lattice:
             (``patch_weights``; None = 1, the cubic lattice).
         patch_residual: (before, after) max interior patch-test residual of ``patch_weights`` [m^-2].
     """
-
     positions: np.ndarray
     volumes: np.ndarray
     spacing: float
@@ -139,8 +144,6 @@ def shell_points(radius: float, resolution: int, seed: int = 0) -> tuple[np.ndar
 
     Returns positions (N, 3) [m], volumes (N,) [m^3] summing exactly to (4 pi/3) R^3, and the
     surface mask (N,) (the outer shell)."""
-    from scipy.spatial.transform import Rotation
-
     h = radius / resolution
     r0 = (3.0 / (4.0 * math.pi)) ** (1.0 / 3.0) * h          # the centre cell holds h^3
     m = max(1, int(round((radius - r0) / h)))
@@ -211,9 +214,6 @@ def patch_weights(X: np.ndarray, V: np.ndarray, pairs: np.ndarray, interior: np.
     Each iteration takes the least-norm change of w that zeroes the residual linearised at fixed K
     (scipy's LSQR on the sparse constraint matrix); returns (w, residual before, residual after) as
     max |r_i| over interior particles [m^-2]. Symmetric weights keep the model variational."""
-    import scipy.sparse as sp
-    from scipy.sparse.linalg import lsqr
-
     w = np.ones(len(pairs))
     if not interior.any():          # a ball too small for an interior: nothing to correct
         return w, 0.0, 0.0
@@ -245,9 +245,6 @@ _WEIGHTS_VERSION = "patch-weights-1"
 def weights_cache_dir():
     """Where patch-test weights are cached: $GELPARTICLES_CACHE, else ~/.cache/gelparticles
     (None if it cannot be created: the weights are then recomputed for every build)."""
-    import os
-    from pathlib import Path
-
     d = Path(os.environ.get("GELPARTICLES_CACHE") or Path.home() / ".cache" / "gelparticles")
     try:
         d.mkdir(parents=True, exist_ok=True)
@@ -260,9 +257,6 @@ def _cached_patch_weights(X, V, pairs, interior):
     """patch_weights, cached on disk under a hash of the exact inputs (points, volumes, pairs,
     interior mask and the algorithm's version): a sweep or a second run of one scene pays for the
     weights once (seconds at resolution 12, about a minute at 24)."""
-    import hashlib
-    import os
-
     key = hashlib.sha256()
     for a in (X, V, pairs, interior):
         key.update(np.ascontiguousarray(a).tobytes())

@@ -20,6 +20,14 @@ from .scene import Scene
 
 #: contact time threshold: F > CONTACT_THRESHOLD x max(F) on the raw curve
 CONTACT_THRESHOLD = 0.01
+#: keys of ``Result.summary()`` that are per-run figures (the CLI's table and the sweep's rows), in
+#: the summary's order; the summary adds ``provenance`` and, when set, ``status_message`` and ``guard``
+SUMMARY_KEYS = ("status", "velocity_nd", "peak_force_nd", "peak_force_raw_nd", "n_peaks", "peak_times_nd",
+                "peak_forces_nd", "classification", "late_hill_time_nd", "late_hill_prominence",
+                "contact_time_nd", "deformation_time_nd", "restitution", "alpha_min", "spreading_radius_max_nd",
+                "velocity_over_wave_speed", "impulse_nd", "energy_error", "min_J", "max_penetration_nd",
+                "particles", "bonds", "steps", "dt", "dt_initial", "resolution", "points", "poissons_ratio",
+                "touch_time_nd", "wall_time_s")
 
 
 @dataclass

@@ -201,11 +201,14 @@ def from_record(sim: Simulation, record: RawRecord, status: str, message: str, w
     )
 
 
-def simulate(scene: Scene, progress: bool = False, out=None) -> Result:
+def simulate(scene: Scene, progress: bool = False, out=None, on_start=None) -> Result:
     """Build and run ``scene``; optionally write the H5MD result to ``out``. Ctrl-C or a guard ends
-    the run early with everything computed so far (status ``interrupted`` / ``stopped_by_guard``)."""
+    the run early with everything computed so far (status ``interrupted`` / ``stopped_by_guard``).
+    ``on_start(sim)`` is called once the scene is built, just before the first step."""
     t0 = time.perf_counter()
     sim = build(scene)
+    if on_start is not None:
+        on_start(sim)
     record = RawRecord()
     bar = cb = None
     if progress:

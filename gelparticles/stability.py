@@ -12,6 +12,8 @@ from __future__ import annotations
 import itertools
 
 from .parallel import map_jobs
+from .runner import simulate
+from .scene import Scene
 
 BASE = {"nu": 0.499, "youngs_modulus": 1.0e4, "velocity_nd": 1.5, "resolution": 3, "safety": 0.7,
         "ground_stiffness": "auto", "adaptive": True}
@@ -42,8 +44,6 @@ def matrix(full: bool = False) -> list[dict]:
 
 
 def run_case(case: dict) -> dict:
-    from .runner import simulate
-    from .scene import Scene
 
     st = case["ground_stiffness"]
     scene = Scene.from_dict({

@@ -13,17 +13,19 @@ import json
 import os
 from pathlib import Path
 
+import h5py
 import numpy as np
+from tqdm import tqdm
 
 from .io import is_complete_result, read_result
 from .parallel import map_jobs
+from .provenance import provenance, same_provenance
+from .result import SUMMARY_KEYS, Result
+from .runner import simulate
+from .scene import Scene
 
 #: keys of ``run --json`` copied into each summary row (lists are stored as JSON text in the CSV)
-ROW_KEYS = ["status", "peak_force_nd", "peak_force_raw_nd", "n_peaks", "peak_times_nd", "peak_forces_nd",
-            "classification", "late_hill_prominence", "late_hill_time_nd", "contact_time_nd",
-            "deformation_time_nd", "restitution", "alpha_min",
-            "spreading_radius_max_nd", "velocity_over_wave_speed", "impulse_nd", "energy_error", "min_J",
-            "particles", "bonds", "steps", "dt", "resolution", "wall_time_s"]
+ROW_KEYS = [k for k in SUMMARY_KEYS if k != "velocity_nd"]
 
 
 def run_file_name(scene_name: str, point: dict) -> str:
@@ -58,13 +60,8 @@ def run_job(scene_text: str, overrides: list[str], path: str) -> dict:
     set (gelparticles.provenance) and run from the same scene (the resolved scene, overrides
     applied, stored in the file; a file from another scene or other code is run again and replaced). A file that differs only in the analysis keys (smoothing, peak bar) is
     re-analysed, not re-run. Returns the summary row."""
-    import json
 
-    from .result import Result
-    from .runner import simulate
-    from .scene import Scene
 
-    from .provenance import provenance, same_provenance
 
     scene = Scene.from_toml_text(scene_text, overrides)
     want = json.loads(json.dumps(scene.to_dict()))
@@ -115,13 +112,13 @@ def execute(scene_text: str, points: list[dict], out_dir: Path, scene_name: str,
     results: list[dict | None] = [None] * len(jobs)
     bar = None
     if progress:
-        from tqdm import tqdm
 
         bar = tqdm(total=len(jobs), desc="sweep", unit="run")
     try:
         if scheduler:
             try:
-                from dask.distributed import Client, as_completed as dask_completed
+                from dask.distributed import Client
+                from dask.distributed import as_completed as dask_completed
             except ImportError:
                 raise RuntimeError("--scheduler needs the optional Dask extra: pip install 'gelparticles[dask]'") from None
             client = scheduler if not isinstance(scheduler, str) else Client(scheduler)
@@ -142,8 +139,6 @@ def execute(scene_text: str, points: list[dict], out_dir: Path, scene_name: str,
 
 def write_summary(rows: list[dict], out_dir: Path):
     """summary.csv and summary.h5 (one dataset per column under /runs), written atomically."""
-    import h5py
-
     keys = []
     for r in rows:
         for k in r:

@@ -11,7 +11,7 @@ import pytest
 
 from conftest import make_scene
 from gelparticles.io import read_result
-from gelparticles.result import Result
+from gelparticles.result import SUMMARY_KEYS, Result
 from gelparticles.runner import simulate
 
 
@@ -34,6 +34,9 @@ def test_api_save_load_roundtrip(tmp_path):
     # the whole summary and the resolved scene survive the file
     s0, s1 = r.summary(), back.summary()
     assert s0.keys() == s1.keys()
+    # the key list the CLI and the sweep rows use is the summary's own (nothing added or missing)
+    assert list(SUMMARY_KEYS) == [k for k in s0 if k in SUMMARY_KEYS]
+    assert set(s0) - set(SUMMARY_KEYS) <= {"provenance", "status_message", "guard"}
     assert [k for k in s0 if not _same(s0[k], s1[k])] == []
     assert np.isfinite(s1["max_penetration_nd"])
     assert back.scene.resolved() == r.scene.resolved()
@@ -102,10 +105,18 @@ def test_sigint_leaves_a_valid_file(tmp_path):
     cmd = [sys.executable, "-m", "gelparticles.cli", "run", "scenes/fig2d_A6B6_6.0ms.toml", "--set", "lattice.resolution=12",
            "--set", "run.duration=1.0", "--out", str(out)]
     p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    # wait until it is stepping (the temporary file does not exist until the end; give it time to build)
-    time.sleep(12)
+    # wait until it is stepping: the run says so on stderr once the scene is built
+    head = []
+    while True:
+        line = p.stderr.readline()
+        assert line, "the run ended before it started stepping: " + "".join(head)
+        head.append(line)
+        if "running" in line:
+            break
+    time.sleep(1.0)     # some steps (the first chunk records them even when interrupted)
     p.send_signal(signal.SIGINT)
     stdout, stderr = p.communicate(timeout=120)
+    stderr = "".join(head) + stderr
     assert "Traceback" not in stderr
     rf = read_result(out)
     assert rf.status == "interrupted"
@@ -149,4 +160,7 @@ def test_example_api_is_public():
     assert callable(gelparticles.simulate) and callable(gelparticles.load)
     s = gelparticles.Scene(ball={"gel": "A6B6"}, impact={"velocity": 6.0}, lattice={"resolution": 3})
     r = gelparticles.simulate(s)
-    assert r.summary()["particles"] == r.params["particles"]
+    # the shells fill the ball with particles of volume ~h^3: N ~ (4/3) pi resolution^3 (113 at 3)
+    n = r.summary()["particles"]
+    assert 0.85 < n / (4.0 / 3.0 * np.pi * 3**3) < 1.15
+    assert r.summary()["impulse_nd"] == pytest.approx(1 + r.summary()["restitution"], rel=1e-3)

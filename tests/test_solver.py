@@ -46,7 +46,10 @@ def test_observables_consistent(impact_05):
     assert 0 < s["deformation_time_nd"] < s["contact_time_nd"]
     assert s["n_peaks"] == len(s["peak_times_nd"]) == len(s["peak_forces_nd"])
     assert s["peak_force_raw_nd"] >= s["peak_force_nd"] * 0.99
-    assert s["velocity_over_wave_speed"] == pytest.approx(r.scene.velocity / r.params["dilatational_wave_speed"])
+    # V / c_d with c_d = sqrt(E (1 - nu) / ((1 + nu)(1 - 2 nu) rho)), from the scene's E, nu, rho
+    E, nu, rho = r.scene.youngs_modulus, r.scene.poissons_ratio, r.scene.density
+    c_d = math.sqrt(E * (1 - nu) / ((1 + nu) * (1 - 2 * nu) * rho))
+    assert s["velocity_over_wave_speed"] == pytest.approx(r.scene.velocity / c_d, rel=1e-9)
     # K_alpha + K_beta at the start is the impact energy; lateral share grows during spreading
     assert r.k_lateral.max() > 0.05 * r.k_vertical[0]
 
