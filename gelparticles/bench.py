@@ -9,16 +9,21 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import resource
 import subprocess
 import sys
+import tempfile
 import time
+from pathlib import Path
 
 import warp as wp
 
+from . import sweep
 from .build import CHUNK, build
+from .runner import simulate
 from .scene import Scene
-from .stepper import Stepper
+from .stepper import ADAPT_EVERY, Stepper
 
 
 def resolution_for(particles: int) -> int:
@@ -27,11 +32,10 @@ def resolution_for(particles: int) -> int:
 
 
 def run_case(resolution: int, repeats: int = 5, steps: int = 50, precision: str = "float32",
-             device: str = "cpu") -> dict:
-
-
+             device: str = "cpu", bond_loop: str = "auto") -> dict:
     scene = Scene.from_dict({"name": "bench", "ball": {"gel": "A10B4"}, "impact": {"velocity_ratio": 1.0},
-                             "lattice": {"resolution": resolution}, "run": {"precision": precision, "device": device}})
+                             "lattice": {"resolution": resolution},
+                             "run": {"precision": precision, "device": device, "bond_loop": bond_loop}})
     sim = build(scene)
     m, st = sim.model, sim.state
     d = m.device
@@ -70,6 +74,7 @@ def run_case(resolution: int, repeats: int = 5, steps: int = 50, precision: str 
     f_med = sorted(f_times)[len(f_times) // 2]
     s_med = sorted(s_times)[len(s_times) // 2]
     return {"resolution": resolution, "particles": n, "bonds": b, "precision": precision, "device": d,
+            "bond_loop": scene.bond_loop,
             "force_time_min_s": min(f_times), "force_time_median_s": f_med,
             "step_time_min_s": min(s_times), "step_time_median_s": s_med,
             "force_particle_steps_per_s": n / min(f_times), "force_bond_visits_per_s": 2 * b / min(f_times),
@@ -87,3 +92,115 @@ def run_isolated(resolution: int, **kw) -> dict:
         if line.startswith("BENCH"):
             return json.loads(line[5:])
     raise RuntimeError(f"bench case failed: {p.stderr.strip().splitlines()[-1] if p.stderr.strip() else p.returncode}")
+
+
+def profile_case(resolution: int, repeats: int = 5, calls: int = 20, bond_loop: str = "auto") -> dict:
+    """Wall time of each piece of a step (min of ``repeats`` x ``calls`` calls), weighted by how
+    often a step runs it, against the measured step with observation and step adaptation at the
+    scene's rates. Pieces: each term's ``apply``; the elastic energy and the other observable
+    reductions (every run.observe_every steps); the stiffening measure (every ADAPT_EVERY steps);
+    the Verlet kernels; the force reset. ``outside_share``: the part of the step no piece accounts
+    for (launch overhead and Python)."""
+    scene = Scene.from_dict({"name": "bench", "ball": {"gel": "A10B4"}, "impact": {"velocity_ratio": 1.0},
+                             "lattice": {"resolution": resolution}, "run": {"bond_loop": bond_loop}})
+    sim = build(scene)
+    m, st, k, c = sim.model, sim.state, sim.kernels, sim.control
+    stepper = Stepper(sim)
+    for i in range(8):
+        stepper.step(i, i)
+    every = scene.run.observe_every
+
+    def timed(fn) -> float:
+        fn()
+        wp.synchronize_device(m.device)
+        best = float("inf")
+        for _ in range(repeats):
+            t0 = time.perf_counter()
+            for _ in range(calls):
+                fn()
+            wp.synchronize_device(m.device)
+            best = min(best, (time.perf_counter() - t0) / calls)
+        return best
+
+    rows = []
+
+    def piece(name, fn, per_step):
+        t = timed(fn)
+        rows.append({"piece": name, "ms_per_call": 1e3 * t, "calls_per_step": per_step, "ms_per_step": 1e3 * t * per_step})
+        return t
+
+    for t in sim.terms:
+        piece(f"term {t.name}: apply", lambda t=t: t.apply(m, st, 0), 1.0)
+    e_terms = [t for t in sim.terms if t.energy_column]
+    t_energy = sum(piece(f"term {t.name}: update_energy", lambda t=t: t.update_energy(m, st), 1.0 / every)
+                   for t in e_terms)
+    t_obs = timed(lambda: sim.observables.record(st, 0))
+    rows.append({"piece": "observable reductions", "ms_per_call": 1e3 * (t_obs - t_energy),
+                 "calls_per_step": 1.0 / every, "ms_per_step": 1e3 * (t_obs - t_energy) / every})
+    for t in sim.terms:
+        if t.elastic and t.s_max is not None:
+            piece(f"term {t.name}: stiffening", lambda t=t: t.stiffening(m), 1.0 / ADAPT_EVERY)
+    piece("kick_drift", lambda: wp.launch(k.kick_drift, m.count, device=m.device, inputs=[st.f, m.inv_mass, c.dt],
+                                          outputs=[st.v, st.x]), 1.0)
+    piece("kick", lambda: wp.launch(k.kick, m.count, device=m.device, inputs=[st.f, m.inv_mass, c.dt],
+                                    outputs=[st.v]), 1.0)
+    piece("force reset", lambda: st.f.zero_(), 1.0)
+    piece("clock + adapt_dt", lambda: (
+        wp.launch(k.clock, 1, device=m.device, inputs=[c.dt, 0], outputs=[sim.t_device, sim.t_buf, sim.dt_buf]),
+        wp.launch(k.adapt_dt, 1, device=m.device, inputs=stepper.adapt_args, outputs=stepper.adapt_out)), 1.0)
+    n = CHUNK
+
+    def chunk():
+        for i in range(n):
+            stepper.step(i, i)
+            if (i + 1) % every == 0:
+                sim.observables.record(st, 0)
+    best = float("inf")
+    chunk()
+    for _ in range(max(1, repeats // 2)):
+        t0 = time.perf_counter()
+        chunk()
+        wp.synchronize_device(m.device)
+        best = min(best, (time.perf_counter() - t0) / n)
+    step_s = best
+    parts = sum(r["ms_per_step"] for r in rows) / 1e3
+    for r in rows:
+        r["share"] = r["ms_per_step"] / (1e3 * step_s)
+    return {"resolution": resolution, "particles": m.count, "bonds": m.lattice.bond_count,
+            "bond_loop": scene.bond_loop, "step_ms": 1e3 * step_s, "pieces": rows,
+            "outside_share": max(0.0, 1.0 - parts / step_s)}
+
+
+#: The lowest resolution whose smoothed F(t) at V/Vc = 1.5 is within 2 % L2 of resolution 24
+#: (docs/data/continuum_study.json: 9.9, 8.0 and 7.2 % at resolutions 8, 12, 16; so 24 itself;
+#: tests/test_bench.py reads the study to keep this in step with it).
+CONVERGED_RESOLUTION_V15 = 24
+#: the resolution of the shipped scenes (the bisection of the time-to-answer benchmark runs there)
+SCENE_RESOLUTION = 12
+
+
+def time_to_answer(workers: int | None = None, converged: bool = True) -> dict:
+    """What a physicist waits for, with ``workers`` processes (default: every core):
+    (a) the wall time of one run at V/Vc = 1.5 at CONVERGED_RESOLUTION_V15 (A10B4, defaults);
+    (b) the wall time of the bisection that finds V*/Vc (A10B4 at the shipped scenes' resolution,
+    defaults otherwise) from the grid 0.5, 0.8, 1.1, 1.5, refined until its bracket is <= 0.04 wide.
+    Every run is made afresh (a temporary folder, no reuse)."""
+    workers = int(workers or os.cpu_count() or 1)
+    base = {"name": "tta", "ball": {"gel": "A10B4"}, "impact": {"velocity_ratio": 1.5}}
+    out = {"resolution": CONVERGED_RESOLUTION_V15, "workers": workers, "converged_force_wall_s": None}
+    if converged:
+        t0 = time.perf_counter()
+        r = simulate(Scene.from_dict(dict(base, lattice={"resolution": CONVERGED_RESOLUTION_V15})))
+        out["converged_force_wall_s"] = time.perf_counter() - t0
+        out["converged_force_status"] = r.status
+    text = (f'name = "tta"\n[ball]\ngel = "A10B4"\n[impact]\nvelocity_ratio = 1.0\n'
+            f'[lattice]\nresolution = {SCENE_RESOLUTION}\n')
+    with tempfile.TemporaryDirectory() as d:
+        t0 = time.perf_counter()
+        c = sweep.find_critical(text, [0.5, 0.8, 1.1, 1.5], Path(d), "tta", workers=workers, width=0.04)
+        out["critical_velocity_wall_s"] = time.perf_counter() - t0
+    out["critical_velocity_nd"] = c["critical_velocity_nd"]
+    out["critical_velocity_uncertainty_nd"] = c["critical_velocity_uncertainty_nd"]
+    out["critical_velocity_runs"] = len(c["runs"])
+    out["critical_velocity_resolution"] = SCENE_RESOLUTION
+    return out

@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 
 from . import jsonout, sweep
-from .bench import resolution_for, run_isolated
+from .bench import profile_case, resolution_for, run_isolated, time_to_answer
 from .build import WAVE_SPEED_WARN, build
 from .convergence import convergence_study, plot_work_precision
 from .figures import make_figures
@@ -60,7 +60,6 @@ def _load_scene(path, overrides) -> Scene:
 
 # ---- models ---------------------------------------------------------------------------------
 def cmd_models(args) -> int:
-
     scene = _load_scene(args.scene, args.set) if args.scene else None
     if args.velocity:
         vels = _parse_velocities(args.velocity)
@@ -103,8 +102,6 @@ def cmd_models(args) -> int:
 
 # ---- run ------------------------------------------------------------------------------------
 def cmd_run(args) -> int:
-
-
     scene = _load_scene(args.scene, args.set)
     r = scene.resolved()
     if r["velocity_over_wave_speed"] > WAVE_SPEED_WARN:
@@ -168,8 +165,6 @@ def _list(text, conv, key):
 
 
 def cmd_convergence(args) -> int:
-
-
     try:
         text = Path(args.scene).read_text()
     except OSError as err:
@@ -209,8 +204,6 @@ def cmd_convergence(args) -> int:
 
 # ---- sweep ----------------------------------------------------------------------------------
 def cmd_sweep(args) -> int:
-
-
     try:
         text = Path(args.scene).read_text()
     except OSError as err:
@@ -266,8 +259,6 @@ def cmd_sweep(args) -> int:
 
 # ---- plot / export --------------------------------------------------------------------------
 def cmd_plot(args) -> int:
-
-
     res = Result.load(args.file)
     out = args.out or str(Path(args.file).with_suffix(".png"))
     times = _list(args.times, float, "--times") if args.times else None
@@ -280,7 +271,6 @@ def cmd_plot(args) -> int:
 
 
 def cmd_export(args) -> int:
-
     read_result(args.file)  # clear error for foreign/truncated files
     if not args.xdmf:
         raise CLIError("export: choose a format (--xdmf)")
@@ -294,8 +284,6 @@ def cmd_export(args) -> int:
 
 # ---- figures --------------------------------------------------------------------------------
 def cmd_figures(args) -> int:
-
-
     vels = _parse_velocities(args.velocity)
     scenes = Path(args.scenes)
     if not (scenes / "fig2c_A10B4_3.0ms.toml").exists():
@@ -315,8 +303,6 @@ def cmd_figures(args) -> int:
 
 # ---- stability ------------------------------------------------------------------------------
 def cmd_stability(args) -> int:
-
-
     cases = matrix(full=args.full)
     if args.resolution:
         for c in cases:
@@ -337,13 +323,41 @@ def cmd_stability(args) -> int:
 
 # ---- bench ----------------------------------------------------------------------------------
 def cmd_bench(args) -> int:
-
+    if args.workers is not None and args.workers < 1:
+        raise CLIError(f"--workers {args.workers}: must be >= 1")
+    if args.time_to_answer:
+        out = time_to_answer(args.workers, converged=not args.skip_converged)
+        if args.json:
+            print(jsonout.dumps(out))
+            return 0
+        conv = out["converged_force_wall_s"]
+        print(f"(a) one converged run, V/Vc = 1.5, resolution {out['resolution']}: "
+              + (f"{conv:.1f} s" if conv is not None else "skipped"))
+        cv = out["critical_velocity_nd"]
+        print(f"(b) V*/Vc by bisection at resolution {out['critical_velocity_resolution']} ({out['critical_velocity_runs']} "
+              f"runs, {out['workers']} workers): {out['critical_velocity_wall_s']:.1f} s -> "
+              + (f"{cv:.3f} +- {out['critical_velocity_uncertainty_nd']:.3f}" if cv else "not bracketed"))
+        return 0
+    if args.profile:
+        res = resolution_for(args.particles or 30000)
+        p = profile_case(res, repeats=args.repeats, bond_loop=args.bond_loop)
+        if args.json:
+            print(jsonout.dumps(p))
+            return 0
+        print(f"{p['particles']} particles, {p['bonds']} bonds, bond loop {p['bond_loop']}: step {p['step_ms']:.3f} ms")
+        print(f"{'piece':36s} {'ms/call':>9} {'calls/step':>10} {'ms/step':>9} {'share':>6}")
+        for r in p["pieces"]:
+            print(f"{r['piece']:36s} {r['ms_per_call']:9.3f} {r['calls_per_step']:10.3g} {r['ms_per_step']:9.3f} "
+                  f"{100 * r['share']:5.1f}%")
+        print(f"{'outside the pieces (launches, Python)':36s} {'':>9} {'':>10} {'':>9} {100 * p['outside_share']:5.1f}%")
+        return 0
     sizes = [args.particles] if args.particles else [4000, 30000, 250000]
     cases = []
     for n in sizes:
         res = resolution_for(n)
         steps = max(3, int(4e6 / max(n, 1)) // 10) if n > 0 else 10
-        c = run_isolated(res, repeats=args.repeats, steps=min(steps, 50), precision=args.precision, device=args.device)
+        c = run_isolated(res, repeats=args.repeats, steps=min(steps, 50), precision=args.precision, device=args.device,
+                         bond_loop=args.bond_loop)
         cases.append(c)
         if not args.json:
             print(f"{c['particles']:>8} particles {c['bonds']:>9} bonds: force {c['force_particle_steps_per_s']:.3g} "
@@ -361,7 +375,6 @@ def cmd_bench(args) -> int:
 
 # ---- info -----------------------------------------------------------------------------------
 def cmd_info(args) -> int:
-
     res = read_result(args.file)
     out = {"file": str(res.path), "format": res.format, "status": res.status,
            "status_message": res.status_message,
@@ -473,6 +486,14 @@ def build_parser() -> argparse.ArgumentParser:
     bn.add_argument("--precision", choices=["float32", "float64"], default="float32")
     bn.add_argument("--device", default="cpu")
     bn.add_argument("--vs-lammps", action="store_true", help="compare with LAMMPS peri/lps on the same lattice")
+    bn.add_argument("--bond-loop", choices=["auto", "pairs", "gather"], default="auto",
+                    help="bond loop of the neo-hookean force (run.bond_loop)")
+    bn.add_argument("--profile", action="store_true",
+                    help="time each piece of a step (about --particles, default 30000) and the share outside them")
+    bn.add_argument("--time-to-answer", action="store_true",
+                    help="wall time of (a) one converged run at V/Vc = 1.5 and (b) the V*/Vc bisection")
+    bn.add_argument("--skip-converged", action="store_true", help="with --time-to-answer: time (b) only")
+    bn.add_argument("--workers", type=int, help="with --time-to-answer: processes (default: every core)")
     bn.add_argument("--json", action="store_true")
     bn.set_defaults(func=cmd_bench)
 

@@ -106,7 +106,6 @@ def convergence_study(scene_text: str, resolutions, horizons=(None,), materials=
 
 
 def plot_work_precision(study: dict, path: str):
-
     fig, axes = plt.subplots(1, 2, figsize=(10, 4))
     ref = study["reference"]
     for key, ax in zip(("force_l2_error", "peak_force_error"), axes):

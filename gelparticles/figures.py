@@ -39,7 +39,6 @@ def fig2_runs(scenes_dir, out_dir, resolution, workers, save_every=25, extra=())
 
 
 def plot_fig2(rows, path):
-
     fig = plt.figure(figsize=(16, 7.5))
     gs = fig.add_gridspec(2, 12, height_ratios=[2.2, 1.4], hspace=0.35, wspace=0.15)
     for k, row in enumerate(rows):
@@ -73,7 +72,6 @@ def plot_fig2(rows, path):
 
 
 def plot_fig3(rows, path):
-
     v = np.array([r["velocity_nd"] for r in rows])
     first = np.array([r["peak_forces_nd"][0] if r["peak_forces_nd"] else np.nan for r in rows])
     second = np.array([r["peak_forces_nd"][1] if r["n_peaks"] >= 2 else np.nan for r in rows])
@@ -105,7 +103,6 @@ def plot_fig3(rows, path):
 
 
 def plot_fig5(files, path):
-
     fig, axes = plt.subplots(2, len(files), figsize=(4.5 * len(files), 6), squeeze=False)
     for k, fpath in enumerate(files):
         res = Result.load(fpath)
@@ -126,7 +123,6 @@ def plot_fig5(files, path):
 
 
 def plot_energy(fpath, path):
-
     res = Result.load(fpath)
     E0 = 0.5 * res.scene.scales.mass * res.scene.velocity**2
     so = res.t_obs / res.scene.scales.time

@@ -47,8 +47,6 @@ def lammps_available() -> str | None:
 
 
 def run_lammps_case(resolution: int, horizon: float = 2.0, steps: int = 20, repeats: int = 3) -> dict:
-
-
     lammps = _load_lammps()
     gel = GELS["A10B4"]
     R = 0.025

@@ -36,7 +36,9 @@ class Model:
         X: (N,) vec3 [m] reference positions (ball centre at the origin);
         offsets: (N+1,) int32, nbrs: (nnz,) int32 CSR neighbour lists;
         vol: (N,) [m^3]; mass, inv_mass: (N,) [kg], [1/kg]; Kinv: (N,) mat33 [m^-5];
-        wvol: (nnz,) [m^3] w_ij V_j of each neighbour entry (bond weight x neighbour volume).
+        wvol: (nnz,) [m^3] w_ij V_j of each neighbour entry (bond weight x neighbour volume);
+        hoffsets: (N+1,) int32, hnbrs: (bonds,) int32, hw: (bonds,) [1]: the upper half of the CSR
+        (each unordered bond once, j > i) with its weight w_ij, for the pair loops.
     """
 
     lattice: Lattice
@@ -54,6 +56,9 @@ class Model:
     Kinv: wp.array
     K_host: np.ndarray
     wvol: wp.array
+    hoffsets: wp.array
+    hnbrs: wp.array
+    hw: wp.array
 
     @property
     def count(self) -> int:
@@ -85,12 +90,17 @@ def build_model(lat: Lattice, youngs_modulus: float, density: float, poissons_ra
     Kinv = np.linalg.inv(K)
     m = density * lat.volumes
     arr = lambda a, dt: wp.array(a, dtype=dt, device=device)  # noqa: E731
+    rows = np.repeat(np.arange(lat.count), np.diff(lat.offsets))
+    upper = lat.neighbors > rows
+    hoff = np.zeros(lat.count + 1, dtype=np.int64)
+    np.cumsum(np.bincount(rows[upper], minlength=lat.count), out=hoff[1:])
     return Model(
         lattice=lat, device=device, scalar=scalar, youngs_modulus=youngs_modulus, density=density,
         poissons_ratio=poissons_ratio, X=arr(lat.positions, vec3), offsets=arr(lat.offsets, wp.int32),
         nbrs=arr(lat.neighbors, wp.int32), vol=arr(lat.volumes, scalar), mass=arr(m, scalar),
         inv_mass=arr(1.0 / m, scalar), Kinv=arr(Kinv, mat33), K_host=K,
         wvol=arr(lat.weights() * lat.volumes[lat.neighbors], scalar),
+        hoffsets=arr(hoff, wp.int32), hnbrs=arr(lat.neighbors[upper], wp.int32), hw=arr(lat.weights()[upper], scalar),
     )
 
 

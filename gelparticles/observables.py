@@ -50,6 +50,7 @@ class Observables:
         if len(set(names)) != len(names):
             raise ValueError(f"two terms declare one observable column: {names}")
         self.model = model
+        self.terms = list(terms)
         self.columns = cols
         self.names = names
         self.units = dict(KINEMATIC_UNITS, **{c.name: c.unit for c in cols})
@@ -73,6 +74,8 @@ class Observables:
     def record(self, state, row: int):
         """Reduce every column of row ``row`` (device launches only)."""
         m = self.model
+        for t in self.terms:
+            t.update_energy(m, state)
         wp.launch(self.k.observe_kinematics, m.count, device=m.device, inputs=[state.x, state.v, m.mass, int(row)],
                   outputs=[self.obs])
         for j, c in enumerate(self.columns):

@@ -121,6 +121,10 @@ class Run(_Section):
     max_duration_nd: float = Field(30.0, gt=0, description="safety cap on simulated time [tau_c]")
     precision: Literal["float32", "float64"] = "float32"
     device: str = Field("cpu", pattern=r"^(cpu|cuda(:[0-9]+)?)$", description="warp device: cpu or cuda[:N]")
+    bond_loop: Literal["auto", "pairs", "gather"] = Field(
+        "auto", description="bond loop of the neo-hookean force: 'pairs' (each bond once, scattered to both "
+                            "ends), 'gather' (each bond from both ends, no atomics); 'auto' = pairs on the CPU, "
+                            "gather on CUDA")
     observe_every: int = Field(4, ge=1, description="record energies, alpha, R_m every k steps")
     save_every: int = Field(0, ge=0, description="save positions every k steps (0 = never)")
     energy_tolerance: float = Field(0.05, gt=0, description="guard: relative growth of total energy")
@@ -247,6 +251,15 @@ class Scene(_Section):
         return max(DEFAULT_POISSON_NEO_HOOKEAN, poisson_for_mach(self.velocity_nd, AUTO_MACH))
 
     @property
+    def bond_loop(self) -> str:
+        """Resolved run.bond_loop: 'auto' = 'pairs' on the CPU (serial: the scatter costs nothing),
+        'gather' on CUDA (no atomic contention)."""
+        b = self.run.bond_loop
+        if b == "auto":
+            return "pairs" if self.run.device == "cpu" else "gather"
+        return b
+
+    @property
     def stabilization(self) -> float:
         """Resolved material.stabilization G: 'auto' = STABILIZATION_AUTO of the point generator."""
         G = self.material.stabilization
@@ -305,7 +318,7 @@ class Scene(_Section):
             "mass": sc.mass, "dilatational_wave_speed": cd, "shear_wave_speed": cs,
             "velocity_over_wave_speed": self.velocity / cd, "lattice_spacing": self.lattice_spacing,
             "smoothing_nd": self.smoothing_nd, "gel": self.ball.gel or "",
-            "ground_stiffness_resolved": self.ground_stiffness, "stabilization": self.stabilization,
+            "ground_stiffness_resolved": self.ground_stiffness, "stabilization": self.stabilization, "bond_loop": self.bond_loop,
         }
 
 

@@ -44,7 +44,6 @@ def matrix(full: bool = False) -> list[dict]:
 
 
 def run_case(case: dict) -> dict:
-
     st = case["ground_stiffness"]
     scene = Scene.from_dict({
         "name": "stability", "ball": {"radius": 0.025, "youngs_modulus": float(case["youngs_modulus"]),

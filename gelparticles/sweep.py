@@ -175,9 +175,11 @@ def _has_two(row) -> bool:
 
 
 def find_critical(scene_text: str, velocities, out_dir: Path, scene_name: str, overrides=(), workers=1,
-                  scheduler=None, refine: int = 4, progress=False, base_point=None) -> dict:
+                  scheduler=None, refine: int = 4, progress=False, base_point=None,
+                  width: float | None = None) -> dict:
     """Sweep ``velocities``, then bisect (geometric midpoints, ``workers`` points per round) the
-    bracket between the lowest ``double`` run and the run just below it.
+    bracket between the lowest ``double`` run and the run just below it: ``refine`` rounds, or, with
+    ``width``, as many rounds as it takes to narrow the bracket to ``width`` (V/Vc).
 
     Returns {"critical_velocity_nd", "critical_velocity_uncertainty_nd", "shoulder_velocity_nd",
     "bracket_nd", "runs"}; the critical velocity is the centre of the final bracket and its
@@ -195,7 +197,9 @@ def find_critical(scene_text: str, velocities, out_dir: Path, scene_name: str, o
         return None
 
     br = bracket(rows)
-    for _ in range(refine if br else 0):
+    rounds = 0
+    while br and rounds < 50 and (rounds < refine if width is None else br[1] - br[0] > width):
+        rounds += 1
         lo, hi = br
         n = max(1, int(workers or 1))
         new = [float(lo * (hi / lo) ** ((k + 1) / (n + 1))) for k in range(n)]

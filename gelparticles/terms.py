@@ -8,7 +8,8 @@ the observables, the guards and the result read what each term declares, never i
 * ``apply(model, state, slot)`` adds the term's force [N] to ``state.f`` (``slot``: the step's index
   in the current chunk, for terms that record per step);
 * ``energy_column`` / ``energy``: the name of the observable column that holds the term's energy and
-  its per-particle energy (N,) [J], valid after ``apply``; the energy guard and ``Result`` add every
+  its per-particle energy (N,) [J], valid after ``apply`` or, for terms that compute it only when
+  it is sampled, after ``update_energy(model, state)``; the energy guard and ``Result`` add every
   such column to the total energy (None: the term stores no energy, e.g. a dissipative one);
 * ``columns()``: further observable columns (gelparticles.observables.Column);
 * ``elastic``: part of the elastic operator whose largest eigenvalue sets the stable step; such a
@@ -78,6 +79,9 @@ class Term:
     def stiffening(self, model):
         """Re-measure ``s_max`` (elastic terms that stiffen)."""
 
+    def update_energy(self, model, state):
+        """Bring ``energy`` up to date (terms that compute it only when the observables are sampled)."""
+
 
 def interior_moment(model) -> float:
     """m_omega = tr K of a full (interior) neighbourhood [m^5]."""
@@ -97,8 +101,9 @@ class NeoHookeanTerm(Term):
     energy_column = "elastic_energy"
     elastic = True
 
-    def __init__(self, model, stabilization: float):
+    def __init__(self, model, stabilization: float, bond_loop: str = "pairs"):
         self.k = kernels_loader.get(model.scalar)
+        self.bond_loop = bond_loop
         n, d = model.count, model.device
         lam, mu = model.lame
         self.mu = mu
@@ -111,17 +116,40 @@ class NeoHookeanTerm(Term):
         self.J = wp.ones(n, dtype=model.scalar, device=d)
         self.energy = wp.zeros(n, dtype=model.scalar, device=d)
         self.s_max = wp.zeros(1, dtype=model.scalar, device=d)
+        self.S = wp.zeros(n, dtype=self.k.mat33, device=d) if bond_loop == "pairs" else None
 
     def apply(self, model, state, slot=0):
-        S = model.scalar
-        wp.launch(self.k.nh_deformation, model.count, device=model.device,
-                  inputs=[state.x, model.X, model.offsets, model.nbrs, model.wvol, model.Kinv,
-                          S(self.mu), S(self.lam_p), S(self.a_rest), S(self.c_s)],
-                  outputs=[self.F, self.B, self.psi, self.J])
-        wp.launch(self.k.nh_force, model.count, device=model.device,
-                  inputs=[state.x, model.X, model.offsets, model.nbrs, model.wvol, model.vol, self.F, self.B,
-                          self.psi, S(self.c_s)],
-                  outputs=[state.f, self.energy])
+        S, n, d = model.scalar, model.count, model.device
+        if self.bond_loop == "pairs":
+            self.S.zero_()
+            wp.launch(self.k.nh_shape_pairs, n, device=d,
+                      inputs=[state.x, model.X, model.hoffsets, model.hnbrs, model.hw, model.vol], outputs=[self.S])
+            wp.launch(self.k.nh_stress, n, device=d,
+                      inputs=[self.S, model.Kinv, S(self.mu), S(self.lam_p), S(self.a_rest), S(self.c_s)],
+                      outputs=[self.F, self.B, self.psi, self.J])
+            wp.launch(self.k.nh_force_pairs, n, device=d,
+                      inputs=[state.x, model.X, model.hoffsets, model.hnbrs, model.hw, model.vol, self.B,
+                              S(self.c_s)], outputs=[state.f])
+        else:
+            wp.launch(self.k.nh_deformation, n, device=d,
+                      inputs=[state.x, model.X, model.offsets, model.nbrs, model.wvol, model.Kinv,
+                              S(self.mu), S(self.lam_p), S(self.a_rest), S(self.c_s)],
+                      outputs=[self.F, self.B, self.psi, self.J])
+            wp.launch(self.k.nh_force, n, device=d,
+                      inputs=[state.x, model.X, model.offsets, model.nbrs, model.wvol, model.vol, self.B,
+                              S(self.c_s)], outputs=[state.f])
+
+    def update_energy(self, model, state):
+        """energy = V psi + E_s per particle [J] at the current F (the observables call this)."""
+        if self.bond_loop == "pairs":
+            self.energy.zero_()
+            wp.launch(self.k.nh_energy_pairs, model.count, device=model.device,
+                      inputs=[state.x, model.X, model.hoffsets, model.hnbrs, model.hw, model.vol, self.F, self.psi,
+                              model.scalar(self.c_s)], outputs=[self.energy])
+            return
+        wp.launch(self.k.nh_energy, model.count, device=model.device,
+                  inputs=[state.x, model.X, model.offsets, model.nbrs, model.wvol, model.vol, self.F, self.psi,
+                          model.scalar(self.c_s)], outputs=[self.energy])
 
     def columns(self):
         return [Column("min_J", self.J, "min", "1")]
@@ -401,7 +429,7 @@ def build_terms(scene, model, chunk: int, control: StepControl) -> list[Term]:
     friction."""
     terms: list[Term] = []
     if scene.material.model == "neo-hookean":
-        elastic = NeoHookeanTerm(model, scene.stabilization)
+        elastic = NeoHookeanTerm(model, scene.stabilization, scene.bond_loop)
     else:
         elastic = SpringTerm(model)
     terms.append(elastic)

@@ -18,6 +18,12 @@ The c_s term is the bond-level zero-energy-mode control of Silling (2017) writte
     E_s = sum_i V_i c_s/4 sum_j wV_ij |eta_ij - F_i xi_ij|^2 ;
 because sum_j wV_ij z_ij (x) xi_ij = 0 for z = eta - F xi, the F-dependence of E_s drops out of its
 gradient, so the stabilised model conserves E = sum V W + E_s exactly in time-continuous dynamics.
+
+Two bond loops compute the same sums. *gather* (nh_deformation, nh_force): each particle sums over
+all its neighbours, so every bond is visited from both ends, with no atomics. *pairs*
+(nh_shape_pairs, nh_stress, nh_force_pairs): each unordered bond is visited once, from its lower
+index, and its contribution is scattered to both ends with atomic adds, half the bond work. The
+energy (nh_energy) is computed only when the observables are sampled.
 """
 import warp as wp
 
@@ -61,39 +67,153 @@ def make(scalar, vec3, mat33):
     @wp.kernel(module="unique")
     def nh_force(x: wp.array(dtype=vec3), X: wp.array(dtype=vec3), offsets: wp.array(dtype=wp.int32),
                  nbrs: wp.array(dtype=wp.int32), wvol: wp.array(dtype=scalar), vol: wp.array(dtype=scalar),
-                 F: wp.array(dtype=mat33), B: wp.array(dtype=mat33), psi: wp.array(dtype=scalar), c_s: scalar,
-                 f: wp.array(dtype=vec3), energy: wp.array(dtype=scalar)):
-        """Add the correspondence + stabilisation force [N] to f; write the particle's energy
-        V_i psi_i + E_s,i [J]. B holds P K^{-1} - c_s F / 2 of every particle (from nh_deformation)."""
+                 B: wp.array(dtype=mat33), c_s: scalar,
+                 f: wp.array(dtype=vec3)):
+        """Add the correspondence + stabilisation force [N] to f, gathered over every neighbour (each
+        bond visited from both ends). B holds P K^{-1} - c_s F / 2 of every particle."""
         i = wp.tid()
         xi_ = x[i]
         Xi = X[i]
         Bi = B[i]
-        Fi = F[i]
         acc = vec3()
+        for k in range(offsets[i], offsets[i + 1]):
+            j = nbrs[k]
+            acc += wvol[k] * ((Bi + B[j]) * (X[j] - Xi) + c_s * (x[j] - xi_))
+        f[i] = f[i] + vol[i] * acc
+
+    @wp.kernel(module="unique")
+    def nh_shape_pairs(x: wp.array(dtype=vec3), X: wp.array(dtype=vec3), hoffsets: wp.array(dtype=wp.int32),
+                       hnbrs: wp.array(dtype=wp.int32), hw: wp.array(dtype=scalar), vol: wp.array(dtype=scalar),
+                       S: wp.array(dtype=mat33)):
+        """S_i = sum_j w_ij V_j eta (x) xi [m^2] with each bond visited once: the pair (i, j > i) adds
+        w V_j eta (x) xi to S_i and w V_i eta (x) xi to S_j (eta and xi both flip sign from j).
+        S must be zero before the launch."""
+        i = wp.tid()
+        xi_ = x[i]
+        Xi = X[i]
+        vi = vol[i]
+        acc = mat33()
+        for k in range(hoffsets[i], hoffsets[i + 1]):
+            j = hnbrs[k]
+            a = hw[k] * (x[j] - xi_)
+            xi = X[j] - Xi
+            acc += wp.outer(vol[j] * a, xi)
+            wp.atomic_add(S, j, wp.outer(vi * a, xi))
+        wp.atomic_add(S, i, acc)
+
+    @wp.kernel(module="unique")
+    def nh_stress(S: wp.array(dtype=mat33), Kinv: wp.array(dtype=mat33), mu: scalar, lam_p: scalar,
+                  a_rest: scalar, c_s: scalar,
+                  F_out: wp.array(dtype=mat33), B_out: wp.array(dtype=mat33),
+                  psi_out: wp.array(dtype=scalar), J_out: wp.array(dtype=scalar)):
+        """F_i = S_i K_i^{-1}; B_i, psi_i and J_i as in nh_deformation (pointwise)."""
+        i = wp.tid()
+        F = S[i] * Kinv[i]
+        J = wp.determinant(F)
+        P = mu * F + lam_p * (J - a_rest) * cofactor(F)
+        F_out[i] = F
+        B_out[i] = P * Kinv[i] - (half * c_s) * F
+        dJ = J - a_rest
+        psi_out[i] = half * mu * (wp.ddot(F, F) - scalar(3.0)) + half * lam_p * dJ * dJ - half * mu * mu / lam_p
+        J_out[i] = J
+
+    @wp.kernel(module="unique")
+    def nh_force_pairs(x: wp.array(dtype=vec3), X: wp.array(dtype=vec3), hoffsets: wp.array(dtype=wp.int32),
+                       hnbrs: wp.array(dtype=wp.int32), hw: wp.array(dtype=scalar), vol: wp.array(dtype=scalar),
+                       B: wp.array(dtype=mat33), c_s: scalar,
+                       f: wp.array(dtype=vec3)):
+        """The force of nh_force with each bond visited once: the pair (i, j > i) with
+        g = (B_i + B_j) xi + c_s eta adds w V_i V_j g to f_i and subtracts it from f_j."""
+        i = wp.tid()
+        xi_ = x[i]
+        Xi = X[i]
+        Bi = B[i]
+        vi = vol[i]
+        acc = vec3()
+        for k in range(hoffsets[i], hoffsets[i + 1]):
+            j = hnbrs[k]
+            g = (hw[k] * vol[j]) * ((Bi + B[j]) * (X[j] - Xi) + c_s * (x[j] - xi_))
+            acc += g
+            wp.atomic_sub(f, j, vi * g)
+        wp.atomic_add(f, i, vi * acc)
+
+    @wp.kernel(module="unique")
+    def nh_energy(x: wp.array(dtype=vec3), X: wp.array(dtype=vec3), offsets: wp.array(dtype=wp.int32),
+                  nbrs: wp.array(dtype=wp.int32), wvol: wp.array(dtype=scalar), vol: wp.array(dtype=scalar),
+                  F: wp.array(dtype=mat33), psi: wp.array(dtype=scalar), c_s: scalar,
+                  energy: wp.array(dtype=scalar)):
+        """The particle's energy V_i psi_i + E_s,i [J], E_s,i = c_s/4 V_i sum_j wV_ij |eta - F_i xi|^2
+        (only when the observables are sampled)."""
+        i = wp.tid()
+        xi_ = x[i]
+        Xi = X[i]
+        Fi = F[i]
         es = scalar(0.0)
         for k in range(offsets[i], offsets[i + 1]):
             j = nbrs[k]
-            xi = X[j] - Xi
-            eta = x[j] - xi_
-            z = eta - Fi * xi
-            acc += wvol[k] * ((Bi + B[j]) * xi + c_s * eta)
+            z = (x[j] - xi_) - Fi * (X[j] - Xi)
             es += wvol[k] * wp.dot(z, z)
-        f[i] = f[i] + vol[i] * acc
         energy[i] = vol[i] * psi[i] + quarter * c_s * vol[i] * es
 
     @wp.kernel(module="unique")
-    def stiffening(F: wp.array(dtype=mat33), s_max: wp.array(dtype=scalar)):
-        """max over particles of sigma_1 sigma_2 (largest singular value of cof F), at least 1:
-        the volumetric stiffness, hence the highest frequency, grows with it."""
+    def nh_energy_pairs(x: wp.array(dtype=vec3), X: wp.array(dtype=vec3), hoffsets: wp.array(dtype=wp.int32),
+                        hnbrs: wp.array(dtype=wp.int32), hw: wp.array(dtype=scalar), vol: wp.array(dtype=scalar),
+                        F: wp.array(dtype=mat33), psi: wp.array(dtype=scalar), c_s: scalar,
+                        energy: wp.array(dtype=scalar)):
+        """nh_energy with each bond visited once: the pair (i, j > i) adds w V_j |eta - F_i xi|^2 to
+        i's sum and w V_i |eta - F_j xi|^2 to j's (z_ji = -(eta - F_j xi)). energy must be zero
+        before the launch."""
         i = wp.tid()
-        U = mat33()
-        s = vec3()
-        V = mat33()
-        wp.svd3(F[i], U, s, V)
-        a = wp.max(wp.max(s[0], s[1]), s[2])
-        c = wp.min(wp.min(s[0], s[1]), s[2])
-        b = s[0] + s[1] + s[2] - a - c
-        wp.atomic_max(s_max, 0, wp.max(a * b, a))
+        xi_ = x[i]
+        Xi = X[i]
+        Fi = F[i]
+        vi = vol[i]
+        es = scalar(0.0)
+        for k in range(hoffsets[i], hoffsets[i + 1]):
+            j = hnbrs[k]
+            xi = X[j] - Xi
+            eta = x[j] - xi_
+            zi = eta - Fi * xi
+            zj = eta - F[j] * xi
+            w = hw[k]
+            es += w * vol[j] * wp.dot(zi, zi)
+            wp.atomic_add(energy, j, (quarter * c_s * vol[j]) * w * vi * wp.dot(zj, zj))
+        wp.atomic_add(energy, i, vi * psi[i] + quarter * c_s * vi * es)
 
-    return {"nh_deformation": nh_deformation, "nh_force": nh_force, "stiffening": stiffening}
+    @wp.func
+    def top_two_eigenvalues(C: mat33):
+        """The two largest eigenvalues of a symmetric 3x3 matrix, in closed form (Smith 1961)."""
+        q = (C[0, 0] + C[1, 1] + C[2, 2]) / scalar(3.0)
+        p1 = C[0, 1] * C[0, 1] + C[0, 2] * C[0, 2] + C[1, 2] * C[1, 2]
+        d0 = C[0, 0] - q
+        d1 = C[1, 1] - q
+        d2 = C[2, 2] - q
+        p = wp.sqrt((d0 * d0 + d1 * d1 + d2 * d2 + scalar(2.0) * p1) / scalar(6.0))
+        l1 = q
+        l2 = q
+        if p > scalar(1e-30) * wp.max(wp.abs(q), scalar(1e-30)):
+            Bm = (C - q * wp.identity(n=3, dtype=scalar)) / p
+            r = wp.clamp(wp.determinant(Bm) / scalar(2.0), scalar(-1.0), scalar(1.0))
+            phi = wp.acos(r) / scalar(3.0)
+            l1 = q + scalar(2.0) * p * wp.cos(phi)
+            l3 = q + scalar(2.0) * p * wp.cos(phi + scalar(2.0943951023931953))
+            l2 = scalar(3.0) * q - l1 - l3
+        return wp.vec2(float(l1), float(l2))
+
+    @wp.kernel(module="unique")
+    def stiffening(F: wp.array(dtype=mat33), s_max: wp.array(dtype=scalar)):
+        """max over particles of sigma_1 sigma_2 (largest singular value of cof F), at least sigma_1:
+        the volumetric stiffness, hence the highest frequency, grows with it. The singular values
+        come from the eigenvalues of C = F^T F in closed form (sigma_k^2 = lambda_k)."""
+        i = wp.tid()
+        Fi = F[i]
+        ev = top_two_eigenvalues(wp.transpose(Fi) * Fi)
+        l1 = scalar(wp.max(ev[0], 0.0))
+        l2 = scalar(wp.max(ev[1], 0.0))
+        a = wp.sqrt(l1)
+        wp.atomic_max(s_max, 0, wp.max(wp.sqrt(l1 * l2), a))
+
+    return {"nh_deformation": nh_deformation, "nh_force": nh_force, "nh_shape_pairs": nh_shape_pairs,
+            "nh_stress": nh_stress, "nh_force_pairs": nh_force_pairs, "nh_energy": nh_energy,
+            "nh_energy_pairs": nh_energy_pairs,
+            "stiffening": stiffening}
