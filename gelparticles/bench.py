@@ -2,8 +2,9 @@
 whole step, with peak memory. Each case runs in a fresh process (peak RSS is per process).
 
 Definitions: a *force evaluation* is the elastic term (neo-Hookean deformation + force kernels);
+the balls are cubic-lattice balls, the lattice LAMMPS runs in ``--vs-lammps``;
 a *step* is one velocity-Verlet step with every term of the scene and the observables at the
-scene's rate. bond visits = 2 x bonds (each bond is visited from both ends) per kernel pass.
+scene's rate. bond visits = 2 x bonds per force evaluation (ordered bond visits, whatever the bond loop).
 """
 from __future__ import annotations
 
@@ -32,9 +33,10 @@ def resolution_for(particles: int) -> int:
 
 
 def run_case(resolution: int, repeats: int = 5, steps: int = 50, precision: str = "float32",
-             device: str = "cpu", bond_loop: str = "auto") -> dict:
+             device: str = "cpu", bond_loop: str = "auto", points: str = "cubic") -> dict:
+    # the cubic lattice: the one LAMMPS runs in the comparison (same particles, bonds and horizon)
     scene = Scene.from_dict({"name": "bench", "ball": {"gel": "A10B4"}, "impact": {"velocity_ratio": 1.0},
-                             "lattice": {"resolution": resolution},
+                             "lattice": {"resolution": resolution, "points": points},
                              "run": {"precision": precision, "device": device, "bond_loop": bond_loop}})
     sim = build(scene)
     m, st = sim.model, sim.state
@@ -74,7 +76,7 @@ def run_case(resolution: int, repeats: int = 5, steps: int = 50, precision: str 
     f_med = sorted(f_times)[len(f_times) // 2]
     s_med = sorted(s_times)[len(s_times) // 2]
     return {"resolution": resolution, "particles": n, "bonds": b, "precision": precision, "device": d,
-            "bond_loop": scene.bond_loop,
+            "bond_loop": scene.bond_loop, "points": points,
             "force_time_min_s": min(f_times), "force_time_median_s": f_med,
             "step_time_min_s": min(s_times), "step_time_median_s": s_med,
             "force_particle_steps_per_s": n / min(f_times), "force_bond_visits_per_s": 2 * b / min(f_times),
@@ -94,7 +96,8 @@ def run_isolated(resolution: int, **kw) -> dict:
     raise RuntimeError(f"bench case failed: {p.stderr.strip().splitlines()[-1] if p.stderr.strip() else p.returncode}")
 
 
-def profile_case(resolution: int, repeats: int = 5, calls: int = 20, bond_loop: str = "auto") -> dict:
+def profile_case(resolution: int, repeats: int = 5, calls: int = 20, bond_loop: str = "auto",
+                 points: str = "cubic") -> dict:
     """Wall time of each piece of a step (min of ``repeats`` x ``calls`` calls), weighted by how
     often a step runs it, against the measured step with observation and step adaptation at the
     scene's rates. Pieces: each term's ``apply``; the elastic energy and the other observable
@@ -102,7 +105,7 @@ def profile_case(resolution: int, repeats: int = 5, calls: int = 20, bond_loop: 
     the Verlet kernels; the force reset. ``outside_share``: the part of the step no piece accounts
     for (launch overhead and Python)."""
     scene = Scene.from_dict({"name": "bench", "ball": {"gel": "A10B4"}, "impact": {"velocity_ratio": 1.0},
-                             "lattice": {"resolution": resolution}, "run": {"bond_loop": bond_loop}})
+                             "lattice": {"resolution": resolution, "points": points}, "run": {"bond_loop": bond_loop}})
     sim = build(scene)
     m, st, k, c = sim.model, sim.state, sim.kernels, sim.control
     stepper = Stepper(sim)
@@ -167,7 +170,7 @@ def profile_case(resolution: int, repeats: int = 5, calls: int = 20, bond_loop: 
     for r in rows:
         r["share"] = r["ms_per_step"] / (1e3 * step_s)
     return {"resolution": resolution, "particles": m.count, "bonds": m.lattice.bond_count,
-            "bond_loop": scene.bond_loop, "step_ms": 1e3 * step_s, "pieces": rows,
+            "bond_loop": scene.bond_loop, "points": points, "step_ms": 1e3 * step_s, "pieces": rows,
             "outside_share": max(0.0, 1.0 - parts / step_s)}
 
 

@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import jsonout, sweep
+from . import __version__, jsonout, sweep
 from .bench import profile_case, resolution_for, run_isolated, time_to_answer
 from .build import WAVE_SPEED_WARN, build
 from .convergence import convergence_study, plot_work_precision
@@ -402,6 +402,7 @@ def cmd_info(args) -> int:
 
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="gelparticles", description=__doc__.splitlines()[0])
+    p.add_argument("--version", action="version", version=f"gelparticles {__version__}")
     sub = p.add_subparsers(dest="command", required=True)
 
     m = sub.add_parser("models", help="Hertz and affine reduced models (nondimensional)")

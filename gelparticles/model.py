@@ -18,13 +18,19 @@ from .materials import lame_parameters
 PRECISIONS = {"float32": wp.float32, "float64": wp.float64}
 
 
-def shape_tensors(lat: Lattice) -> np.ndarray:
-    """K_i = sum_j w_ij V_j xi_ij (x) xi_ij [m^5], (N, 3, 3) float64 (w: the lattice's bond weights)."""
-    rows = np.repeat(np.arange(lat.count), np.diff(lat.offsets))
-    xi = lat.positions[lat.neighbors] - lat.positions[rows]
-    w = (lat.weights() * lat.volumes[lat.neighbors])[:, None, None] * xi[:, :, None] * xi[:, None, :]
+def shape_tensors(lat: Lattice, chunk: int = 1 << 19) -> np.ndarray:
+    """K_i = sum_j w_ij V_j xi_ij (x) xi_ij [m^5], (N, 3, 3) float64 (w: the lattice's bond weights).
+    Summed over ``chunk`` neighbour entries at a time (no (nnz, 3, 3) array is made)."""
+    rows = np.repeat(np.arange(lat.count, dtype=np.int32), np.diff(lat.offsets))
+    wv = lat.weights() * lat.volumes[lat.neighbors]
     K = np.zeros((lat.count, 3, 3))
-    np.add.at(K, rows, w)
+    for a in range(0, len(rows), chunk):
+        r, nb = rows[a:a + chunk], lat.neighbors[a:a + chunk]
+        xi = lat.positions[nb] - lat.positions[r]
+        wxi = wv[a:a + chunk, None] * xi
+        for p in range(3):
+            for q in range(3):
+                K[:, p, q] += np.bincount(r, weights=wxi[:, p] * xi[:, q], minlength=lat.count)
     return K
 
 
@@ -90,7 +96,7 @@ def build_model(lat: Lattice, youngs_modulus: float, density: float, poissons_ra
     Kinv = np.linalg.inv(K)
     m = density * lat.volumes
     arr = lambda a, dt: wp.array(a, dtype=dt, device=device)  # noqa: E731
-    rows = np.repeat(np.arange(lat.count), np.diff(lat.offsets))
+    rows = np.repeat(np.arange(lat.count, dtype=np.int32), np.diff(lat.offsets))
     upper = lat.neighbors > rows
     hoff = np.zeros(lat.count + 1, dtype=np.int64)
     np.cumsum(np.bincount(rows[upper], minlength=lat.count), out=hoff[1:])
