@@ -46,8 +46,10 @@ def plot_result(res, path=None, ax=None):
     ax.plot(p.times, p.values, "rv", label=f"peaks ({p.count})")
     ax.set_xlabel("t / tau_c (from first contact)")
     ax.set_ylabel("F / (E R^2)")
+    d = res.summary()
     ax.set_title(f"{res.scene.name}: V/Vc = {v:.3g}, resolution {res.scene.lattice.resolution}, "
-                 f"{res.scene.material.model}, nu = {res.scene.poissons_ratio}", fontsize=9)
+                 f"nu = {res.scene.poissons_ratio:.4g}\n{d['classification']} ({d['n_peaks']} peak"
+                 f"{'s' if d['n_peaks'] != 1 else ''}, {d['reliability']})", fontsize=9)
     ax.legend(fontsize=7)
     if own:
         fig.tight_layout()

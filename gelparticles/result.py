@@ -27,7 +27,60 @@ SUMMARY_KEYS = ("status", "velocity_nd", "peak_force_nd", "peak_force_raw_nd", "
                 "contact_time_nd", "deformation_time_nd", "restitution", "alpha_min", "spreading_radius_max_nd",
                 "velocity_over_wave_speed", "impulse_nd", "energy_error", "min_J", "max_penetration_nd",
                 "particles", "bonds", "steps", "dt", "dt_initial", "resolution", "points", "poissons_ratio",
-                "touch_time_nd", "wall_time_s")
+                "touch_time_nd", "reliability", "reliability_note", "wall_time_s")
+
+#: the settings the convergence studies ran (docs/convergence.md); a run that changes one of them is
+#: outside what they show
+STUDIED_DEFAULTS = {"lattice.points": "shells", "material.model": "neo-hookean", "ground.contact": "barrier",
+                    "ground.stiffness": "auto", "ground.ramp": 0.5, "ground.damping": 0.0,
+                    "ground.friction": 0.0, "ground.adhesion": 0.0, "material.viscosity": 0.0,
+                    "material.stabilization": "auto", "lattice.horizon": 2.0, "gravity": 0.0}
+#: resolution from which the studies compare the particle F(t) with the continuum and resolution 24
+RELIABLE_RESOLUTION = 12
+#: V/Vc up to which resolution 12 gives the continuum's single peak (2.3 % L2 from it at 0.26;
+#: one peak at resolutions 12, 16, 24 and on the FE mesh) -> "converged"
+CONVERGED_VELOCITY_ND = 0.3
+#: V/Vc up to which the studies ran (peak table 0.2-2.0)
+STUDIED_VELOCITY_ND = 2.0
+#: late-hill depth (fraction of max F) above which both resolutions 12 and 24 show the second hill
+ROBUST_LATE_HILL = 0.05
+
+
+def reliability(scene: Scene, classification: str, late_hill: float) -> tuple[str, str]:
+    """(reliability, note) of a run's verdict, by what the convergence studies show
+    (docs/convergence.md, docs/commands.md):
+
+    * ``converged``: the studied settings at resolution >= 12 and V/Vc <= 0.3, where F(t) is within
+      2.3 % L2 of the continuum and every resolution gives one peak;
+    * ``indicative``: the studied settings at resolution >= 12 and V/Vc <= 2.0: F_m is within a few %
+      of the continuum, but the 5 % rule's peak count and shoulder/double split still depend on
+      the resolution; a late hill deeper than 5 % of max F is seen at resolutions 12 and 24 alike;
+    * ``unvalidated``: a lower resolution, another setting than the studied ones, or a speed
+      outside the studied range.
+    """
+    d = scene.to_dict()
+    changed = []
+    for key, ref in STUDIED_DEFAULTS.items():
+        sec, _, k = key.rpartition(".")
+        v = d[sec][k] if sec else d[k]
+        if v != ref:
+            changed.append(f"{key} = {v}")
+    v = scene.velocity_nd
+    res = scene.lattice.resolution
+    if changed:
+        return "unvalidated", "outside the studied settings (" + ", ".join(changed) + ")"
+    if res < RELIABLE_RESOLUTION:
+        return "unvalidated", (f"lattice.resolution = {res} < {RELIABLE_RESOLUTION}: the peak count there is "
+                               "shaped by the discretisation")
+    if v > STUDIED_VELOCITY_ND:
+        return "unvalidated", f"V/Vc = {v:.3g} above the studied range (<= {STUDIED_VELOCITY_ND})"
+    if v <= CONVERGED_VELOCITY_ND:
+        return "converged", f"V/Vc <= {CONVERGED_VELOCITY_ND} at resolution >= {RELIABLE_RESOLUTION}: F(t) within 2.3 % of the continuum"
+    if late_hill >= ROBUST_LATE_HILL:
+        return "indicative", (f"late hill {100 * late_hill:.0f} % of max F (>= {100 * ROBUST_LATE_HILL:.0f} %: seen at "
+                              "resolutions 12 and 24); the peak count still depends on the resolution")
+    return "indicative", ("the 5 % rule's peak count and shoulder/double split depend on the resolution here "
+                          f"(late hill {100 * late_hill:.1f} % of max F)")
 
 
 @dataclass
@@ -174,6 +227,9 @@ class Result:
             "wall_time_s": float(self.wall_time_s),
             "provenance": self.provenance,
         }
+        out["reliability"], out["reliability_note"] = reliability(self.scene, out["classification"],
+                                                                  float(lh[1]))
+        out = {k: out[k] for k in SUMMARY_KEYS if k in out} | {k: v for k, v in out.items() if k not in SUMMARY_KEYS}
         if self.status_message:
             out["status_message"] = self.status_message
         if self.guard:

@@ -1,6 +1,6 @@
 """Scene files: schema, validation with one-line messages, ``--set`` overrides.
 
-A scene is a TOML file (keys: README.md and the Field descriptions below). Values are SI unless the key says otherwise.
+A scene is a TOML file (keys: docs/scene-keys.md, generated from the Field descriptions below). Values are SI unless the key says otherwise.
 Everything is checked on load; a bad value raises ``SceneError`` whose message is one line naming
 the key, the value and what is allowed.
 """
@@ -8,6 +8,8 @@ from __future__ import annotations
 
 import copy
 import math
+import types
+import typing
 import tomllib
 from pathlib import Path
 from typing import Any, Literal, Optional
@@ -23,6 +25,38 @@ DEFAULT_POISSON_NEO_HOOKEAN = 0.499
 AUTO_MACH = 0.1
 #: Bond-based springs on a lattice have a fixed Poisson ratio of 1/4 (Cauchy relation).
 SPRING_POISSON = 0.25
+
+
+def scene_key_reference() -> str:
+    """The scene keys as a Markdown table, generated from this schema (docs/scene-keys.md)."""
+    def typename(ann) -> str:
+        origin, args = typing.get_origin(ann), typing.get_args(ann)
+        if origin is Literal:
+            return " or ".join(f'"{a}"' for a in args)
+        if origin in (typing.Union, types.UnionType):
+            return " or ".join(typename(a) for a in args if a is not type(None))
+        if origin is list:
+            return f"list of {typename(args[0])}"
+        return getattr(ann, "__name__", str(ann))
+
+    def default(f) -> str:
+        d = f.get_default(call_default_factory=True)
+        return "—" if d is None else (f"`{d}`" if not isinstance(d, str) or d else '`""`')
+
+    out = ["| key | type | default | meaning |", "|---|---|---|---|"]
+    sections = []
+    for name, f in Scene.model_fields.items():
+        if f.exclude:
+            continue
+        ann = f.annotation
+        if isinstance(ann, type) and issubclass(ann, _Section):
+            sections.append((name, ann))
+            continue
+        out.append(f"| `{name}` | {typename(ann)} | {default(f)} | {f.description or ''} |")
+    for sec, cls in sections:
+        for name, f in cls.model_fields.items():
+            out.append(f"| `{sec}.{name}` | {typename(f.annotation)} | {default(f)} | {f.description or ''} |")
+    return "\n".join(out) + "\n"
 
 
 def poisson_for_mach(velocity_nd: float, mach: float) -> float:
@@ -80,7 +114,9 @@ class Lattice(_Section):
 
 
 class Material(_Section):
-    model: Literal["neo-hookean", "spring"] = "neo-hookean"
+    model: Literal["neo-hookean", "spring"] = Field(
+        "neo-hookean", description="'neo-hookean' (state-based correspondence solid, any nu) or 'spring' "
+                                   "(bond-based springs, nu fixed at 1/4)")
     stabilization: float | Literal["auto"] = Field(
         "auto", description="zero-energy-mode control G (Silling 2017), 0 to 10; 'auto' = 1 on shells, 0.1 on "
                             "the cubic lattice (docs/convergence.md)")
@@ -119,7 +155,7 @@ class Run(_Section):
     adaptive: bool = Field(True, description="re-estimate the stable step during the run")
     duration: Optional[float] = Field(None, gt=0, description="simulated time [s] (default: until take-off)")
     max_duration_nd: float = Field(30.0, gt=0, description="safety cap on simulated time [tau_c]")
-    precision: Literal["float32", "float64"] = "float32"
+    precision: Literal["float32", "float64"] = Field("float32", description="floating-point precision of the kernels")
     device: str = Field("cpu", pattern=r"^(cpu|cuda(:[0-9]+)?)$", description="warp device: cpu or cuda[:N]")
     bond_loop: Literal["auto", "pairs", "gather"] = Field(
         "auto", description="bond loop of the neo-hookean force: 'pairs' (each bond once, scattered to both "
@@ -133,8 +169,8 @@ class Run(_Section):
 class Scene(_Section):
     """A validated scene. Build with ``Scene.from_toml(path)``, ``Scene.from_dict(d)`` or keywords."""
 
-    name: str = "scene"
-    description: str = ""
+    name: str = Field("scene", description="the scene's name (result file out/<name>.h5)")
+    description: str = Field("", description="free text")
     gravity: float = Field(0.0, ge=0, description="g [m/s^2], pointing down (0 = off)")
     ball: Ball = Field(default_factory=Ball)
     impact: Impact = Field(default_factory=Impact)
@@ -416,3 +452,7 @@ def apply_overrides(data: dict, overrides: list[str]) -> dict:
             if isinstance(data.get(sec), dict):
                 data[sec].pop(k, None)
     return data
+
+
+if __name__ == "__main__":  # python -m gelparticles.scene: the key reference of docs/scene-keys.md
+    print(scene_key_reference(), end="")

@@ -91,3 +91,14 @@ def test_shipped_scenes_load(path):
     assert len(SHIPPED) >= 6
     s = Scene.from_toml(path)
     assert s.velocity > 0 and math.isfinite(s.velocity_nd)
+
+
+def test_scene_key_reference_is_the_schemas():
+    # docs/scene-keys.md carries the table generated from the schema: it cannot drift from it
+    from gelparticles.scene import scene_key_reference
+
+    doc = (Path(__file__).resolve().parent.parent / "docs" / "scene-keys.md").read_text()
+    block = doc.split("<!-- scene-keys -->\n", 1)[1].split("<!-- /scene-keys -->", 1)[0]
+    assert block == scene_key_reference()
+    for key in ("ball.radius", "ground.adhesion", "run.bond_loop", "lattice.points"):
+        assert f"`{key}`" in block
