@@ -7,6 +7,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from .analysis import smooth  # noqa: E402
 from .reduced import affine_impact, hertz_impact  # noqa: E402
 
 
@@ -35,9 +36,17 @@ def plot_result(res, path=None, ax=None):
     if own:
         fig, ax = plt.subplots(figsize=(7, 4))
     v = res.scene.velocity_nd
-    ax.plot(res.s, res.force_nd, lw=0.6, color="0.6", label="simulation, raw")
-    s, f = res.smoothed_nd()
-    ax.plot(s, f, lw=2, color="C0", label=f"simulation, smoothed ({res.scene.smoothing_nd:.2g} tau_c)")
+    # display only: F = 0 before first contact, shown over half a window, so the moving average is
+    # drawn rising from zero (the peak rule smooths the record itself, with F = 0 outside it)
+    w = res.scene.smoothing_nd
+    s_raw, f_raw = res.s, res.force_nd
+    if len(s_raw) > 1:
+        ds = float(np.median(np.diff(s_raw)))
+        pre = np.arange(-0.5 * w, s_raw[0], ds) if ds > 0 else np.zeros(0)
+        s_raw, f_raw = np.concatenate([pre, s_raw]), np.concatenate([np.zeros(len(pre)), f_raw])
+    ax.plot(s_raw, f_raw, lw=0.6, color="0.6", label="simulation, raw")
+    s, f = smooth(s_raw, f_raw, w)
+    ax.plot(s, f, lw=2, color="C0", label=f"simulation, smoothed ({w:.2g} tau_c)")
     h = hertz_impact(v)
     a = affine_impact(v)
     ax.plot(h.s, h.force_nd, "k:", label="Hertz" + ("" if h.valid else " (outside small strain)"))

@@ -77,10 +77,10 @@ def reliability(scene: Scene, classification: str, late_hill: float) -> tuple[st
     if v <= CONVERGED_VELOCITY_ND:
         return "converged", f"V/Vc <= {CONVERGED_VELOCITY_ND} at resolution >= {RELIABLE_RESOLUTION}: F(t) within 2.3 % of the continuum"
     if late_hill >= ROBUST_LATE_HILL:
-        return "indicative", (f"late hill {100 * late_hill:.0f} % of max F (>= {100 * ROBUST_LATE_HILL:.0f} %: seen at "
-                              "resolutions 12 and 24); the peak count still depends on the resolution")
-    return "indicative", ("the 5 % rule's peak count and shoulder/double split depend on the resolution here "
-                          f"(late hill {100 * late_hill:.1f} % of max F)")
+        return "indicative", (f"a late hill of >= {100 * ROBUST_LATE_HILL:.0f} % of max F is seen at resolutions 12 "
+                              "and 24 alike; the peak count still depends on the resolution")
+    return "indicative", ("the 5 % rule's peak count and shoulder/double split depend on the resolution here, "
+                          f"and the late hill is below the {100 * ROBUST_LATE_HILL:.0f} % that resolutions 12 and 24 agree on")
 
 
 @dataclass
