@@ -89,6 +89,22 @@ def bench():
         print(f"\nLAMMPS: {lm}")
 
 
+def tta():
+    d = load("time_to_answer.json")
+    if not d:
+        return
+    a, b = d["converged"], d["bisection_alone"]
+    print("| | wall [s] | answer |")
+    print("|---|---|---|")
+    print(f"| (a) one run, V/Vc = 1.5, resolution {a['resolution']} | {a['converged_force_wall_s']:.0f} | "
+          f"F(t) within 2 % L2 of resolution 24 (it is resolution {a['resolution']}) |")
+    print(f"| (b) V*/Vc bisection, resolution {b['critical_velocity_resolution']}, {b['critical_velocity_runs']} runs, "
+          f"{b['workers']} workers | {b['critical_velocity_wall_s']:.1f} | "
+          f"{b['critical_velocity_nd']:.3f} +- {b['critical_velocity_uncertainty_nd']:.3f} |")
+    print(f"| (b) in the same command as (a) | {a['critical_velocity_wall_s']:.1f} | "
+          f"{a['critical_velocity_nd']:.3f} +- {a['critical_velocity_uncertainty_nd']:.3f} |")
+
+
 def contact():
     d = load("contact_study.json")
     if not d:
@@ -227,6 +243,6 @@ if __name__ == "__main__":
                       ("nu", nu_study), ("stability", stability), ("bench", bench), ("contact", contact), ("orientation", orientation),
                       ("critical", lambda: [critical(n) for n in sorted(os.listdir(D)) if n.startswith("critical_")]),
                       ("late_hill", late_hill), ("figures", figures), ("asymmetry", asymmetry),
-                      ("continuum", continuum), ("peaks", peaks)):
+                      ("continuum", continuum), ("peaks", peaks), ("tta", tta)):
         print(f"\n<!-- {title} -->")
         fn()
