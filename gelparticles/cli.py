@@ -6,13 +6,17 @@ one line on stderr and exit status 2.
 from __future__ import annotations
 
 import argparse
+import csv
+import hashlib
+import json
 import os
+import re
 import sys
 from pathlib import Path
 
 import numpy as np
 
-from . import __version__, jsonout, sweep
+from . import __version__, analysis, jsonout, sweep
 from .bench import profile_case, resolution_for, run_isolated, time_to_answer
 from .build import WAVE_SPEED_WARN, build
 from .convergence import convergence_study, plot_work_precision
@@ -20,11 +24,12 @@ from .figures import make_figures
 from .io import ResultFileError, read_result
 from .io.xdmf import write_xdmf
 from .paper import EXPERIMENT_CROSSOVER_ND, EXPERIMENT_SECOND_PEAK_ND
-from .plotting import plot_file, plot_models
+from .plotting import plot_compare, plot_file, plot_models
 from .reduced import affine_impact, critical_state, hertz_impact
 from .result import SUMMARY_KEYS, Result
 from .runner import simulate
-from .scene import Scene, SceneError
+from .scene import Scene, SceneError, read_scene_text
+from .shipped import resolve, scene_dir, shipped
 from .stability import matrix, run_matrix
 
 EXIT_USAGE = 2
@@ -34,7 +39,7 @@ class CLIError(Exception):
     """A one-line user error (exit status 2)."""
 
 
-def _parse_velocities(text: str) -> list[float]:
+def _parse_velocities(text: str, flag: str = "--velocity-ratio") -> list[float]:
     """``a,b,c`` or ``start:stop:count`` (count geometrically spaced values)."""
     text = text.strip()
     try:
@@ -48,25 +53,59 @@ def _parse_velocities(text: str) -> list[float]:
             return [float(x) for x in np.geomspace(a, b, n)]
         vals = [float(x) for x in text.split(",") if x.strip()]
     except ValueError:
-        raise CLIError(f"--velocity {text!r}: expected a comma list of V/Vc > 0 or start:stop:count") from None
+        raise CLIError(f"{flag} {text!r}: expected a comma list of values > 0 or start:stop:count") from None
     if not vals or any(not v > 0 for v in vals):
-        raise CLIError(f"--velocity {text!r}: every V/Vc must be > 0")
+        raise CLIError(f"{flag} {text!r}: every value must be > 0")
     return vals
 
 
+UNIT_MPS = "m/s"
+
+
+def _speeds(args, scene: Scene | None) -> list[float] | None:
+    """V/Vc values from ``--velocity-ratio`` (V/Vc) or ``--velocity`` (m/s, each value with its unit:
+    ``3.0m/s``, ``1m/s,2m/s`` or ``1m/s:4m/s:5``); None if neither is given. A bare number given to
+    --velocity is refused, never read as V/Vc."""
+    vr, vm = getattr(args, "velocity_ratio", None), getattr(args, "velocity", None)
+    if vr and vm:
+        raise CLIError("give --velocity-ratio (V/Vc) or --velocity (m/s), not both")
+    if vr:
+        return _parse_velocities(vr, "--velocity-ratio")
+    if not vm:
+        return None
+    tokens = [t.strip() for t in re.split(r"[,:]", vm) if t.strip()]
+    n_range = vm.count(":") == 2
+    for k, t in enumerate(tokens):
+        if n_range and k == 2:
+            continue   # the count of start:stop:count
+        if not t.endswith(UNIT_MPS):
+            raise CLIError(f"--velocity {vm!r}: give each speed with its unit ({t}{UNIT_MPS}), or use "
+                           "--velocity-ratio for V/Vc")
+    if scene is None:
+        raise CLIError(f"--velocity {vm!r}: converting m/s to V/Vc needs the gel: give a SCENE, or use --velocity-ratio")
+    vc = scene.scales.velocity
+    vals = _parse_velocities(vm.replace(UNIT_MPS, ""), "--velocity")
+    return [v / vc for v in vals]
+
+
 def _load_scene(path, overrides) -> Scene:
-    return Scene.from_toml(path, overrides or [])
+    return Scene.from_toml(resolve(path), overrides or [])
+
+
+def _scene_text(arg) -> tuple[str, str]:
+    """(text, path) of a scene argument: a file, or a shipped scene's name prefix."""
+    path = resolve(arg)
+    return read_scene_text(path), str(path)
 
 
 # ---- models ---------------------------------------------------------------------------------
 def cmd_models(args) -> int:
     scene = _load_scene(args.scene, args.set) if args.scene else None
-    if args.velocity:
-        vels = _parse_velocities(args.velocity)
-    elif scene is not None:
+    vels = _speeds(args, scene)
+    if vels is None:
+        if scene is None:
+            raise CLIError("models: give --velocity-ratio V1,V2,... (V/Vc) or a SCENE")
         vels = [scene.velocity_nd]
-    else:
-        raise CLIError("models: give --velocity V1,V2,... (V/Vc) or a SCENE")
     crit = critical_state()
     results = []
     for v in vels:
@@ -100,7 +139,58 @@ def cmd_models(args) -> int:
     return 0
 
 
+# ---- scenes ---------------------------------------------------------------------------------
+def cmd_scenes(args) -> int:
+    rows = shipped()
+    if args.json:
+        print(jsonout.dumps({"scenes": rows}))
+        return 0
+    for r in rows:
+        print(f"{r['name']:24s} {r['description']}")
+    print(f"({scene_dir()}; `gelparticles run NAME` takes any unique start of a name)")
+    return 0
+
+
 # ---- run ------------------------------------------------------------------------------------
+def scene_hash(scene: Scene) -> str:
+    """8 hex digits of the resolved scene (the file name of a run with overrides)."""
+    return hashlib.sha256(json.dumps(scene.to_dict(), sort_keys=True).encode()).hexdigest()[:8]
+
+
+def _run_file(scene: Scene, args) -> str:
+    """The result file of ``run``: --out, else out/<name>.h5 (no overrides) or out/<name>-<hash>.h5.
+    A file that holds a run of another scene is not overwritten without --overwrite."""
+    if args.out:
+        out = Path(args.out)
+    elif args.set:
+        out = Path("out") / f"{scene.name}-{scene_hash(scene)}.h5"
+    else:
+        out = Path("out") / f"{scene.name}.h5"
+    if out.exists() and not args.overwrite and not _same_scene(out, scene):
+        raise CLIError(f"{out}: holds a run of another scene; give another --out, or --overwrite")
+    return str(out)
+
+
+def _same_scene(path: Path, scene: Scene) -> bool:
+    """True if the result file at ``path`` was made from the same scene text with the same values
+    (keys a newer schema added with their defaults do not count as a difference)."""
+    try:
+        rf = read_result(path)
+        stored = json.loads(rf.scene_json) if rf.scene_json else None
+    except (ResultFileError, ValueError):
+        return False
+    if stored is None or rf.scene_text != scene.source_text:
+        return False
+    now = scene.to_dict()
+
+    def agree(a, b):
+        if isinstance(a, dict) and isinstance(b, dict):
+            return all(agree(a[k], b[k]) for k in a.keys() & b.keys())
+        return a == b
+    return agree(stored, now)
+
+
+
 def cmd_run(args) -> int:
     scene = _load_scene(args.scene, args.set)
     r = scene.resolved()
@@ -122,7 +212,10 @@ def cmd_run(args) -> int:
                     print(f"{k:28s} {v}")
         return 0
 
-    out = args.out or str(Path("out") / f"{scene.name}.h5")
+    out = _run_file(scene, args)
+    if args.plot:
+        Path(args.plot).parent.mkdir(parents=True, exist_ok=True)
+
     def started(sim):
         print(f"{scene.name}: {sim.model.count} particles, dt {sim.dt0:.3g} s; running "
               "(Ctrl-C stops and keeps what was computed)", file=sys.stderr, flush=True)
@@ -142,16 +235,20 @@ def cmd_run(args) -> int:
               f"{'s' if summary['n_peaks'] != 1 else ''}, late hill {100 * summary['late_hill_prominence']:.1f} % "
               f"of max F; {summary['reliability']}: {summary['reliability_note']}")
         for k in SUMMARY_KEYS[1:]:
+            if k in ("reliability_note", "warnings"):     # in the verdict line and on stderr
+                continue
             v = summary.get(k)
             if isinstance(v, float):
                 v = f"{v:.5g}"
             elif isinstance(v, list):
-                v = "[" + ", ".join(f"{x:.4g}" for x in v) + "]"
+                v = "[" + ", ".join(f"{x:.4g}" if isinstance(x, float) else str(x) for x in v) + "]"
             print(f"  {k:26s} {v}")
         print(f"  result file                {out}")
         if args.plot:
             print(f"  plot                       {args.plot}")
-    return 0 if res.status in ("completed", "interrupted") else 1
+    for w in summary["warnings"]:
+        print(f"gelparticles run: warning: {w}", file=sys.stderr)
+    return 0 if res.status in ("completed", "interrupted", "ended_in_contact") else 1
 
 
 # ---- convergence ----------------------------------------------------------------------------
@@ -168,11 +265,13 @@ def _list(text, conv, key):
 
 
 def cmd_convergence(args) -> int:
-    try:
-        text = Path(args.scene).read_text()
-    except OSError as err:
-        raise CLIError(f"scene file {args.scene!r}: {err.strerror}") from None
-    Scene.from_toml_text(text, args.set or [], origin=args.scene)
+    text, origin = _scene_text(args.scene)
+    scene = Scene.from_toml_text(text, args.set or [], origin=origin)
+    vels = _speeds(args, scene)
+    if vels is not None:
+        if len(vels) != 1:
+            raise CLIError("convergence: give one impact speed")
+        args.set = list(args.set or []) + ["impact.velocity=null", f"impact.velocity_ratio={vels[0]!r}"]
     res = _list(args.resolution, int, "--resolution")
     if any(r is None or r < 2 for r in res):
         raise CLIError(f"--resolution {args.resolution!r}: every resolution must be >= 2")
@@ -207,19 +306,16 @@ def cmd_convergence(args) -> int:
 
 # ---- sweep ----------------------------------------------------------------------------------
 def cmd_sweep(args) -> int:
-    try:
-        text = Path(args.scene).read_text()
-    except OSError as err:
-        raise CLIError(f"scene file {args.scene!r}: {err.strerror}") from None
-    scene = Scene.from_toml_text(text, args.set or [], origin=args.scene)
-    vels = _parse_velocities(args.velocity) if args.velocity else [scene.velocity_nd]
+    text, origin = _scene_text(args.scene)
+    scene = Scene.from_toml_text(text, args.set or [], origin=origin)
+    vels = _speeds(args, scene) or [scene.velocity_nd]
     res = _list(args.resolution, int, "--resolution")
     nus = _list(args.nu, float, "--nu")
     gels = _list(args.gel, str, "--gel")
     # validate every swept value before running anything
     for r, n, g in [(r, n, g) for r in res for n in nus for g in gels]:
         Scene.from_toml_text(text, (args.set or []) + sweep.point_overrides(
-            {"velocity_nd": vels[0], "resolution": r, "nu": n, "gel": g}), origin=args.scene)
+            {"velocity_nd": vels[0], "resolution": r, "nu": n, "gel": g}), origin=origin)
     out_dir = Path(args.out or Path("out") / f"sweep_{scene.name}")
     workers = args.workers or (os.cpu_count() or 1)
     progress = not args.json and sys.stderr.isatty()
@@ -264,6 +360,7 @@ def cmd_sweep(args) -> int:
 def cmd_plot(args) -> int:
     res = Result.load(args.file)
     out = args.out or str(Path(args.file).with_suffix(".png"))
+    Path(out).parent.mkdir(parents=True, exist_ok=True)
     times = _list(args.times, float, "--times") if args.times else None
     try:
         plot_file(res, out, snapshots=args.snapshots or bool(times), times=times)
@@ -273,10 +370,29 @@ def cmd_plot(args) -> int:
     return 0
 
 
+#: columns of ``export --csv``: step, time [s] from first contact, F [N], s = t / tau_c,
+#: F / Fc, and the smoothed F / Fc of the peak rule (interpolated onto the step times)
+CSV_COLUMNS = ("step", "time_s", "force_N", "time_nd", "force_nd", "force_smoothed_nd")
+
+
 def cmd_export(args) -> int:
     read_result(args.file)  # clear error for foreign/truncated files
-    if not args.xdmf:
-        raise CLIError("export: choose a format (--xdmf)")
+    if args.xdmf == args.csv:
+        raise CLIError("export: choose one format, --xdmf or --csv")
+    if args.csv:
+        res = Result.load(args.file)
+        path = Path(args.out or Path(args.file).with_suffix(".csv"))
+        path.parent.mkdir(parents=True, exist_ok=True)
+        s_sm, f_sm = res.smoothed_nd()
+        f_on_steps = np.interp(res.s, s_sm, f_sm)
+        with open(path, "w", newline="") as fh:
+            w = csv.writer(fh)
+            w.writerow(CSV_COLUMNS)
+            for row in zip(res.steps, res.t, res.force, res.s, res.force_nd, f_on_steps):
+                w.writerow([int(row[0])] + [f"{x:.9g}" for x in row[1:]])
+        print(jsonout.dumps({"csv": str(path), "columns": list(CSV_COLUMNS), "rows": int(len(res.t))}) if args.json
+              else f"CSV written to {path} ({len(res.t)} rows: {', '.join(CSV_COLUMNS)})")
+        return 0
     try:
         path = write_xdmf(args.file, args.out)
     except ValueError as err:
@@ -285,16 +401,53 @@ def cmd_export(args) -> int:
     return 0
 
 
+# ---- compare --------------------------------------------------------------------------------
+def compare_results(a: Result, b: Result) -> dict:
+    """Two runs on one clock (s = 0 where each undeformed sphere would touch): the relative L2 of B's
+    smoothed F against A's, and their peaks side by side."""
+    sa, fa = a.smoothed_nd()
+    sb, fb = b.smoothed_nd()
+    sa, sb = sa - a.touch_time_nd, sb - b.touch_time_nd
+    side = {}
+    for key, r in (("a", a), ("b", b)):
+        d = r.summary()
+        side[key] = {k: d[k] for k in ("velocity_nd", "resolution", "points", "n_peaks", "peak_times_nd",
+                                       "peak_forces_nd", "classification", "late_hill_prominence",
+                                       "contact_time_nd", "restitution", "reliability")}
+    return {"l2_smoothed": analysis.relative_l2(sa, fa, sb, fb),
+            "peak_force_ratio": float(fb.max() / fa.max()) if fa.max() > 0 else float("nan"),
+            "smoothing_nd": [a.scene.smoothing_nd, b.scene.smoothing_nd], **side}
+
+
+def cmd_compare(args) -> int:
+    a, b = Result.load(args.a), Result.load(args.b)
+    out = {"file_a": args.a, "file_b": args.b, **compare_results(a, b)}
+    if args.plot:
+        Path(args.plot).parent.mkdir(parents=True, exist_ok=True)
+        plot_compare(a, b, args.plot)
+        out["plot"] = args.plot
+    if args.json:
+        print(jsonout.dumps(out))
+        return 0
+    print(f"B against A: relative L2 of the smoothed F(t) {out['l2_smoothed']:.4f}, F_m ratio {out['peak_force_ratio']:.4f}")
+    for key in ("a", "b"):
+        r = out[key]
+        print(f"  {key.upper()}: {args.a if key == 'a' else args.b}: V/Vc {r['velocity_nd']:.4g}, resolution {r['resolution']}, "
+              f"{r['classification']}, {r['n_peaks']} peaks at s = {', '.join(f'{x:.3g}' for x in r['peak_times_nd'])} "
+              f"(F/Fc {', '.join(f'{x:.4g}' for x in r['peak_forces_nd'])})")
+    if args.plot:
+        print(f"  plot {args.plot}")
+    return 0
+
+
 # ---- figures --------------------------------------------------------------------------------
 def cmd_figures(args) -> int:
-    vels = _parse_velocities(args.velocity)
-    scenes = Path(args.scenes)
+    scenes = Path(args.scenes) if args.scenes else scene_dir()
     if not (scenes / "fig2c_A10B4_3.0ms.toml").exists():
         raise CLIError(f"--scenes {args.scenes!r}: the shipped Fig. 2 scenes are not there")
     extra = list(args.set or [])
-    if extra:
-
-        Scene.from_toml(scenes / "fig2c_A10B4_3.0ms.toml", extra)   # a bad --set fails here, in one line
+    base = Scene.from_toml(scenes / "fig2c_A10B4_3.0ms.toml", extra)   # a bad --set fails here, in one line
+    vels = _speeds(args, base) or _parse_velocities(FIG3_VELOCITIES)
     rep = make_figures(scenes, Path(args.out), args.resolution, vels, args.workers or (os.cpu_count() or 1),
                        progress=not args.json and sys.stderr.isatty(), extra=extra)
     if args.json:
@@ -403,22 +556,48 @@ def cmd_info(args) -> int:
     return 0
 
 
+FIG3_VELOCITIES = "0.05:3.0:16"
+
+
+def _speed_flags(p, what: str = ""):
+    p.add_argument("--velocity-ratio", metavar="V/Vc", help="impact speeds as V/Vc: a,b,c or start:stop:count "
+                                                           "(geometric)" + what)
+    p.add_argument("--velocity", metavar="SPEED", help="impact speeds in m/s, each with its unit: 3.0m/s, "
+                                                       "1m/s,2m/s or 1m/s:4m/s:5 (converted with the scene's Vc)")
+
+
+def _workers(text: str) -> int:
+    try:
+        n = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r}: expected a whole number of processes >= 1") from None
+    if n < 1:
+        raise argparse.ArgumentTypeError(f"{n}: must be >= 1")
+    return n
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="gelparticles", description=__doc__.splitlines()[0])
     p.add_argument("--version", action="version", version=f"gelparticles {__version__}")
     sub = p.add_subparsers(dest="command", required=True)
 
     m = sub.add_parser("models", help="Hertz and affine reduced models (nondimensional)")
-    m.add_argument("scene", nargs="?", help="optional scene TOML (its V/Vc if --velocity is not given)")
-    m.add_argument("--velocity", help="V/Vc values: a,b,c or start:stop:count (geometric)")
+    m.add_argument("scene", nargs="?", help="optional scene TOML (its V/Vc if no speed is given; its gel for m/s)")
+    _speed_flags(m)
     m.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a scene value")
     m.add_argument("--plot", metavar="FILE.png", help="draw F(t) of both models")
     m.add_argument("--json", action="store_true", help="print one JSON object")
     m.set_defaults(func=cmd_models)
 
+    sc = sub.add_parser("scenes", help="list the shipped scenes (name, file, description)")
+    sc.add_argument("--json", action="store_true")
+    sc.set_defaults(func=cmd_scenes)
+
     r = sub.add_parser("run", help="run a scene: F(t) of the bonded-particle ball")
-    r.add_argument("scene", help="scene TOML file")
-    r.add_argument("--out", metavar="FILE.h5", help="result file (default out/<scene name>.h5)")
+    r.add_argument("scene", help="scene TOML file, or the start of a shipped scene's name (gelparticles scenes)")
+    r.add_argument("--out", metavar="FILE.h5", help="result file (default out/<scene name>.h5; with --set "
+                                                    "out/<scene name>-<8 hex of the scene>.h5)")
+    r.add_argument("--overwrite", action="store_true", help="write over a result file of another scene")
     r.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a scene value (TOML value)")
     r.add_argument("--json", action="store_true", help="print the summary as one JSON object")
     r.add_argument("--plot", metavar="FILE.png", help="F(t) with the Hertz and affine predictions")
@@ -432,19 +611,20 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument("--material", help="comma list: neo-hookean,spring")
     c.add_argument("--safety", help="comma list of time-step safety factors")
     c.add_argument("--set", action="append", metavar="KEY=VALUE")
-    c.add_argument("--workers", type=int, default=1, help="parallel processes (default 1: clean timings)")
+    _speed_flags(c, " (one value; default: the scene's)")
+    c.add_argument("--workers", type=_workers, default=1, help="parallel processes (default 1: clean timings)")
     c.add_argument("--json", action="store_true")
     c.add_argument("--plot", metavar="FILE.png", help="log-log error against wall time")
     c.set_defaults(func=cmd_convergence)
 
     w = sub.add_parser("sweep", help="one run per impact speed (and resolution/nu/gel); --find-critical")
     w.add_argument("scene")
-    w.add_argument("--velocity", help="V/Vc: a,b,c or start:stop:count (geometric)")
+    _speed_flags(w)
     w.add_argument("--resolution", help="comma list of lattice resolutions to sweep")
     w.add_argument("--nu", help="comma list of Poisson ratios to sweep")
     w.add_argument("--gel", help="comma list of Table I gels to sweep")
     w.add_argument("--set", action="append", metavar="KEY=VALUE")
-    w.add_argument("--workers", type=int, help="parallel processes (default: CPU count)")
+    w.add_argument("--workers", type=_workers, help="parallel processes (default: CPU count)")
     w.add_argument("--scheduler", metavar="ADDRESS", help="run on a Dask cluster (optional extra 'dask')")
     w.add_argument("--out", metavar="DIR", help="output folder (default out/sweep_<scene name>)")
     w.add_argument("--find-critical", action="store_true", help="bisect the single/double-peak boundary")
@@ -463,24 +643,32 @@ def build_parser() -> argparse.ArgumentParser:
     ex = sub.add_parser("export", help="write sidecars for an existing result file")
     ex.add_argument("file")
     ex.add_argument("--xdmf", action="store_true", help="XDMF sidecar for ParaView (needs a trajectory)")
-    ex.add_argument("--out", help="output path (default FILE.xdmf)")
+    ex.add_argument("--csv", action="store_true", help="F(t) as CSV: " + ", ".join(CSV_COLUMNS))
+    ex.add_argument("--out", help="output path (default FILE.xdmf or FILE.csv)")
     ex.add_argument("--json", action="store_true")
     ex.set_defaults(func=cmd_export)
 
+    cp = sub.add_parser("compare", help="two result files on one clock: L2 of the smoothed F, peaks, overlay")
+    cp.add_argument("a", help="reference result file")
+    cp.add_argument("b", help="result file compared with it")
+    cp.add_argument("--plot", metavar="FILE.png", help="overlay of the raw and smoothed F(t)")
+    cp.add_argument("--json", action="store_true")
+    cp.set_defaults(func=cmd_compare)
+
     fg = sub.add_parser("figures", help="the paper's Fig. 2, 3, 5 and the energy exchange from simulations")
     fg.add_argument("--resolution", type=int, default=10, help="lattice resolution of every run (default 10)")
-    fg.add_argument("--velocity", default="0.05:3.0:16", help="V/Vc of the Fig. 3 sweep (default 0.05:3.0:16)")
-    fg.add_argument("--scenes", default="scenes", help="folder with the shipped Fig. 2 scenes")
+    _speed_flags(fg, f" of the Fig. 3 sweep (default V/Vc {FIG3_VELOCITIES})")
+    fg.add_argument("--scenes", help="folder with the Fig. 2 scenes (default: the shipped scenes)")
     fg.add_argument("--out", default="out/figures", help="output folder")
     fg.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a scene key in every run")
-    fg.add_argument("--workers", type=int, help="parallel processes (default: CPU count)")
+    fg.add_argument("--workers", type=_workers, help="parallel processes (default: CPU count)")
     fg.add_argument("--json", action="store_true")
     fg.set_defaults(func=cmd_figures)
 
     sb = sub.add_parser("stability", help="stability matrix on stiff and extreme cases (coarsest resolution)")
     sb.add_argument("--resolution", type=int, help="override the resolution of every case (default 3)")
     sb.add_argument("--full", action="store_true", help="add the whole nu x E x V/Vc product")
-    sb.add_argument("--workers", type=int, help="parallel processes (default: CPU count)")
+    sb.add_argument("--workers", type=_workers, help="parallel processes (default: CPU count)")
     sb.add_argument("--json", action="store_true")
     sb.set_defaults(func=cmd_stability)
 
@@ -497,7 +685,7 @@ def build_parser() -> argparse.ArgumentParser:
     bn.add_argument("--time-to-answer", action="store_true",
                     help="wall time of (a) one converged run at V/Vc = 1.5 and (b) the V*/Vc bisection")
     bn.add_argument("--skip-converged", action="store_true", help="with --time-to-answer: time (b) only")
-    bn.add_argument("--workers", type=int, help="with --time-to-answer: processes (default: every core)")
+    bn.add_argument("--workers", type=_workers, help="with --time-to-answer: processes (default: every core)")
     bn.add_argument("--json", action="store_true")
     bn.set_defaults(func=cmd_bench)
 

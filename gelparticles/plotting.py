@@ -137,3 +137,21 @@ def plot_file(res, path, snapshots=False, times=None):
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return path
+
+
+def plot_compare(a, b, path):
+    """F(t)/Fc of two runs (raw thin, smoothed thick) on the clock of the undeformed sphere's touch."""
+    fig, ax = plt.subplots(figsize=(7, 4))
+    for res, name, c in ((a, "A", "C0"), (b, "B", "C3")):
+        s0 = res.touch_time_nd
+        ax.plot(res.s - s0, res.force_nd, lw=0.5, color=c, alpha=0.4)
+        s, f = res.smoothed_nd()
+        d = res.summary()
+        ax.plot(s - s0, f, lw=2, color=c, label=f"{name}: V/Vc {d['velocity_nd']:.3g}, resolution {d['resolution']}, "
+                                              f"{d['classification']}")
+    ax.set_xlabel("t / tau_c (0: the undeformed sphere touches)")
+    ax.set_ylabel("F / (E R^2)")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)

@@ -27,7 +27,9 @@ SUMMARY_KEYS = ("status", "velocity_nd", "peak_force_nd", "peak_force_raw_nd", "
                 "contact_time_nd", "deformation_time_nd", "restitution", "alpha_min", "spreading_radius_max_nd",
                 "velocity_over_wave_speed", "impulse_nd", "energy_error", "min_J", "max_penetration_nd",
                 "particles", "bonds", "steps", "dt", "dt_initial", "resolution", "points", "poissons_ratio",
-                "touch_time_nd", "reliability", "reliability_note", "wall_time_s")
+                "touch_time_nd", "reliability", "reliability_note", "warnings", "wall_time_s")
+#: plausible ball radii [m]: outside them a run warns (a gel ball of the paper is 1-5 cm)
+RADIUS_RANGE_M = (1e-3, 1.0)
 
 #: the settings the convergence studies ran (docs/convergence.md); a run that changes one of them is
 #: outside what they show
@@ -229,11 +231,29 @@ class Result:
         }
         out["reliability"], out["reliability_note"] = reliability(self.scene, out["classification"],
                                                                   float(lh[1]))
+        out["warnings"] = self.warnings(out["contact_time_nd"])
         out = {k: out[k] for k in SUMMARY_KEYS if k in out} | {k: v for k, v in out.items() if k not in SUMMARY_KEYS}
         if self.status_message:
             out["status_message"] = self.status_message
         if self.guard:
             out["guard"] = self.guard
+        return out
+
+    def warnings(self, contact_time_nd: float) -> list[str]:
+        """One line for each plausibility check the run fails (the CLI prints them on stderr)."""
+        out = []
+        w = self.scene.smoothing_nd
+        if self.status == "completed" and np.isfinite(contact_time_nd) and w > 0.5 * contact_time_nd:
+            key = "analysis.smoothing_s" if self.scene.analysis.smoothing_s else "analysis.smoothing"
+            out.append(f"{key}: the window ({w:.3g} tau_c) is longer than half the contact time "
+                       f"({contact_time_nd:.3g} tau_c); the smoothed F(t) cannot show its peaks")
+        R = self.scene.ball.radius
+        if not RADIUS_RANGE_M[0] <= R <= RADIUS_RANGE_M[1]:
+            out.append(f"ball.radius = {R:g} m is outside {RADIUS_RANGE_M[0] * 1e3:g} mm-{RADIUS_RANGE_M[1]:g} m "
+                       "(the radius is in metres)")
+        if self.status == "ended_in_contact":
+            out.append("the run ended while the ball was still on the ground (status ended_in_contact): "
+                       "lengthen run.duration or leave it unset")
         return out
 
     # ---- files ------------------------------------------------------------------------------

@@ -77,7 +77,8 @@ def run_loop(sim: Simulation, record: RawRecord, progress=None) -> tuple[str, st
     is back above TAKEOFF_HEIGHT of its height at first contact (a pancake lifting off mid-impact
     is not a take-off).
 
-    Returns (status, message): "completed" or "stopped_by_guard" (record.guard names the guard).
+    Returns (status, message): "completed", "ended_in_contact" (the duration or the cap ran out while
+    the ball was still on the ground) or "stopped_by_guard" (record.guard names the guard).
     KeyboardInterrupt propagates after the current chunk's data were appended to ``record``.
     """
     scene, run, k = sim.scene, sim.scene.run, sim.kernels
@@ -145,12 +146,18 @@ def run_loop(sim: Simulation, record: RawRecord, progress=None) -> tuple[str, st
             last_contact_t = float(t_chunk[on[-1]])
         if run.duration:
             if t_now >= run.duration:
+                if record.force[-1][-1] > 0 if len(record.force[-1]) else False:
+                    return "ended_in_contact", (f"run.duration = {run.duration:.4g} s ended with the ball still on the "
+                                                "ground: F(t) is cut off, and the summary is not a whole impact")
                 break
         elif last_contact_t is not None and t_now - last_contact_t > TAKEOFF_QUIET_ND * tau and rows:
             if obs[-1, col("momentum_z")] > 0 and obs[-1, col("mass_moment_z")] / M > TAKEOFF_HEIGHT * z_cm0:
                 break
         if t_now >= t_cap:
             if not run.duration:
+                if len(record.force[-1]) and record.force[-1][-1] > 0:
+                    return "ended_in_contact", (f"reached the cap run.max_duration_nd = {run.max_duration_nd} tau_c "
+                                                "with the ball still on the ground")
                 return "completed", f"reached the cap run.max_duration_nd = {run.max_duration_nd} tau_c"
             break
     return "completed", ""

@@ -27,6 +27,18 @@ AUTO_MACH = 0.1
 SPRING_POISSON = 0.25
 
 
+def read_scene_text(path: str | Path) -> str:
+    """A scene file's text; a one-line SceneError for a missing, unreadable or binary file."""
+    path = Path(path)
+    try:
+        return path.read_text()
+    except OSError as err:
+        raise SceneError(f"scene file {str(path)!r}: {err.strerror or err}") from None
+    except UnicodeDecodeError:
+        raise SceneError(f"scene file {str(path)!r}: not a text (TOML) file; a result file is read by "
+                         "`gelparticles info` or `plot`") from None
+
+
 def scene_key_reference() -> str:
     """The scene keys as a Markdown table, generated from this schema (docs/scene-keys.md)."""
     def typename(ann) -> str:
@@ -240,11 +252,7 @@ class Scene(_Section):
     @classmethod
     def from_toml(cls, path: str | Path, overrides: list[str] | None = None) -> "Scene":
         path = Path(path)
-        try:
-            text = path.read_text()
-        except OSError as err:
-            raise SceneError(f"scene file {str(path)!r}: {err.strerror or err}") from None
-        return cls.from_toml_text(text, overrides, origin=str(path))
+        return cls.from_toml_text(read_scene_text(path), overrides, origin=str(path))
 
     @classmethod
     def from_toml_text(cls, text: str, overrides: list[str] | None = None, origin: str = "scene") -> "Scene":

@@ -12,4 +12,4 @@ for r in 8 12; do
   for k in 1 4 16 "'auto'" 668; do V+=(--variant "lattice.resolution=$r;ground.stiffness=$k;$C"); done
   V+=(--variant "lattice.resolution=$r;ground.contact='constraint';${C/ground.ramp=1.0;/}")
 done
-python studies/ringing.py $S --velocity 0.8 --workers 2 --reference out/contact/ref_res16.h5 "${V[@]}" --json docs/data/contact_study.json
+python studies/ringing.py $S --velocity-ratio 0.8 --workers 2 --reference out/contact/ref_res16.h5 "${V[@]}" --json docs/data/contact_study.json

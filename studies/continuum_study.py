@@ -1,6 +1,6 @@
 """Convergence of the particle F(t) to the continuum, and its independence of orientation and seed.
 
-    python studies/continuum_study.py --velocity 0.26,0.8,1.5 --resolution 8,12,16,24 \
+    python studies/continuum_study.py --velocity-ratio 0.26,0.8,1.5 --resolution 8,12,16,24 \
         --fe-cells 16,24 --orientations 8 --seeds 4 --workers 2 --json docs/data/continuum_study.json
 
 For each V/Vc (A10B4, frictionless, the package defaults otherwise, 0.33 tau_c window): particle runs
@@ -69,7 +69,7 @@ def fe(job):
 
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    p.add_argument("--velocity", default="0.26,0.8,1.5")
+    p.add_argument("--velocity-ratio", dest="velocity", default="0.26,0.8,1.5")
     p.add_argument("--resolution", default="8,12,16,24")
     p.add_argument("--fe-cells", default="16,24")
     p.add_argument("--orientations", type=int, default=8)

@@ -1,6 +1,6 @@
 """Diagnose the ripple ("ringing") of the simulated F(t).
 
-    python studies/ringing.py SCENE --velocity 0.8 --variant "lattice.resolution=8" \
+    python studies/ringing.py SCENE --velocity-ratio 0.8 --variant "lattice.resolution=8" \
         --variant "lattice.resolution=8;ground.stiffness=4" [--workers 2] [--json out.json]
 
 For each variant (``;``-separated --set overrides) it runs the scene and reports, on the
@@ -65,7 +65,7 @@ def one(args):
 def main():
     p = argparse.ArgumentParser()
     p.add_argument("scene")
-    p.add_argument("--velocity", type=float, default=0.8)
+    p.add_argument("--velocity-ratio", dest="velocity", type=float, default=0.8)
     p.add_argument("--variant", action="append", default=[])
     p.add_argument("--workers", type=int, default=2)
     p.add_argument("--short", type=float, default=0.15, help="short smoothing window [tau_c]")

@@ -18,19 +18,19 @@ ROT="lattice.rotation=[37.0, 23.0, 11.0]"
 crit() {  # crit NAME RESOLUTION VELOCITIES [--set ...]
   local name=$1 res=$2 vel=$3; shift 3
   log "critical $name"
-  gelparticles sweep $S --velocity $vel --set lattice.resolution=$res "$@" --find-critical --refine 4 \
+  gelparticles sweep $S --velocity-ratio $vel --set lattice.resolution=$res "$@" --find-critical --refine 4 \
       --workers 1 --out out/$name --json > docs/data/$name.json
 }
 # ---- the default model ----------------------------------------------------------------------
-continuum() { log "continuum"; python studies/continuum_study.py --velocity 0.26,0.8,1.5 --resolution 8,12,16,24 \
+continuum() { log "continuum"; python studies/continuum_study.py --velocity-ratio 0.26,0.8,1.5 --resolution 8,12,16,24 \
       --fe-cells 16,24 --orientations 8 --seeds 4 --workers 2 --json docs/data/continuum_study.json; }
 critical_res12() { crit critical_res12 12 0.5,0.8,1.1,1.5; }
 critical_res16() { crit critical_res16 16 0.5,0.8,1.1,1.5; }
-peaks_res12() { log "peaks res12"; gelparticles sweep $S --velocity 0.2,0.4,0.6,0.8,1.0,1.2,1.4,1.6,1.8,2.0 \
+peaks_res12() { log "peaks res12"; gelparticles sweep $S --velocity-ratio 0.2,0.4,0.6,0.8,1.0,1.2,1.4,1.6,1.8,2.0 \
       --set lattice.resolution=12 --workers 1 --out out/peaks_res12 --json > docs/data/peaks_res12_sweep.json; }
-peaks_res24() { log "peaks res24"; gelparticles sweep $S --velocity 0.5,1.0,1.12,1.2 \
+peaks_res24() { log "peaks res24"; gelparticles sweep $S --velocity-ratio 0.5,1.0,1.12,1.2 \
       --set lattice.resolution=24 --workers 1 --out out/peaks_res24 --json > docs/data/peaks_res24_sweep.json; }
-figures() { log "figures"; gelparticles figures --resolution 12 --velocity 0.05:3.0:16 --out docs/figures --workers 1 \
+figures() { log "figures"; gelparticles figures --resolution 12 --velocity-ratio 0.05:3.0:16 --out docs/figures --workers 1 \
       --set analysis.prominence=0.15 --json > docs/data/figures.json; }
 asymmetry() { log "asymmetry"; python studies/asymmetry.py 12 docs/data/asymmetry_res12.json; }
 stability() { log "stability"; gelparticles stability --workers 1 --json > docs/data/stability.json; }
@@ -43,9 +43,9 @@ horizons() { log "horizons"; gelparticles convergence $S --resolution 6,8,10,12,
       --set impact.velocity_ratio=0.3 --workers 1 --json --plot docs/convergence_horizon_material_v0.3.png \
       > docs/data/convergence_horizon_material_v0.3.json; }
 late_hill() {
-  log "late res16"; gelparticles sweep $S --velocity 0.9,1.0,1.2,1.3,1.4 --set lattice.resolution=16 --workers 1 \
+  log "late res16"; gelparticles sweep $S --velocity-ratio 0.9,1.0,1.2,1.3,1.4 --set lattice.resolution=16 --workers 1 \
       --out out/late_res16 --json > docs/data/late_hill_res16_sweep.json
-  log "late mu0.5"; gelparticles sweep $S --velocity 1.1,1.3,1.5,1.7 --set lattice.resolution=12 --set ground.friction=0.5 \
+  log "late mu0.5"; gelparticles sweep $S --velocity-ratio 1.1,1.3,1.5,1.7 --set lattice.resolution=12 --set ground.friction=0.5 \
       --workers 1 --out out/late_res12_mu05 --json > docs/data/late_hill_res12_mu05_sweep.json
   log "late hill";  python studies/late_hill.py docs/figures/runs/sweep/*.h5 out/critical_res16/*.h5 out/critical_res12/*.h5 \
       out/late_res16/*.h5 --json docs/data/late_hill.json; }
@@ -61,7 +61,7 @@ cubic_critical() {
 cubic_orientation() { log "orientation"; studies/orientation_study.sh; }
 cubic_contact() { log "contact"; studies/contact_study.sh
   local C="lattice.points='cubic';ground.ramp=1.0;material.stabilization=0.1;ball.poissons_ratio=0.499"
-  log "damping"; python studies/ringing.py $S --velocity 0.8 --workers 1 --reference out/contact/ref_res16.h5 \
+  log "damping"; python studies/ringing.py $S --velocity-ratio 0.8 --workers 1 --reference out/contact/ref_res16.h5 \
       --variant "lattice.resolution=8;ground.damping=0.3;$C" --variant "lattice.resolution=12;ground.damping=0.3;$C" \
       --variant "lattice.resolution=16;ground.damping=0.3;$C" --variant "lattice.resolution=16;$C" \
       --json docs/data/damping_study.json; }

@@ -1,6 +1,6 @@
 """What sets the adaptive time step during an impact, and which particles stiffen the most.
 
-    python studies/step_limit.py --resolution 10 --velocity 1.5 [--at 1.6]
+    python studies/step_limit.py --resolution 10 --velocity-ratio 1.5 [--at 1.6]
 
 Steps a default A10B4 scene and prints, per 0.25 tau_c: the mean step against the step at rest, the
 elastic bound safety x 2 / sqrt(w2_el + floor) (w2_el = omega_0^2 max(1, sigma_1 sigma_2)^2), the
@@ -21,7 +21,7 @@ from gelparticles.stepper import Stepper
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     p.add_argument("--resolution", type=int, default=10)
-    p.add_argument("--velocity", type=float, default=1.5)
+    p.add_argument("--velocity-ratio", dest="velocity", type=float, default=1.5)
     p.add_argument("--at", type=float, default=1.6)
     p.add_argument("--until", type=float, default=3.5)
     a = p.parse_args(argv)

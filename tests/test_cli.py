@@ -13,7 +13,7 @@ def run(*args):
 
 
 def test_models_json_contract():
-    p = run("models", "--velocity", "0.3,1.5", "--json")
+    p = run("models", "--velocity-ratio", "0.3,1.5", "--json")
     assert p.returncode == 0, p.stderr
     out = json.loads(p.stdout)
     assert [r["velocity_nd"] for r in out["results"]] == [0.3, 1.5]
@@ -35,7 +35,7 @@ def test_models_table_and_plot(tmp_path):
 
 
 @pytest.mark.parametrize("args,needle", [
-    (("models", "--velocity", "-1"), "--velocity"),
+    (("models", "--velocity-ratio", "-1"), "--velocity-ratio"),
     (("models", "scenes/fig2c_A10B4_3.0ms.toml", "--set", "ball.radius=-2"), "ball.radius = -2"),
     (("models", "no_such.toml"), "no_such.toml"),
     (("info", "no_such.h5"), "no such file"),
@@ -51,7 +51,7 @@ def test_figures_command_with_overrides(tmp_path):
     # the figures command end to end at the smallest size: four Fig. 2 runs and a two-point sweep,
     # --set applied to every run (recorded in figures.json); a bad --set is one line, exit 2
     out = tmp_path / "fig"
-    p = run("figures", "--resolution", "3", "--velocity", "0.3,2.5", "--out", str(out), "--workers", "1",
+    p = run("figures", "--resolution", "3", "--velocity-ratio", "0.3,2.5", "--out", str(out), "--workers", "1",
             "--set", "analysis.prominence=0.15", "--json")
     assert p.returncode == 0, p.stderr
     rep = json.loads(p.stdout)

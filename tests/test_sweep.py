@@ -72,7 +72,7 @@ def test_killed_run_is_not_a_result(tmp_path):
 def test_cli_sweep_kill_and_resume(tmp_path):
     out = tmp_path / "sw"
     cmd = [sys.executable, "-m", "gelparticles.cli", "sweep", "scenes/fig2a_A10B30_2.0ms.toml",
-           "--velocity", "0.2,0.6", "--set", "lattice.resolution=3", "--out", str(out), "--json", "--workers", "1"]
+           "--velocity-ratio", "0.2,0.6", "--set", "lattice.resolution=3", "--out", str(out), "--json", "--workers", "1"]
     p = subprocess.run(cmd, capture_output=True, text=True)
     assert p.returncode == 0, p.stderr
     d = json.loads(p.stdout)

@@ -30,7 +30,7 @@ import numpy as np
 from .._version import __version__
 
 FORMAT_VERSION = 2
-STATUSES = ("running", "completed", "interrupted", "stopped_by_guard", "failed")
+STATUSES = ("running", "completed", "ended_in_contact", "interrupted", "stopped_by_guard", "failed")
 
 
 class ResultFileError(Exception):
