@@ -48,7 +48,6 @@ try:  # installed package: kernels/ is mapped to gelparticles.kernels
     from .kernels.observe import KINEMATIC_COLUMNS  # noqa: F401
 except ImportError:  # the source tree itself is on sys.path (python -m ... from the repository root)
     import importlib
-    import sys
     from pathlib import Path
 
     sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
