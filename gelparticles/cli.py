@@ -24,7 +24,7 @@ from .figures import make_figures
 from .io import ResultFileError, read_result
 from .io.xdmf import write_xdmf
 from .paper import EXPERIMENT_CROSSOVER_ND, EXPERIMENT_SECOND_PEAK_ND
-from .plotting import plot_compare, plot_file, plot_models
+from .plotting import plot_compare, plot_file, plot_models, plot_sweep
 from .reduced import affine_impact, critical_state, hertz_impact
 from .result import SUMMARY_KEYS, Result
 from .runner import simulate
@@ -305,6 +305,15 @@ def cmd_convergence(args) -> int:
 
 
 # ---- sweep ----------------------------------------------------------------------------------
+SWEEP_HEADER = (f"{'V/Vc':>8} {'class':>8} {'peaks':>5} {'F_m/Fc':>8} {'t_c':>6} {'alpha_min':>9} "
+                f"{'reliability':>11} {'status':>10} {'wall[s]':>7}")
+
+
+def _sweep_line(r) -> str:
+    """One printed sweep row (as each run finishes)."""
+    return (f"{r['velocity_nd']:8.4g} {str(r['classification']):>8} {r['n_peaks']:5d} {r['peak_force_nd']:8.4g} "
+            f"{r['contact_time_nd']:6.3g} {r['alpha_min']:9.3g} {str(r.get('reliability')):>11} {r['status']:>10} "
+            f"{r['wall_time_s'] if not r['reused'] else 0:7.3g}" + ("  (reused)" if r["reused"] else ""))
 def cmd_sweep(args) -> int:
     text, origin = _scene_text(args.scene)
     scene = Scene.from_toml_text(text, args.set or [], origin=origin)
@@ -319,19 +328,28 @@ def cmd_sweep(args) -> int:
     out_dir = Path(args.out or Path("out") / f"sweep_{scene.name}")
     workers = args.workers or (os.cpu_count() or 1)
     progress = not args.json and sys.stderr.isatty()
+    on_row = None
+    if not args.json:
+        print(SWEEP_HEADER, flush=True)
+
+        def on_row(r):
+            print(_sweep_line(r), flush=True)
     if args.find_critical:
         if len(res) > 1 or len(nus) > 1 or len(gels) > 1:
             raise CLIError("--find-critical sweeps velocity only: give one --resolution/--nu/--gel")
         crit = sweep.find_critical(text, vels, out_dir, scene.name, args.set or [], workers, args.scheduler,
                                    refine=args.refine, progress=progress,
-                                   base_point={"resolution": res[0], "nu": nus[0], "gel": gels[0]})
+                                   base_point={"resolution": res[0], "nu": nus[0], "gel": gels[0]}, on_row=on_row)
         rows = crit["runs"]
         out = dict(crit)
     else:
         rows = sweep.execute(text, sweep.grid(vels, res, nus, gels), out_dir, scene.name, args.set or [],
-                             workers, args.scheduler, progress)
+                             workers, args.scheduler, progress, on_row)
         out = {"runs": rows}
     sweep.write_summary(rows, out_dir)
+    if args.plot:
+        Path(args.plot).parent.mkdir(parents=True, exist_ok=True)
+        plot_sweep(rows, args.plot, f"{scene.name}: F_m against V/Vc")
     c = critical_state()
     out.update({"out": str(out_dir), "affine_critical_velocity_nd": c.velocity_nd,
                 "experimental_crossover_nd": list(EXPERIMENT_CROSSOVER_ND),
@@ -339,11 +357,6 @@ def cmd_sweep(args) -> int:
     if args.json:
         print(jsonout.dumps(out))
         return 0
-    print(f"{'V/Vc':>8} {'class':>8} {'peaks':>5} {'F_m/Fc':>8} {'t_c':>6} {'alpha_min':>9} {'status':>10} {'wall[s]':>7}")
-    for r in rows:
-        print(f"{r['velocity_nd']:8.4g} {str(r['classification']):>8} {r['n_peaks']:5d} {r['peak_force_nd']:8.4g} "
-              f"{r['contact_time_nd']:6.3g} {r['alpha_min']:9.3g} {r['status']:>10} "
-              f"{r['wall_time_s'] if not r['reused'] else 0:7.3g}" + ("  (reused)" if r["reused"] else ""))
     if args.find_critical:
         cv = out["critical_velocity_nd"]
         print("critical V*/Vc (simulation): " + (f"{cv:.4g} +- {out['critical_velocity_uncertainty_nd']:.2g}"
@@ -352,7 +365,7 @@ def cmd_sweep(args) -> int:
         print(f"  affine model: {c.velocity_nd:.3f}; experiment: shoulder {lo}-{hi}, second peak "
               f"{EXPERIMENT_SECOND_PEAK_ND}; "
               f"first shoulder in the simulation: {out['shoulder_velocity_nd']}")
-    print(f"summary: {out_dir / 'summary.csv'}, {out_dir / 'summary.h5'}")
+    print(f"summary: {out_dir / 'summary.csv'}, {out_dir / 'summary.h5'}" + (f"; plot {args.plot}" if args.plot else ""))
     return 0
 
 
@@ -629,6 +642,7 @@ def build_parser() -> argparse.ArgumentParser:
     w.add_argument("--out", metavar="DIR", help="output folder (default out/sweep_<scene name>)")
     w.add_argument("--find-critical", action="store_true", help="bisect the single/double-peak boundary")
     w.add_argument("--refine", type=int, default=4, help="bisection rounds for --find-critical (default 4)")
+    w.add_argument("--plot", metavar="FILE.png", help="F_m against V/Vc by class, with Hertz and affine (Fig. 3 style)")
     w.add_argument("--json", action="store_true")
     w.set_defaults(func=cmd_sweep)
 

@@ -155,3 +155,24 @@ def plot_compare(a, b, path):
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     plt.close(fig)
+
+
+def plot_sweep(rows, path, title=""):
+    """F_m/Fc against V/Vc (log-log) of sweep rows, marked by class, with the Hertz and affine models."""
+    fig, ax = plt.subplots(figsize=(6, 4.5))
+    v = np.array([r["velocity_nd"] for r in rows], dtype=float)
+    fm = np.array([r["peak_force_nd"] if r["peak_force_nd"] is not None else np.nan for r in rows], dtype=float)
+    grid = np.geomspace(max(min(v.min(), 0.05), 1e-3), max(v.max(), 0.1), 60) if len(v) else np.geomspace(0.05, 3, 60)
+    ax.loglog(grid, [hertz_impact(x).peak_force_nd for x in grid], "k:", label="Hertz (Eq. 1 at Eq. 3)")
+    ax.loglog(grid, [affine_impact(x).peak_force_nd for x in grid], "k--", label="affine")
+    for cls, marker in (("single", "o"), ("shoulder", "s"), ("double", "^")):
+        sel = np.array([r["classification"] == cls for r in rows], dtype=bool)
+        if sel.any():
+            ax.loglog(v[sel], fm[sel], marker, ls="none", label=f"simulation: {cls}")
+    ax.set_xlabel("V / Vc")
+    ax.set_ylabel("F_m / (E R^2)")
+    ax.set_title(title or "largest smoothed peak against impact speed", fontsize=9)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)

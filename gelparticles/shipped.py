@@ -4,21 +4,19 @@ scene whose name starts with it (``gelparticles run fig2c``)."""
 from __future__ import annotations
 
 import tomllib
-from importlib import resources
 from pathlib import Path
 
 from .scene import SceneError
 
 
 def scene_dir() -> Path:
-    """The folder of the shipped scenes: the installed package data, else the source tree's scenes/."""
-    try:
-        d = Path(str(resources.files("gelparticles.scenes")))
+    """The folder of the shipped scenes: the installed package data (gelparticles/scenes/), else
+    the source tree's scenes/ (a source checkout or an editable install)."""
+    here = Path(__file__).resolve().parent
+    for d in (here / "scenes", here.parent / "scenes"):
         if d.is_dir() and any(d.glob("*.toml")):
             return d
-    except (ModuleNotFoundError, TypeError):
-        pass
-    return Path(__file__).resolve().parent.parent / "scenes"
+    return here.parent / "scenes"
 
 
 def shipped() -> list[dict]:

@@ -104,7 +104,8 @@ def _row(point: dict, summary: dict) -> dict:
 
 
 def execute(scene_text: str, points: list[dict], out_dir: Path, scene_name: str, overrides=(),
-            workers: int | None = None, scheduler: str | None = None, progress: bool = False) -> list[dict]:
+            workers: int | None = None, scheduler: str | None = None, progress: bool = False,
+            on_row=None) -> list[dict]:
     """Run every point; returns the rows in the order of ``points``."""
     out_dir.mkdir(parents=True, exist_ok=True)
     jobs = [(scene_text, list(overrides) + point_overrides(p), str(out_dir / run_file_name(scene_name, p)))
@@ -125,12 +126,15 @@ def execute(scene_text: str, points: list[dict], out_dir: Path, scene_name: str,
             futs = {client.submit(run_job, *j, pure=False): i for i, j in enumerate(jobs)}
             for fut in dask_completed(list(futs)):
                 results[futs[fut]] = fut.result()
+                if on_row:
+                    on_row(_row(points[futs[fut]], results[futs[fut]]))
                 if bar:
                     bar.update(1)
             if isinstance(scheduler, str):
                 client.close()
         else:
-            results[:] = map_jobs(run_job, jobs, workers, (lambda done, total: bar.update(1)) if bar else None)
+            results[:] = map_jobs(run_job, jobs, workers, (lambda done, total: bar.update(1)) if bar else None,
+                                  (lambda i, r: on_row(_row(points[i], r))) if on_row else None)
     finally:
         if bar:
             bar.close()
@@ -176,7 +180,7 @@ def _has_two(row) -> bool:
 
 def find_critical(scene_text: str, velocities, out_dir: Path, scene_name: str, overrides=(), workers=1,
                   scheduler=None, refine: int = 4, progress=False, base_point=None,
-                  width: float | None = None) -> dict:
+                  width: float | None = None, on_row=None) -> dict:
     """Sweep ``velocities``, then bisect (geometric midpoints, ``workers`` points per round) the
     bracket between the lowest ``double`` run and the run just below it: ``refine`` rounds, or, with
     ``width``, as many rounds as it takes to narrow the bracket to ``width`` (V/Vc).
@@ -187,7 +191,7 @@ def find_critical(scene_text: str, velocities, out_dir: Path, scene_name: str, o
     and the critical velocity is None."""
     base_point = base_point or {}
     pts = [dict(base_point, velocity_nd=float(v)) for v in sorted(velocities)]
-    rows = execute(scene_text, pts, out_dir, scene_name, overrides, workers, scheduler, progress)
+    rows = execute(scene_text, pts, out_dir, scene_name, overrides, workers, scheduler, progress, on_row)
 
     def bracket(rs):
         rs = sorted(rs, key=lambda r: r["velocity_nd"])
@@ -204,7 +208,7 @@ def find_critical(scene_text: str, velocities, out_dir: Path, scene_name: str, o
         n = max(1, int(workers or 1))
         new = [float(lo * (hi / lo) ** ((k + 1) / (n + 1))) for k in range(n)]
         rows += execute(scene_text, [dict(base_point, velocity_nd=v) for v in new], out_dir, scene_name,
-                        overrides, workers, scheduler, progress)
+                        overrides, workers, scheduler, progress, on_row)
         nb = bracket([r for r in rows if lo <= r["velocity_nd"] <= hi])
         if nb is None:
             break

@@ -33,3 +33,12 @@ def test_compare_and_csv(tmp_path):
     assert len(rows) == len(r.t) == out["rows"]
     np.testing.assert_allclose([float(x["force_N"]) for x in rows], r.force, rtol=1e-8, atol=1e-12)
     np.testing.assert_allclose([float(x["time_nd"]) for x in rows], r.s, rtol=1e-8, atol=1e-12)
+
+
+def test_sweep_prints_rows_and_plots(tmp_path):
+    p = cli("sweep", "hertz", "--velocity-ratio", "0.05,0.1", "--set", "lattice.resolution=3", "--workers", "1",
+            "--out", "sw", "--plot", "sw/fm.png", cwd=tmp_path)
+    assert p.returncode == 0, p.stderr
+    lines = p.stdout.splitlines()
+    assert lines[0].split()[:2] == ["V/Vc", "class"] and sum(ln.strip().startswith("0.") for ln in lines) == 2
+    assert (tmp_path / "sw" / "fm.png").stat().st_size > 1000
