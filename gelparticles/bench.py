@@ -89,7 +89,7 @@ def run_isolated(resolution: int, **kw) -> dict:
     """run_case in a fresh interpreter (clean peak memory)."""
     code = ("import json,sys; from gelparticles.bench import run_case; "
             f"print('BENCH'+json.dumps(run_case({resolution}, **{kw!r})))")
-    p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    p = subprocess.run([sys.executable, "-P", "-c", code], capture_output=True, text=True)
     for line in p.stdout.splitlines():
         if line.startswith("BENCH"):
             return json.loads(line[5:])

@@ -43,13 +43,11 @@ def _init_without_driver_warning():
 
 _init_without_driver_warning()
 
-try:  # installed package: kernels/ is mapped to gelparticles.kernels
-    from .kernels import get  # noqa: F401
-    from .kernels.observe import KINEMATIC_COLUMNS  # noqa: F401
-except ImportError:  # the source tree itself is on sys.path (python -m ... from the repository root)
-    import importlib
-    from pathlib import Path
-
-    sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-    get = importlib.import_module("kernels").get
-    KINEMATIC_COLUMNS = importlib.import_module("kernels.observe").KINEMATIC_COLUMNS
+try:
+    from .kernels import get  # noqa: E402,F401
+    from .kernels.observe import KINEMATIC_COLUMNS  # noqa: E402,F401
+except ModuleNotFoundError as err:   # the unmapped source folder was imported instead of the package
+    raise ImportError(
+        "gelparticles was imported from its source folder, where kernels/ is not yet gelparticles.kernels: "
+        "install it (pip install . or pip install -e .) and run from another folder, or keep the folder off "
+        "sys.path (python -P ...)") from err

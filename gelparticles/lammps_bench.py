@@ -108,7 +108,7 @@ def compare(cases: list[dict], quiet: bool = False) -> dict:
     for c in cases:
         code = ("import json; from gelparticles.lammps_bench import run_lammps_case; "
                 f"print('LMP'+json.dumps(run_lammps_case({c['resolution']})))")
-        p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+        p = subprocess.run([sys.executable, "-P", "-c", code], capture_output=True, text=True)
         line = [ln for ln in p.stdout.splitlines() if ln.startswith("LMP")]
         if not line:
             rows.append({"resolution": c["resolution"], "error": (p.stderr.strip().splitlines() or ["?"])[-1]})

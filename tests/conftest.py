@@ -1,3 +1,4 @@
+import sys
 import numpy as np
 import pytest
 import warp as wp
@@ -6,6 +7,10 @@ from gelparticles.scene import Scene
 from gelparticles.build import build
 
 wp.config.quiet = True
+
+#: the command line as a subprocess: -P keeps the working folder (the repository root) off sys.path,
+#: so the child imports the installed package, as a user's shell does
+CLI = [sys.executable, "-P", "-m", "gelparticles.cli"]
 
 
 def make_scene(**over) -> Scene:

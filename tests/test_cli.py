@@ -5,11 +5,13 @@ import sys
 
 import pytest
 
+from conftest import CLI
+
 from gelparticles.reduced import critical_state
 
 
 def run(*args):
-    return subprocess.run([sys.executable, "-m", "gelparticles.cli", *args], capture_output=True, text=True)
+    return subprocess.run([*CLI, *args], capture_output=True, text=True)
 
 
 def test_models_json_contract():

@@ -6,11 +6,12 @@ import sys
 
 import numpy as np
 
+from conftest import CLI
 from gelparticles.result import Result
 
 
 def cli(*args, cwd):
-    return subprocess.run([sys.executable, "-m", "gelparticles.cli", *args], capture_output=True, text=True,
+    return subprocess.run([*CLI, *args], capture_output=True, text=True,
                           cwd=cwd)
 
 

@@ -9,7 +9,7 @@ import h5py
 import numpy as np
 import pytest
 
-from conftest import make_scene
+from conftest import CLI, make_scene
 from gelparticles.io import read_result
 from gelparticles.result import SUMMARY_KEYS, Result
 from gelparticles.runner import simulate
@@ -79,7 +79,7 @@ def test_xdmf_sidecar_names_existing_datasets(tmp_path):
     assert all(g.find("Topology").get("TopologyType") == "Polyvertex" for g in grids)
     # gelparticles export writes the same for an existing file
     x.unlink()
-    pr = subprocess.run([sys.executable, "-m", "gelparticles.cli", "export", str(p), "--xdmf"], capture_output=True, text=True)
+    pr = subprocess.run([*CLI, "export", str(p), "--xdmf"], capture_output=True, text=True)
     assert pr.returncode == 0 and x.exists()
 
 
@@ -87,13 +87,13 @@ def test_plot_command_draws_file(tmp_path):
     r = simulate(make_scene(lattice__resolution=3, run__save_every=30))
     p = r.save(tmp_path / "r.h5")
     out = tmp_path / "r.png"
-    pr = subprocess.run([sys.executable, "-m", "gelparticles.cli", "plot", str(p), "--snapshots", "--out", str(out)],
+    pr = subprocess.run([*CLI, "plot", str(p), "--snapshots", "--out", str(out)],
                         capture_output=True, text=True)
     assert pr.returncode == 0, pr.stderr
     assert out.stat().st_size > 10000
     # no trajectory -> one-line error, exit 2
     r2 = simulate(make_scene(lattice__resolution=3)).save(tmp_path / "n.h5")
-    pr = subprocess.run([sys.executable, "-m", "gelparticles.cli", "plot", str(r2), "--snapshots"], capture_output=True, text=True)
+    pr = subprocess.run([*CLI, "plot", str(r2), "--snapshots"], capture_output=True, text=True)
     assert pr.returncode == 2 and "run.save_every" in pr.stderr and "Traceback" not in pr.stderr
 
 
@@ -102,7 +102,7 @@ def test_sigint_leaves_a_valid_file(tmp_path):
 
     build_lattice(0.025, 12, 2.0, points="shells")   # the run's patch-test weights, cached: it builds fast
     out = tmp_path / "int.h5"
-    cmd = [sys.executable, "-m", "gelparticles.cli", "run", "scenes/fig2d_A6B6_6.0ms.toml", "--set", "lattice.resolution=12",
+    cmd = [*CLI, "run", "scenes/fig2d_A6B6_6.0ms.toml", "--set", "lattice.resolution=12",
            "--set", "run.duration=1.0", "--out", str(out)]
     p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     # wait until it is stepping: the run says so on stderr once the scene is built
@@ -125,7 +125,7 @@ def test_sigint_leaves_a_valid_file(tmp_path):
 
 
 def test_two_runs_same_folder_do_not_clobber(tmp_path):
-    cmd = lambda name: [sys.executable, "-m", "gelparticles.cli", "run", "scenes/fig2a_A10B30_2.0ms.toml",  # noqa: E731
+    cmd = lambda name: [*CLI, "run", "scenes/fig2a_A10B30_2.0ms.toml",  # noqa: E731
                         "--set", "lattice.resolution=3", "--set", f'name="{name}"', "--out", str(tmp_path / f"{name}.h5"), "--json"]
     ps = [subprocess.Popen(cmd(n), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True) for n in ("a", "b")]
     for p in ps:

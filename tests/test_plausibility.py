@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from conftest import make_scene
+from conftest import CLI, make_scene
 from gelparticles.io import is_complete_result, read_result
 from gelparticles.runner import simulate
 
@@ -15,7 +15,7 @@ SCENE = str(ROOT / "scenes" / "fig2c_A10B4_3.0ms.toml")
 
 
 def cli(*args, cwd=None):
-    return subprocess.run([sys.executable, "-m", "gelparticles.cli", *args], capture_output=True, text=True,
+    return subprocess.run([*CLI, *args], capture_output=True, text=True,
                           cwd=cwd)
 
 

@@ -6,12 +6,14 @@ import sys
 
 import pytest
 
+from conftest import CLI
+
 from gelparticles.scene import SceneError
 from gelparticles.shipped import resolve, shipped
 
 
 def cli(*args, cwd):
-    return subprocess.run([sys.executable, "-m", "gelparticles.cli", *args], capture_output=True, text=True,
+    return subprocess.run([*CLI, *args], capture_output=True, text=True,
                           cwd=cwd)
 
 

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from conftest import make_scene
+from conftest import CLI, make_scene
 from gelparticles.runner import simulate
 from gelparticles.scene import Scene
 
@@ -15,7 +15,7 @@ SCENES = Path(__file__).resolve().parent.parent / "scenes"
 
 
 def cli(*args):
-    p = subprocess.run([sys.executable, "-m", "gelparticles.cli", *args], capture_output=True, text=True)
+    p = subprocess.run([*CLI, *args], capture_output=True, text=True)
     assert p.returncode == 0, p.stderr
     return json.loads(p.stdout)
 

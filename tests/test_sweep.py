@@ -7,6 +7,8 @@ import sys
 import h5py
 import pytest
 
+from conftest import CLI
+
 from gelparticles import sweep
 
 SCENE = """name = "tiny"
@@ -71,7 +73,7 @@ def test_killed_run_is_not_a_result(tmp_path):
 
 def test_cli_sweep_kill_and_resume(tmp_path):
     out = tmp_path / "sw"
-    cmd = [sys.executable, "-m", "gelparticles.cli", "sweep", "scenes/fig2a_A10B30_2.0ms.toml",
+    cmd = [*CLI, "sweep", "scenes/fig2a_A10B30_2.0ms.toml",
            "--velocity-ratio", "0.2,0.6", "--set", "lattice.resolution=3", "--out", str(out), "--json", "--workers", "1"]
     p = subprocess.run(cmd, capture_output=True, text=True)
     assert p.returncode == 0, p.stderr
@@ -98,7 +100,8 @@ def test_dask_local_cluster(tmp_path):
 
 def test_find_critical_brackets_the_classification(tmp_path, monkeypatch):
     # a synthetic sweep (no simulation): classification switches at V/Vc = 0.7
-    def fake_execute(text, points, out_dir, name, overrides=(), workers=1, scheduler=None, progress=False):
+    def fake_execute(text, points, out_dir, name, overrides=(), workers=1, scheduler=None, progress=False,
+                     on_row=None):
         return [{"velocity_nd": p["velocity_nd"],
                  "classification": "double" if p["velocity_nd"] > 0.7 else ("shoulder" if p["velocity_nd"] > 0.6 else "single")}
                 for p in points]
@@ -107,3 +110,7 @@ def test_find_critical_brackets_the_classification(tmp_path, monkeypatch):
     assert abs(out["critical_velocity_nd"] - 0.7) <= out["critical_velocity_uncertainty_nd"]
     assert out["critical_velocity_uncertainty_nd"] < 0.02
     assert out["shoulder_velocity_nd"] is not None and 0.6 < out["shoulder_velocity_nd"] <= 0.7
+    # refined to a bracket width instead of a round count
+    w = sweep.find_critical(SCENE, [0.5, 0.8, 1.1, 1.5], tmp_path, "tiny", workers=2, width=0.04)
+    lo, hi = w["bracket_nd"]
+    assert hi - lo <= 0.04 and lo <= 0.7 < hi
