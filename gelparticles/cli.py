@@ -152,6 +152,26 @@ def cmd_scenes(args) -> int:
 
 
 # ---- run ------------------------------------------------------------------------------------
+#: units of the dry run's quantities (nondimensional ones end in _nd or are ratios)
+DRY_RUN_UNITS = {"radius": "m", "youngs_modulus": "Pa", "density": "kg/m^3", "shear_modulus": "Pa",
+                 "lame_lambda": "Pa", "velocity": "m/s", "Vc": "m/s", "Fc": "N", "tau_c": "s", "mass": "kg",
+                 "dilatational_wave_speed": "m/s", "shear_wave_speed": "m/s", "lattice_spacing": "m",
+                 "smoothing_nd": "tau_c", "ground_stiffness_resolved": "E", "dt_silling_askari": "s", "dt": "s",
+                 "dt_critical": "s", "dt_nd": "tau_c", "horizon": "h"}
+
+
+def _with_unit(key: str, value) -> str:
+    """A dry-run value to 4 significant digits with its unit."""
+    if isinstance(value, float):
+        text = f"{value:.4g}"
+    elif isinstance(value, list):
+        text = ", ".join(map(str, value))
+    else:
+        text = str(value)
+    unit = DRY_RUN_UNITS.get(key)
+    return f"{text} {unit}" if unit else text
+
+
 def scene_hash(scene: Scene) -> str:
     """8 hex digits of the resolved scene (the file name of a run with overrides)."""
     return hashlib.sha256(json.dumps(scene.to_dict(), sort_keys=True).encode()).hexdigest()[:8]
@@ -207,9 +227,11 @@ def cmd_run(args) -> int:
             for k, v in d.items():
                 if k == "resolved":
                     for kk, vv in v.items():
-                        print(f"  {kk:26s} {vv}")
+                        print(f"  {kk:26s} {_with_unit(kk, vv)}")
+                elif k == "estimated_steps":
+                    print(f"{k:28s} {v} (at the first step; the adaptive step shrinks as the ball stiffens)")
                 else:
-                    print(f"{k:28s} {v}")
+                    print(f"{k:28s} {_with_unit(k, v)}")
         return 0
 
     out = _run_file(scene, args)
@@ -225,7 +247,7 @@ def cmd_run(args) -> int:
     summary = res.summary()
     summary["file"] = out
     if args.plot:
-        res.plot(args.plot)
+        res.plot(args.plot, units=args.units)
         summary["plot"] = args.plot
     if args.json:
         print(jsonout.dumps(summary))
@@ -310,10 +332,18 @@ SWEEP_HEADER = (f"{'V/Vc':>8} {'class':>8} {'peaks':>5} {'F_m/Fc':>8} {'t_c':>6}
 
 
 def _sweep_line(r) -> str:
-    """One printed sweep row (as each run finishes)."""
-    return (f"{r['velocity_nd']:8.4g} {str(r['classification']):>8} {r['n_peaks']:5d} {r['peak_force_nd']:8.4g} "
-            f"{r['contact_time_nd']:6.3g} {r['alpha_min']:9.3g} {str(r.get('reliability')):>11} {r['status']:>10} "
-            f"{r['wall_time_s'] if not r['reused'] else 0:7.3g}" + ("  (reused)" if r["reused"] else ""))
+    """One printed sweep row (as each run finishes, or read back from summary.h5)."""
+    def num(k, spec):
+        v = r.get(k)
+        return format(float(v), spec) if isinstance(v, (int, float)) and v is not None else format("-", ">" + spec.rstrip("g").split(".")[0])
+    reused = str(r.get("reused")) in ("True", "1", "true")
+    wall = "0" if reused else num("wall_time_s", "7.3g")
+    n = r.get("n_peaks")
+    return (f"{num('velocity_nd', '8.4g')} {str(r.get('classification')):>8} {int(n) if n is not None else '-':>5} "
+            f"{num('peak_force_nd', '8.4g')} {num('contact_time_nd', '6.3g')} {num('alpha_min', '9.3g')} "
+            f"{str(r.get('reliability')):>11} {str(r.get('status')):>10} {wall:>7}" + ("  (reused)" if reused else ""))
+
+
 def cmd_sweep(args) -> int:
     text, origin = _scene_text(args.scene)
     scene = Scene.from_toml_text(text, args.set or [], origin=origin)
@@ -371,12 +401,18 @@ def cmd_sweep(args) -> int:
 
 # ---- plot / export --------------------------------------------------------------------------
 def cmd_plot(args) -> int:
+    if sweep.is_summary(args.file):
+        out = args.out or str(Path(args.file).with_suffix(".png"))
+        Path(out).parent.mkdir(parents=True, exist_ok=True)
+        plot_sweep(sweep.read_summary(args.file), out, f"{args.file}: F_m against V/Vc")
+        print(jsonout.dumps({"plot": out}) if args.json else f"plot written to {out}")
+        return 0
     res = Result.load(args.file)
     out = args.out or str(Path(args.file).with_suffix(".png"))
     Path(out).parent.mkdir(parents=True, exist_ok=True)
     times = _list(args.times, float, "--times") if args.times else None
     try:
-        plot_file(res, out, snapshots=args.snapshots or bool(times), times=times)
+        plot_file(res, out, snapshots=args.snapshots or bool(times), times=times, units=args.units)
     except ValueError as err:
         raise CLIError(str(err)) from None
     print(jsonout.dumps({"plot": out}) if args.json else f"plot written to {out}")
@@ -462,7 +498,7 @@ def cmd_figures(args) -> int:
     base = Scene.from_toml(scenes / "fig2c_A10B4_3.0ms.toml", extra)   # a bad --set fails here, in one line
     vels = _speeds(args, base) or _parse_velocities(FIG3_VELOCITIES)
     rep = make_figures(scenes, Path(args.out), args.resolution, vels, args.workers or (os.cpu_count() or 1),
-                       progress=not args.json and sys.stderr.isatty(), extra=extra)
+                       progress=not args.json and sys.stderr.isatty(), extra=extra, units=args.units)
     if args.json:
         print(jsonout.dumps(rep))
     else:
@@ -544,6 +580,16 @@ def cmd_bench(args) -> int:
 
 # ---- info -----------------------------------------------------------------------------------
 def cmd_info(args) -> int:
+    if sweep.is_summary(args.file):
+        rows = sweep.read_summary(args.file)
+        if args.json:
+            print(jsonout.dumps({"file": args.file, "kind": "sweep summary", "runs": rows}))
+            return 0
+        print(f"{args.file}: gelparticles sweep summary, {len(rows)} runs")
+        print(SWEEP_HEADER)
+        for r in sorted(rows, key=lambda r: r["velocity_nd"]):
+            print(_sweep_line(r))
+        return 0
     res = read_result(args.file)
     out = {"file": str(res.path), "format": res.format, "status": res.status,
            "status_message": res.status_message,
@@ -579,6 +625,11 @@ def _speed_flags(p, what: str = ""):
                                                        "1m/s,2m/s or 1m/s:4m/s:5 (converted with the scene's Vc)")
 
 
+def _units_flag(p):
+    p.add_argument("--units", choices=["nd", "si"], default="nd",
+                   help="plot units: nd (t/tau_c, F/(E R^2), the default) or si (ms, N)")
+
+
 def _workers(text: str) -> int:
     try:
         n = int(text)
@@ -590,7 +641,13 @@ def _workers(text: str) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="gelparticles", description=__doc__.splitlines()[0])
+    p = argparse.ArgumentParser(
+        prog="gelparticles",
+        description="Very soft gel balls hitting a rigid floor: a bonded-particle (peridynamic) simulation "
+                    "of the ground reaction F(t), with the Hertz and affine reduced models of \"Double-peaked "
+                    "impact force of very soft gel balls\".",
+        epilog="Start with `gelparticles scenes` and `gelparticles run fig2c`. Every command takes --help; the "
+               "documentation is in docs/ (scene keys: docs/scene-keys.md).")
     p.add_argument("--version", action="version", version=f"gelparticles {__version__}")
     sub = p.add_subparsers(dest="command", required=True)
 
@@ -603,7 +660,7 @@ def build_parser() -> argparse.ArgumentParser:
     m.set_defaults(func=cmd_models)
 
     sc = sub.add_parser("scenes", help="list the shipped scenes (name, file, description)")
-    sc.add_argument("--json", action="store_true")
+    sc.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     sc.set_defaults(func=cmd_scenes)
 
     r = sub.add_parser("run", help="run a scene: F(t) of the bonded-particle ball")
@@ -614,83 +671,86 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a scene value (TOML value)")
     r.add_argument("--json", action="store_true", help="print the summary as one JSON object")
     r.add_argument("--plot", metavar="FILE.png", help="F(t) with the Hertz and affine predictions")
+    _units_flag(r)
     r.add_argument("--dry-run", action="store_true", help="build only: parameters, counts, time step, terms")
     r.set_defaults(func=cmd_run)
 
     c = sub.add_parser("convergence", help="error against run time over resolutions (work-precision)")
-    c.add_argument("scene")
+    c.add_argument("scene", help="scene TOML file, or the start of a shipped scene's name")
     c.add_argument("--resolution", required=True, help="comma list, e.g. 4,6,8,12,16")
     c.add_argument("--horizon", help="comma list of horizons (in h)")
     c.add_argument("--material", help="comma list: neo-hookean,spring")
     c.add_argument("--safety", help="comma list of time-step safety factors")
-    c.add_argument("--set", action="append", metavar="KEY=VALUE")
+    c.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a scene value (TOML value)")
     _speed_flags(c, " (one value; default: the scene's)")
     c.add_argument("--workers", type=_workers, default=1, help="parallel processes (default 1: clean timings)")
-    c.add_argument("--json", action="store_true")
+    c.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     c.add_argument("--plot", metavar="FILE.png", help="log-log error against wall time")
     c.set_defaults(func=cmd_convergence)
 
     w = sub.add_parser("sweep", help="one run per impact speed (and resolution/nu/gel); --find-critical")
-    w.add_argument("scene")
+    w.add_argument("scene", help="scene TOML file, or the start of a shipped scene's name")
     _speed_flags(w)
     w.add_argument("--resolution", help="comma list of lattice resolutions to sweep")
     w.add_argument("--nu", help="comma list of Poisson ratios to sweep")
     w.add_argument("--gel", help="comma list of Table I gels to sweep")
-    w.add_argument("--set", action="append", metavar="KEY=VALUE")
+    w.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a scene value (TOML value)")
     w.add_argument("--workers", type=_workers, help="parallel processes (default: CPU count)")
     w.add_argument("--scheduler", metavar="ADDRESS", help="run on a Dask cluster (optional extra 'dask')")
     w.add_argument("--out", metavar="DIR", help="output folder (default out/sweep_<scene name>)")
     w.add_argument("--find-critical", action="store_true", help="bisect the single/double-peak boundary")
     w.add_argument("--refine", type=int, default=4, help="bisection rounds for --find-critical (default 4)")
     w.add_argument("--plot", metavar="FILE.png", help="F_m against V/Vc by class, with Hertz and affine (Fig. 3 style)")
-    w.add_argument("--json", action="store_true")
+    w.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     w.set_defaults(func=cmd_sweep)
 
     pl = sub.add_parser("plot", help="draw a result file: F(t), energies, alpha(t); --snapshots side views")
-    pl.add_argument("file")
+    pl.add_argument("file", help="a result file (.h5) or a sweep's summary.h5")
     pl.add_argument("--out", metavar="FILE.png", help="default: FILE with .png")
     pl.add_argument("--snapshots", action="store_true", help="side views at contact, max deformation, take-off")
     pl.add_argument("--times", help="snapshot times in tau_c (comma list), implies --snapshots")
-    pl.add_argument("--json", action="store_true")
+    _units_flag(pl)
+    pl.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     pl.set_defaults(func=cmd_plot)
 
     ex = sub.add_parser("export", help="write sidecars for an existing result file")
-    ex.add_argument("file")
+    ex.add_argument("file", help="a result file (.h5)")
     ex.add_argument("--xdmf", action="store_true", help="XDMF sidecar for ParaView (needs a trajectory)")
     ex.add_argument("--csv", action="store_true", help="F(t) as CSV: " + ", ".join(CSV_COLUMNS))
     ex.add_argument("--out", help="output path (default FILE.xdmf or FILE.csv)")
-    ex.add_argument("--json", action="store_true")
+    ex.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     ex.set_defaults(func=cmd_export)
 
     cp = sub.add_parser("compare", help="two result files on one clock: L2 of the smoothed F, peaks, overlay")
     cp.add_argument("a", help="reference result file")
     cp.add_argument("b", help="result file compared with it")
     cp.add_argument("--plot", metavar="FILE.png", help="overlay of the raw and smoothed F(t)")
-    cp.add_argument("--json", action="store_true")
+    cp.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     cp.set_defaults(func=cmd_compare)
 
     fg = sub.add_parser("figures", help="the paper's Fig. 2, 3, 5 and the energy exchange from simulations")
     fg.add_argument("--resolution", type=int, default=10, help="lattice resolution of every run (default 10)")
     _speed_flags(fg, f" of the Fig. 3 sweep (default V/Vc {FIG3_VELOCITIES})")
     fg.add_argument("--scenes", help="folder with the Fig. 2 scenes (default: the shipped scenes)")
+    _units_flag(fg)
     fg.add_argument("--out", default="out/figures", help="output folder")
     fg.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a scene key in every run")
     fg.add_argument("--workers", type=_workers, help="parallel processes (default: CPU count)")
-    fg.add_argument("--json", action="store_true")
+    fg.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     fg.set_defaults(func=cmd_figures)
 
     sb = sub.add_parser("stability", help="stability matrix on stiff and extreme cases (coarsest resolution)")
     sb.add_argument("--resolution", type=int, help="override the resolution of every case (default 3)")
     sb.add_argument("--full", action="store_true", help="add the whole nu x E x V/Vc product")
     sb.add_argument("--workers", type=_workers, help="parallel processes (default: CPU count)")
-    sb.add_argument("--json", action="store_true")
+    sb.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     sb.set_defaults(func=cmd_stability)
 
     bn = sub.add_parser("bench", help="particle-steps and bond-visits per second, peak memory")
     bn.add_argument("--particles", type=int, help="one size (default: about 4000, 30000 and 250000)")
     bn.add_argument("--repeats", type=int, default=5, help="timed repeats (min and median reported)")
-    bn.add_argument("--precision", choices=["float32", "float64"], default="float32")
-    bn.add_argument("--device", default="cpu")
+    bn.add_argument("--precision", choices=["float32", "float64"], default="float32", help="kernel precision")
+    bn.add_argument("--device", default="cpu", help="warp device: cpu or cuda[:N]")
     bn.add_argument("--vs-lammps", action="store_true", help="compare with LAMMPS peri/lps on the same lattice")
     bn.add_argument("--bond-loop", choices=["auto", "pairs", "gather"], default="auto",
                     help="bond loop of the neo-hookean force (run.bond_loop)")
@@ -700,12 +760,12 @@ def build_parser() -> argparse.ArgumentParser:
                     help="wall time of (a) one converged run at V/Vc = 1.5 and (b) the V*/Vc bisection")
     bn.add_argument("--skip-converged", action="store_true", help="with --time-to-answer: time (b) only")
     bn.add_argument("--workers", type=_workers, help="with --time-to-answer: processes (default: every core)")
-    bn.add_argument("--json", action="store_true")
+    bn.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     bn.set_defaults(func=cmd_bench)
 
     i = sub.add_parser("info", help="summarise a result file")
-    i.add_argument("file")
-    i.add_argument("--json", action="store_true")
+    i.add_argument("file", help="a result file (.h5) or a sweep's summary.h5")
+    i.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     i.set_defaults(func=cmd_info)
     return p
 

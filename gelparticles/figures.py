@@ -17,7 +17,7 @@ import numpy as np
 
 from . import sweep
 from .paper import EXPERIMENT_CROSSOVER_ND, FIG2_SCENES
-from .plotting import plt, side_view, snapshot_frames
+from .plotting import axes_scale, plt, side_view, snapshot_frames
 from .reduced import affine_impact, critical_state, hertz_impact, hertz_peak_force_printed
 from .result import Result
 from .scene import Scene
@@ -38,36 +38,39 @@ def fig2_runs(scenes_dir, out_dir, resolution, workers, save_every=25, extra=())
     return rows
 
 
-def plot_fig2(rows, path):
+def plot_fig2(rows, path, units: str = "nd"):
     fig = plt.figure(figsize=(16, 7.5))
     gs = fig.add_gridspec(2, 12, height_ratios=[2.2, 1.4], hspace=0.35, wspace=0.15)
+    snap_axes, sc = [], None
     for k, row in enumerate(rows):
         res = Result.load(row["file"])
         ax = fig.add_subplot(gs[0, 3 * k:3 * k + 3])
-        t_ms = res.t * 1e3
-        ax.plot(t_ms, res.force, lw=0.5, color="0.6", label="raw")
+        kt, kf, xl, yl = axes_scale(res, units)
+        ax.plot(kt * res.s, kf * res.force_nd, lw=0.5, color="0.6", label="raw")
         s, f = res.smoothed_nd()
-        ax.plot(s * res.scene.scales.time * 1e3, f * res.scene.scales.force, lw=2, label="smoothed (2.4 ms)")
+        ax.plot(kt * s, kf * f, lw=2, label="smoothed (2.4 ms)")
         a = affine_impact(res.scene.velocity_nd)
-        ax.plot(a.s * res.scene.scales.time * 1e3, a.force_nd * res.scene.scales.force, "k--", label="affine")
+        ax.plot(kt * a.s, kf * a.force_nd, "k--", label="affine")
         ax.set_title(f"{res.scene.ball.gel}, V = {res.scene.velocity:g} m/s, V/Vc = {res.scene.velocity_nd:.2f}",
                      fontsize=9)
-        ax.set_xlabel("t [ms]")
-        ax.set_ylabel("F [N]")
+        ax.set_xlabel(xl)
+        ax.set_ylabel(yl)
         if k == 0:
             ax.legend(fontsize=7)
         if res.trajectory is not None:
             for j, (lab, i) in enumerate(snapshot_frames(res)):
                 axs = fig.add_subplot(gs[1, 3 * k + j])
-                side_view(axs, res.trajectory["position"][i], res.scene.ball.radius, lab, res.trajectory["J"][i])
+                sc = side_view(axs, res.trajectory["position"][i], res.scene.ball.radius, lab, res.trajectory["J"][i])
+                snap_axes.append(axs)
                 axs.set_xticks([])
                 axs.set_yticks([])
                 axs.set_xlabel("")
+    if sc is not None:
+        fig.colorbar(sc, ax=snap_axes, label="J (volume ratio)", shrink=0.8, pad=0.01)
     fig.suptitle("Fig. 2 conditions (bonded-particle simulation; resolution "
                  f"{rows[0].get('resolution')}; side views coloured by J). A6B6 at 6.0 m/s is V/Vc = 2.50 with "
                  "Table I's Vc (caption: 2.56)", fontsize=10)
-    fig.tight_layout()
-    fig.savefig(path, dpi=100)
+    fig.savefig(path, dpi=100, bbox_inches="tight")
     plt.close(fig)
 
 
@@ -145,12 +148,12 @@ def plot_energy(fpath, path):
 
 
 def make_figures(scenes_dir: Path, out_dir: Path, resolution: int, velocities, workers: int, progress=False,
-                 extra=()):
+                 extra=(), units: str = "nd"):
     """``extra``: --set overrides applied to every run (after the resolution and smoothing)."""
     out_dir.mkdir(parents=True, exist_ok=True)
     runs_dir = out_dir / "runs"
     f2 = fig2_runs(scenes_dir, runs_dir, resolution, workers, extra=tuple(extra))
-    plot_fig2(f2, out_dir / "fig2.png")
+    plot_fig2(f2, out_dir / "fig2.png", units)
     text = _scene_text(scenes_dir, "fig2c_A10B4_3.0ms")
     sw = sweep.execute(text, sweep.grid(velocities), runs_dir / "sweep", "fig2c_A10B4_3.0ms",
                        [f"lattice.resolution={resolution}", "analysis.smoothing=0.33", *extra], workers=workers,

@@ -30,8 +30,20 @@ def plot_models(velocities, path):
     return path
 
 
-def plot_result(res, path=None, ax=None):
-    """F(t)/Fc of a run (raw and smoothed) with the Hertz and affine predictions."""
+#: plot units: "nd" (t / tau_c, F / (E R^2)), the default everywhere, or "si" (ms, N)
+UNITS = ("nd", "si")
+
+
+def axes_scale(res, units: str = "nd"):
+    """(time factor, force factor, time label, force label) that turn s = t/tau_c and F/Fc into the
+    plot's units."""
+    if units == "si":
+        return (res.scene.scales.time * 1e3, res.scene.scales.force, "t [ms] (from first contact)", "F [N]")
+    return 1.0, 1.0, "t / tau_c (from first contact)", "F / (E R^2)"
+
+
+def plot_result(res, path=None, ax=None, units: str = "nd"):
+    """F(t) of a run (raw and smoothed) with the Hertz and affine predictions, in ``units``."""
     own = ax is None
     if own:
         fig, ax = plt.subplots(figsize=(7, 4))
@@ -44,17 +56,18 @@ def plot_result(res, path=None, ax=None):
         ds = float(np.median(np.diff(s_raw)))
         pre = np.arange(-0.5 * w, s_raw[0], ds) if ds > 0 else np.zeros(0)
         s_raw, f_raw = np.concatenate([pre, s_raw]), np.concatenate([np.zeros(len(pre)), f_raw])
-    ax.plot(s_raw, f_raw, lw=0.6, color="0.6", label="simulation, raw")
+    kt, kf, xl, yl = axes_scale(res, units)
+    ax.plot(kt * s_raw, kf * f_raw, lw=0.6, color="0.6", label="simulation, raw")
     s, f = smooth(s_raw, f_raw, w)
-    ax.plot(s, f, lw=2, color="C0", label=f"simulation, smoothed ({w:.2g} tau_c)")
+    ax.plot(kt * s, kf * f, lw=2, color="C0", label=f"simulation, smoothed ({w:.2g} tau_c)")
     h = hertz_impact(v)
     a = affine_impact(v)
-    ax.plot(h.s, h.force_nd, "k:", label="Hertz" + ("" if h.valid else " (outside small strain)"))
-    ax.plot(a.s, a.force_nd, "k--", label="affine")
+    ax.plot(kt * h.s, kf * h.force_nd, "k:", label="Hertz" + ("" if h.valid else " (outside small strain)"))
+    ax.plot(kt * a.s, kf * a.force_nd, "k--", label="affine")
     p = res.peaks_nd()
-    ax.plot(p.times, p.values, "rv", label=f"peaks ({p.count})")
-    ax.set_xlabel("t / tau_c (from first contact)")
-    ax.set_ylabel("F / (E R^2)")
+    ax.plot(kt * p.times, kf * p.values, "rv", label=f"peaks ({p.count})")
+    ax.set_xlabel(xl)
+    ax.set_ylabel(yl)
     d = res.summary()
     ax.set_title(f"{res.scene.name}: V/Vc = {v:.3g}, resolution {res.scene.lattice.resolution}, "
                  f"nu = {res.scene.poissons_ratio:.4g}\n{d['classification']} ({d['n_peaks']} peak"
@@ -74,7 +87,7 @@ def side_view(ax, pos, R, title="", J=None):
     sl = np.abs(pos[:, 1]) < R / 8
     sel = pos[sl] if sl.sum() > 10 else pos
     c = J[sl] if (J is not None and sl.sum() > 10) else ("C0" if J is None else J)
-    ax.scatter(sel[:, 0] / R, sel[:, 2] / R, s=3, c=c, cmap="coolwarm", vmin=0.9, vmax=1.1)
+    sc = ax.scatter(sel[:, 0] / R, sel[:, 2] / R, s=3, c=c, cmap="coolwarm", vmin=0.9, vmax=1.1)
     ax.axhline(0, color="k", lw=1)
     ax.set_aspect("equal")
     ext = max(1.2, float(np.abs(sel[:, 0]).max() / R) + 0.1)
@@ -82,6 +95,7 @@ def side_view(ax, pos, R, title="", J=None):
     ax.set_ylim(-0.1, max(2.2, float(sel[:, 2].max() / R) + 0.1))
     ax.set_title(title, fontsize=8)
     ax.set_xlabel("x / R")
+    return sc
 
 
 def snapshot_frames(res):
@@ -97,12 +111,13 @@ def snapshot_frames(res):
     return [("initial contact", i0), ("maximal deformation", i1), ("take-off", i2)]
 
 
-def plot_file(res, path, snapshots=False, times=None):
-    """F(t) with Hertz/affine, energies and alpha(t), R_m(t); with ``snapshots`` also side views."""
+def plot_file(res, path, snapshots=False, times=None, units: str = "nd"):
+    """F(t) with Hertz/affine, energies and alpha(t), R_m(t); with ``snapshots`` also side views
+    (coloured by J, with a colour bar)."""
     nrow = 2 if snapshots else 1
     fig = plt.figure(figsize=(13, 3.8 * nrow))
     ax1 = fig.add_subplot(nrow, 3, 1)
-    plot_result(res, ax=ax1)
+    plot_result(res, ax=ax1, units=units)
     ax2 = fig.add_subplot(nrow, 3, 2)
     E0 = 0.5 * res.scene.scales.mass * res.scene.velocity**2
     s_obs = res.t_obs / res.scene.scales.time
@@ -129,12 +144,16 @@ def plot_file(res, path, snapshots=False, times=None):
             frames = [(f"t = {t:g} tau_c", int(np.argmin(np.abs(tr["time"] / res.scene.scales.time - t)))) for t in times]
         else:
             frames = snapshot_frames(res)
+        sc = None
         for k, (lab, i) in enumerate(frames[:3]):
             ax = fig.add_subplot(nrow, 3, 4 + k)
-            side_view(ax, tr["position"][i], res.scene.ball.radius,
-                      f"{lab}: t = {tr['time'][i] / res.scene.scales.time:.2f} tau_c", tr.get("J", [None] * (i + 1))[i])
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
+            sc = side_view(ax, tr["position"][i], res.scene.ball.radius,
+                           f"{lab}: t = {tr['time'][i] / res.scene.scales.time:.2f} tau_c", tr.get("J", [None] * (i + 1))[i])
+        if sc is not None and tr.get("J") is not None:
+            fig.colorbar(sc, ax=fig.axes[-len(frames[:3]):], label="J (volume ratio)", shrink=0.8)
+    if not snapshots:
+        fig.tight_layout()
+    fig.savefig(path, dpi=110, bbox_inches="tight")
     plt.close(fig)
     return path
 

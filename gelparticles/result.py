@@ -282,8 +282,9 @@ class Result:
                    status=rf.status, status_message=rf.status_message, guard=rf.summary.get("guard", ""),
                    wall_time_s=float(rf.summary.get("wall_time_s", float("nan"))), trajectory=rf.trajectory)
 
-    def plot(self, path=None, ax=None):
-        return plot_result(self, path, ax)
+    def plot(self, path=None, ax=None, units: str = "nd"):
+        """F(t) with the Hertz and affine predictions; units "nd" (t/tau_c, F/Fc) or "si" (ms, N)."""
+        return plot_result(self, path, ax, units)
 
 
 def write_into(w, res: Result):

@@ -169,6 +169,42 @@ def write_summary(rows: list[dict], out_dir: Path):
     os.replace(tmp, out_dir / "summary.h5")
 
 
+def is_summary(path) -> bool:
+    """True if ``path`` is a sweep's summary.h5 (one dataset per column under /runs)."""
+    try:
+        with h5py.File(path, "r") as f:
+            return "runs" in f and "rows" in f.attrs and "gelparticles_format" not in f.attrs
+    except OSError:
+        return False
+
+
+def read_summary(path) -> list[dict]:
+    """The rows of a sweep's summary.h5 (lists and dicts decoded from their JSON text)."""
+    with h5py.File(path, "r") as f:
+        g = f["runs"]
+        n = int(f.attrs["rows"])
+        cols = {k: g[k][()] for k in g}
+    rows = []
+    for i in range(n):
+        r = {}
+        for k, v in cols.items():
+            x = v[i]
+            if isinstance(x, bytes):
+                x = x.decode()
+            if isinstance(x, str):
+                try:
+                    x = json.loads(x) if x[:1] in "[{" else (None if x == "None" else x)
+                except ValueError:
+                    pass
+            elif isinstance(x, np.floating):
+                x = None if np.isnan(x) else float(x)
+            elif isinstance(x, np.integer):
+                x = int(x)
+            r[k] = x
+        rows.append(r)
+    return rows
+
+
 def grid(velocities, resolutions=(None,), nus=(None,), gels=(None,)) -> list[dict]:
     return [{"velocity_nd": v, "resolution": r, "nu": n, "gel": g}
             for g, n, r, v in itertools.product(gels, nus, resolutions, velocities)]

@@ -76,3 +76,15 @@ def test_run_json_contract(tmp_path):
         assert key in d, key
     assert 0.0 <= d["late_hill_prominence"] < 1.0
     assert d["late_hill_time_nd"] is None or d["late_hill_time_nd"] > 1.5
+
+
+def test_every_option_has_help_text():
+    import argparse
+
+    from gelparticles.cli import build_parser
+
+    p = build_parser()
+    missing = [(name, a.option_strings or a.dest) for name, sp in p._subparsers._group_actions[0].choices.items()
+               for a in sp._actions if not isinstance(a, argparse._HelpAction) and not a.help]
+    assert missing == []
+    assert "Double-peaked impact force" in p.description

@@ -95,7 +95,7 @@ def test_random_scenes_load_or_fail_cleanly(text):
     except SceneError as e:          # e.g. run.device = "cuda" with no GPU: still a one-line error
         assert "\n" not in str(e)
         return
-    assert status in ("completed", "stopped_by_guard")
+    assert status in ("completed", "ended_in_contact", "stopped_by_guard")
 
 
 @settings(max_examples=200, deadline=None)

@@ -1,0 +1,59 @@
+"""The command line's error paths, explored by hypothesis: whatever the arguments, a command ends with
+exit status 0, 1 or 2 and one-line messages, never a traceback. In-process (cli.main), so that an
+unexpected exception fails the test instead of being printed by a child process."""
+from pathlib import Path
+
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from gelparticles import cli
+
+ROOT = Path(__file__).resolve().parent.parent
+SCENE = str(ROOT / "scenes" / "hertz_low_speed.toml")
+ODD = ["0", "-1", "0.3", "2.5", "1e9", "nan", "inf", "x", "", ",", "0.5,1.0", "1:2:3", "1:2:0", "a:b:c",
+       "3.0m/s", "3m/s,1", "-2m/s", "m/s", "[1, 2]", "true", '"text"']
+KEYS = ["ball.radius", "ball.gel", "ball.poissons_ratio", "impact.velocity", "impact.velocity_ratio",
+        "lattice.points", "lattice.horizon", "lattice.rotation", "material.model", "material.stabilization",
+        "material.viscosity", "ground.contact", "ground.stiffness", "ground.ramp", "ground.adhesion",
+        "ground.adhesion_range", "analysis.smoothing", "analysis.smoothing_s", "analysis.prominence",
+        "run.safety", "run.dt", "run.device", "run.bond_loop", "run.precision", "no.such", "ball"]
+PATHS = [SCENE, "fig2c", "fig2", "no_such.toml", "no_such.h5", str(ROOT / "README.md"), str(ROOT / "scenes"), ""]
+
+odd = st.sampled_from(ODD)
+override = st.tuples(st.sampled_from(KEYS), odd).map(lambda kv: f"{kv[0]}={kv[1]}")
+
+
+def _opt(flag, values):
+    return st.one_of(st.just([]), values.map(lambda v: [flag, v]))
+
+
+models = st.tuples(st.just(["models"]), st.one_of(st.just([]), st.sampled_from(PATHS).map(lambda p: [p])),
+                   _opt("--velocity-ratio", odd), _opt("--velocity", odd), _opt("--json", st.just(""))
+                   .map(lambda a: a[:1]))
+# run: only dry runs at resolution 2 (building is the path under test; no long simulation)
+run = st.tuples(st.just(["run"]), st.sampled_from(PATHS).map(lambda p: [p]), st.just(["--dry-run", "--set",
+                "lattice.resolution=2"]), st.lists(override, max_size=3).map(lambda os_: [x for o in os_ for x in ("--set", o)]),
+                _opt("--json", st.just("")).map(lambda a: a[:1]))
+files = st.tuples(st.sampled_from([["info"], ["plot"], ["export", "--csv"], ["export", "--xdmf"], ["compare"]]),
+                  st.lists(st.sampled_from(PATHS), min_size=1, max_size=2))
+# commands that would run simulations get one argument that cannot be valid, so they stop at validation
+bad_workers = st.sampled_from(["0", "-1", "x", "2.5"])
+heavy = st.tuples(st.sampled_from([["sweep", SCENE, "--velocity-ratio", "0.5"], ["convergence", SCENE, "--resolution", "2"],
+                                   ["stability"], ["figures", "--resolution", "2"]]),
+                  bad_workers.map(lambda w: ["--workers", w]))
+ARGV = st.one_of(models, run, files, heavy).map(lambda parts: [x for part in parts for x in part])
+
+
+@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
+@given(argv=ARGV)
+def test_no_traceback_whatever_the_arguments(capsys, tmp_path, monkeypatch, argv):
+    monkeypatch.chdir(tmp_path)
+    try:
+        rc = cli.main(argv)
+    except SystemExit as e:       # argparse's own usage errors
+        rc = e.code
+    out = capsys.readouterr()
+    assert rc in (0, 1, 2), (argv, rc, out.err)
+    assert "Traceback" not in out.err
+    errors = [ln for ln in out.err.splitlines() if "error" in ln]
+    assert len(errors) <= 1, (argv, out.err)
