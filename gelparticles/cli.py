@@ -9,6 +9,7 @@ import argparse
 import csv
 import hashlib
 import json
+import math
 import os
 import re
 import sys
@@ -48,14 +49,14 @@ def _parse_velocities(text: str, flag: str = "--velocity-ratio") -> list[float]:
             if len(parts) != 3:
                 raise ValueError
             a, b, n = float(parts[0]), float(parts[1]), int(parts[2])
-            if not (a > 0 and b > 0 and n >= 1):
+            if not (math.isfinite(a) and math.isfinite(b) and a > 0 and b > 0 and 1 <= n <= 10000):
                 raise ValueError
             return [float(x) for x in np.geomspace(a, b, n)]
         vals = [float(x) for x in text.split(",") if x.strip()]
     except ValueError:
-        raise CLIError(f"{flag} {text!r}: expected a comma list of values > 0 or start:stop:count") from None
-    if not vals or any(not v > 0 for v in vals):
-        raise CLIError(f"{flag} {text!r}: every value must be > 0")
+        raise CLIError(f"{flag} {text!r}: expected a comma list of values > 0, or start:stop:count with a count of 1 to 10000") from None
+    if not vals or any(not (math.isfinite(v) and v > 0) for v in vals):
+        raise CLIError(f"{flag} {text!r}: every value must be finite and > 0")
     return vals
 
 

@@ -88,3 +88,11 @@ def test_every_option_has_help_text():
                for a in sp._actions if not isinstance(a, argparse._HelpAction) and not a.help]
     assert missing == []
     assert "Double-peaked impact force" in p.description
+
+
+@pytest.mark.parametrize("args", [("models", "--velocity-ratio", "inf"), ("models", "--velocity-ratio", "nan"),
+                                  ("models", "--velocity-ratio", "1:2:100000")])
+def test_non_finite_or_huge_speed_lists_are_one_line(args):
+    # found by tests/test_cli_errors.py: inf reached the Hertz integrator as an initial speed
+    p = run(*args)
+    assert p.returncode == 2 and "--velocity-ratio" in p.stderr and "Traceback" not in p.stderr
