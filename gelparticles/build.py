@@ -12,7 +12,7 @@ from scipy.spatial.transform import Rotation
 
 from . import kernels_loader
 from .lattice import build_lattice
-from .model import Model, State, build_model
+from .model import STEP_BANDS_H, Model, State, build_model
 from .observables import Observables
 from .reduced import affine_impact, hertz_impact
 from .scene import Scene, SceneError
@@ -42,7 +42,8 @@ class Simulation:
     terms: the enabled terms in application order; elastic: the first elastic term (its J is the
     trajectory's J); reaction: the term that carries the ground reaction; control: the shared step
     scalars; observables: the observable rows; dt0 / dt_crit [s]: first and critical step;
-    fixed_dt [s] (0: none); lam_el [1/s^2]: largest eigenvalue of M^-1 K at rest; t_device (1,),
+    fixed_dt [s] (0: none); lam_el [1/s^2]: largest eigenvalue of M^-1 K at rest; lam_bands
+    [1/s^2]: the same for the region of each depth band and below (lam_bands[0] = lam_el); t_device (1,),
     t_buf (CHUNK,) float64 [s] and dt_buf (CHUNK,) [s]: the clock and its per-step record;
     initial_height [m]: z of the ball's centre at t = 0; frames: trajectory buffers (only when the
     scene saves positions)."""
@@ -59,6 +60,7 @@ class Simulation:
     dt_crit: float
     fixed_dt: float
     lam_el: float
+    lam_bands: list
     t_device: wp.array
     t_buf: wp.array
     dt_buf: wp.array
@@ -137,6 +139,14 @@ def build(scene: Scene) -> Simulation:
         raise SceneError(f"a scene needs exactly one term that carries the ground reaction, got "
                          f"{[t.name for t in reactions]}")
     lam_max = stable_frequency_sq(model, elastic_terms)
+    # the largest frequency^2 at rest of each depth band's region (the band and all deeper ones,
+    # the shallower particles held): the banded stable-step bound scales each by its own stiffening
+    lam_bands = [lam_max]
+    nb = max((getattr(t, "bands", 1) for t in elastic_terms), default=1)
+    for d in STEP_BANDS_H[:nb - 1]:
+        free = model.depth_host >= d * model.spacing
+        lam_k = stable_frequency_sq(model, elastic_terms, free=free) if free.sum() > 1 else 0.0
+        lam_bands.append(min(lam_k, lam_bands[-1]))
     # contact-like terms add at most k_c/m to the spectrum (Weyl); Verlet is stable for omega dt < 2
     omega2 = lam_max + sum(t.nominal_stiffness for t in terms) / model.particle_mass
     dt_crit = 2.0 / math.sqrt(omega2)
@@ -152,7 +162,7 @@ def build(scene: Scene) -> Simulation:
     elastic = elastic_terms[0]
     sim = Simulation(
         scene=scene, model=model, state=state, terms=terms, elastic=elastic, reaction=reactions[0],
-        control=control, observables=observables, dt0=dt0, dt_crit=dt_crit, fixed_dt=fixed, lam_el=lam_max,
+        control=control, observables=observables, dt0=dt0, dt_crit=dt_crit, fixed_dt=fixed, lam_el=lam_max, lam_bands=lam_bands,
         t_device=wp.zeros(1, dtype=wp.float64, device=device),
         t_buf=wp.zeros(CHUNK, dtype=wp.float64, device=device),
         dt_buf=wp.zeros(CHUNK, dtype=model.scalar, device=device),

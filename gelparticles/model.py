@@ -16,6 +16,10 @@ from .lattice import Lattice
 from .materials import lame_parameters
 
 PRECISIONS = {"float32": wp.float32, "float64": wp.float64}
+#: depths below the nominal surface [h] that separate the bands of the stable-step bound: the
+#: stiffest mode at rest lives in the outer layer (about 1 h deep), and the region below 2 h has a
+#: largest frequency^2 of about 0.39 of the whole ball's (docs/speed.md)
+STEP_BANDS_H = (1.0, 2.0)
 
 
 def shape_tensors(lat: Lattice, chunk: int = 1 << 19) -> np.ndarray:
@@ -44,7 +48,10 @@ class Model:
         vol: (N,) [m^3]; mass, inv_mass: (N,) [kg], [1/kg]; Kinv: (N,) mat33 [m^-5];
         wvol: (nnz,) [m^3] w_ij V_j of each neighbour entry (bond weight x neighbour volume);
         hoffsets: (N+1,) int32, hnbrs: (bonds,) int32, hw: (bonds,) [1]: the upper half of the CSR
-        (each unordered bond once, j > i) with its weight w_ij, for the pair loops.
+        (each unordered bond once, j > i) with its weight w_ij, for the pair loops;
+        band: (N,) int32 the depth band of each particle below the ball's nominal surface
+        (STEP_BANDS_H: 0 above 1 h, 1 between 1 and 2 h, 2 deeper), for the stable-step bound;
+        depth_host: (N,) [m] that depth.
     """
 
     lattice: Lattice
@@ -65,6 +72,8 @@ class Model:
     hoffsets: wp.array
     hnbrs: wp.array
     hw: wp.array
+    band: wp.array
+    depth_host: np.ndarray
 
     @property
     def count(self) -> int:
@@ -100,6 +109,9 @@ def build_model(lat: Lattice, youngs_modulus: float, density: float, poissons_ra
     upper = lat.neighbors > rows
     hoff = np.zeros(lat.count + 1, dtype=np.int64)
     np.cumsum(np.bincount(rows[upper], minlength=lat.count), out=hoff[1:])
+    r = np.linalg.norm(lat.positions, axis=1)
+    depth = (r.max() + 0.5 * lat.spacing) - r
+    band = np.searchsorted(np.asarray(STEP_BANDS_H) * lat.spacing, depth, side="right").astype(np.int32)
     return Model(
         lattice=lat, device=device, scalar=scalar, youngs_modulus=youngs_modulus, density=density,
         poissons_ratio=poissons_ratio, X=arr(lat.positions, vec3), offsets=arr(lat.offsets, wp.int32),
@@ -107,6 +119,7 @@ def build_model(lat: Lattice, youngs_modulus: float, density: float, poissons_ra
         inv_mass=arr(1.0 / m, scalar), Kinv=arr(Kinv, mat33), K_host=K,
         wvol=arr(lat.weights() * lat.volumes[lat.neighbors], scalar),
         hoffsets=arr(hoff, wp.int32), hnbrs=arr(lat.neighbors[upper], wp.int32), hw=arr(lat.weights()[upper], scalar),
+        band=arr(band, wp.int32), depth_host=depth,
     )
 
 

@@ -1,6 +1,7 @@
 """One velocity-Verlet step of a built Simulation, entirely on the device."""
 from __future__ import annotations
 
+import numpy as np
 import warp as wp
 
 from .build import Simulation
@@ -34,7 +35,9 @@ class Stepper:
         # the elastic terms' stiffening factor (a device scalar each term keeps; 0 until measured)
         self.stiffening = [t for t in sim.terms if t.elastic and t.s_max is not None]
         s_max = self.stiffening[0].s_max if self.stiffening else wp.zeros(1, dtype=m.scalar, device=m.device)
-        self.rate_args = [s_max, m.scalar(sim.lam_el)]
+        bands = min(len(sim.lam_bands), s_max.shape[0])
+        self.lam = wp.array(np.asarray(sim.lam_bands[:bands]), dtype=m.scalar, device=m.device)
+        self.rate_args = [s_max, self.lam, int(bands)]
         wp.launch(k.elastic_rate, 1, device=m.device, inputs=self.rate_args, outputs=[c.w2_el])
         wp.launch(k.adapt_dt, 1, device=m.device, inputs=self.adapt_args, outputs=self.adapt_out)
         self.forces(0)

@@ -13,8 +13,9 @@ the observables, the guards and the result read what each term declares, never i
   such column to the total energy (None: the term stores no energy, e.g. a dissipative one);
 * ``columns()``: further observable columns (gelparticles.observables.Column);
 * ``elastic``: part of the elastic operator whose largest eigenvalue sets the stable step; such a
-  term may keep ``s_max`` (1,), the factor by which that eigenvalue's root grows with the
-  deformation, which ``stiffening(model)`` re-measures (None: it does not stiffen);
+  term may keep ``s_max`` (bands,) and ``bands``, the factor by which the largest frequency of each
+  depth band (Model.band) grows with the deformation, which ``stiffening(model)`` re-measures
+  (None: it does not stiffen);
 * ``nominal_stiffness`` / ``working_stiffness`` [N/m]: a contact-like stiffness per particle added to
   omega^2 (as k/m) for the first step and as the floor of the adaptive step; a term that proposes a
   step writes it into ``control.dt_next`` (atomic min) during ``apply``;
@@ -36,7 +37,7 @@ from scipy.optimize import brentq
 from scipy.sparse.linalg import ArpackNoConvergence, LinearOperator, eigsh
 
 from . import kernels_loader
-from .model import State
+from .model import STEP_BANDS_H, State
 from .observables import Column
 from .scene import SceneError
 
@@ -92,7 +93,8 @@ class NeoHookeanTerm(Term):
     """Correspondence neo-Hookean solid with bond-level stabilisation (kernels/neohookean.py).
 
     Buffers: F (N,) mat33 [1]; B (N,) mat33 [Pa m^-5] = P K^-1 - c_s F/2; psi (N,) [Pa] strain-energy
-    density; J (N,) [1]; energy (N,) [J] = V psi + E_s; s_max (1,) the stiffening factor.
+    density; J (N,) [1]; energy (N,) [J] = V psi + E_s; s_max (bands,) the stiffening factor of
+    each depth band of the stable-step bound (one band with run.step_bound = "global").
     Stabilisation constant c_s = G 6 mu / m_omega [Pa m^-5] (G = material.stabilization), so that
     E_s = G mu |grad u|^2 / 2 per volume for a non-affine displacement field of gradient ~ grad u.
     """
@@ -101,9 +103,12 @@ class NeoHookeanTerm(Term):
     energy_column = "elastic_energy"
     elastic = True
 
-    def __init__(self, model, stabilization: float, bond_loop: str = "pairs"):
+    def __init__(self, model, stabilization: float, bond_loop: str = "pairs", banded: bool = True):
         self.k = kernels_loader.get(model.scalar)
         self.bond_loop = bond_loop
+        # the depth band of each particle for the stable-step bound (one band: the global bound)
+        self.band = model.band if banded else wp.zeros(model.count, dtype=wp.int32, device=model.device)
+        self.bands = (len(STEP_BANDS_H) + 1) if banded else 1
         n, d = model.count, model.device
         lam, mu = model.lame
         self.mu = mu
@@ -115,7 +120,7 @@ class NeoHookeanTerm(Term):
         self.psi = wp.zeros(n, dtype=model.scalar, device=d)
         self.J = wp.ones(n, dtype=model.scalar, device=d)
         self.energy = wp.zeros(n, dtype=model.scalar, device=d)
-        self.s_max = wp.zeros(1, dtype=model.scalar, device=d)
+        self.s_max = wp.zeros(self.bands, dtype=model.scalar, device=d)
         self.S = wp.zeros(n, dtype=self.k.mat33, device=d) if bond_loop == "pairs" else None
 
     def apply(self, model, state, slot=0):
@@ -155,9 +160,10 @@ class NeoHookeanTerm(Term):
         return [Column("min_J", self.J, "min", "1")]
 
     def stiffening(self, model):
-        """Launch the stiffening reduction (max sigma_1 sigma_2 of F) into ``s_max``."""
+        """Launch the stiffening reduction (max sigma_1 sigma_2 of F per depth band) into ``s_max``."""
         self.s_max.zero_()
-        wp.launch(self.k.stiffening, model.count, device=model.device, inputs=[self.F], outputs=[self.s_max])
+        wp.launch(self.k.stiffening, model.count, device=model.device, inputs=[self.F, self.band],
+                  outputs=[self.s_max])
         return self.s_max
 
 
@@ -370,7 +376,7 @@ class GravityTerm(Term):
                   inputs=[state.x, model.mass, model.scalar(self.g)], outputs=[state.f, self.energy])
 
 
-def stable_frequency_sq(model, elastic_terms, iterations: int = 60, seed: int = 0) -> float:
+def stable_frequency_sq(model, elastic_terms, iterations: int = 60, seed: int = 0, free=None) -> float:
     """Largest eigenvalue of M^{-1} K [1/s^2] of the elastic operator at the reference state.
 
     K is applied matrix-free by finite differences of the force, K u ~ -(f(X + s u) - f(X)) / s
@@ -379,7 +385,8 @@ def stable_frequency_sq(model, elastic_terms, iterations: int = 60, seed: int = 
     converges in a few dozen force evaluations where power iteration can stall on the irregular
     spectrum of an irregular point set (a stiff mode localised on a few particles). If ARPACK does
     not converge, the best of its estimate and ``iterations`` power iterations is returned (a lower
-    bound, which run.safety < 1 covers).
+    bound, which run.safety < 1 covers). ``free`` (N,) bool: only these particles move (the others
+    are held at rest), which gives the largest frequency of a region (the depth bands of the step).
     """
     lat = model.lattice
     eps = 1e-3 * model.spacing
@@ -395,32 +402,34 @@ def stable_frequency_sq(model, elastic_terms, iterations: int = 60, seed: int = 
 
     f0 = force(lat.positions)
     m = model.density * lat.volumes[:, None]
-    msq = np.sqrt(np.repeat(m[:, 0], 3))
+    dofs = np.repeat(np.ones(model.count, bool) if free is None else np.asarray(free, bool), 3)
+    msq = np.sqrt(np.repeat(m[:, 0], 3))[dofs]
 
     def K(u):
         scale = eps / max(np.abs(u).max(), 1e-300)
         return -(force(lat.positions + scale * u) - f0) / scale
 
     def matvec(v):
-        v = np.asarray(v).reshape(-1)
-        return (K((v / msq).reshape(-1, 3)).reshape(-1)) / msq
+        u = np.zeros(3 * model.count)
+        u[dofs] = np.asarray(v).reshape(-1) / msq
+        return K(u.reshape(-1, 3)).reshape(-1)[dofs] / msq
 
-    n3 = 3 * model.count
+    n = int(dofs.sum())
     rng = np.random.default_rng(seed)
-    start = rng.choice([-1.0, 1.0], size=n3)
+    start = rng.choice([-1.0, 1.0], size=n)
     lam = 0.0
     try:
-        op = LinearOperator((n3, n3), matvec=matvec, dtype=np.float64)
-        lam = float(eigsh(op, k=1, which="LA", v0=start, tol=1e-4, ncv=min(n3 - 1, 32),
-                          maxiter=20 * n3, return_eigenvectors=False)[0])
+        op = LinearOperator((n, n), matvec=matvec, dtype=np.float64)
+        lam = float(eigsh(op, k=1, which="LA", v0=start, tol=1e-4, ncv=min(n - 1, 32),
+                          maxiter=20 * n, return_eigenvectors=False)[0])
     except ArpackNoConvergence as err:
         lam = float(err.eigenvalues[0]) if len(err.eigenvalues) else 0.0
-        u = start.reshape(-1, 3)
+        v = start
         for _ in range(iterations):
-            u = u / np.sqrt((u * u).sum())
-            Ku = K(u)
-            lam = max(lam, float((u * Ku).sum() / (u * m * u).sum()))
-            u = Ku / m
+            v = v / np.sqrt((v * v).sum())
+            Kv = matvec(v)
+            lam = max(lam, float((v * Kv).sum()))
+            v = Kv
     return lam
 
 
@@ -429,7 +438,7 @@ def build_terms(scene, model, chunk: int, control: StepControl) -> list[Term]:
     friction."""
     terms: list[Term] = []
     if scene.material.model == "neo-hookean":
-        elastic = NeoHookeanTerm(model, scene.stabilization, scene.bond_loop)
+        elastic = NeoHookeanTerm(model, scene.stabilization, scene.bond_loop, scene.run.step_bound == "banded")
     else:
         elastic = SpringTerm(model)
     terms.append(elastic)

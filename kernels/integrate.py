@@ -31,10 +31,16 @@ def make(scalar, vec3, mat33):
         dt_buf[slot] = dt[0]
 
     @wp.kernel(module="unique")
-    def elastic_rate(s_max: wp.array(dtype=scalar), lam0: scalar, w2_el: wp.array(dtype=scalar)):
-        """w2_el = lam0 max(1, s_max)^2: the elastic part of omega_max^2 [1/s^2] (lam0 at rest)."""
-        s = wp.max(scalar(1.0), s_max[0])
-        w2_el[0] = lam0 * s * s
+    def elastic_rate(s_max: wp.array(dtype=scalar), lam: wp.array(dtype=scalar), bands: int,
+                     w2_el: wp.array(dtype=scalar)):
+        """w2_el = max over depth bands b of lam[b] max(1, s_max[b])^2: the elastic part of
+        omega_max^2 [1/s^2]. lam[b]: the largest eigenvalue at rest of the region at and below band
+        b (band 0 = the whole ball); s_max[b]: the stiffening of band b's particles."""
+        w = scalar(0.0)
+        for b in range(bands):
+            s = wp.max(scalar(1.0), s_max[b])
+            w = wp.max(w, lam[b] * s * s)
+        w2_el[0] = w
 
     @wp.kernel(module="unique")
     def adapt_dt(w2_el: wp.array(dtype=scalar), w2_floor: scalar, safety: scalar, dt_fixed: scalar,

@@ -201,17 +201,18 @@ def make(scalar, vec3, mat33):
         return wp.vec2(float(l1), float(l2))
 
     @wp.kernel(module="unique")
-    def stiffening(F: wp.array(dtype=mat33), s_max: wp.array(dtype=scalar)):
-        """max over particles of sigma_1 sigma_2 (largest singular value of cof F), at least sigma_1:
-        the volumetric stiffness, hence the highest frequency, grows with it. The singular values
-        come from the eigenvalues of C = F^T F in closed form (sigma_k^2 = lambda_k)."""
+    def stiffening(F: wp.array(dtype=mat33), band: wp.array(dtype=wp.int32), s_max: wp.array(dtype=scalar)):
+        """Per depth band b (band[i] of particle i): max over its particles of sigma_1 sigma_2 (the
+        largest singular value of cof F), at least sigma_1, into s_max[b]: the volumetric stiffness,
+        hence the band's highest frequency, grows with it. The singular values come from the
+        eigenvalues of C = F^T F in closed form (sigma_k^2 = lambda_k)."""
         i = wp.tid()
         Fi = F[i]
         ev = top_two_eigenvalues(wp.transpose(Fi) * Fi)
         l1 = scalar(wp.max(ev[0], 0.0))
         l2 = scalar(wp.max(ev[1], 0.0))
         a = wp.sqrt(l1)
-        wp.atomic_max(s_max, 0, wp.max(wp.sqrt(l1 * l2), a))
+        wp.atomic_max(s_max, band[i], wp.max(wp.sqrt(l1 * l2), a))
 
     return {"nh_deformation": nh_deformation, "nh_force": nh_force, "nh_shape_pairs": nh_shape_pairs,
             "nh_stress": nh_stress, "nh_force_pairs": nh_force_pairs, "nh_energy": nh_energy,

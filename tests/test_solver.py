@@ -187,3 +187,16 @@ def test_lattice_rotation():
     E0 = 0.5 * r.scene.scales.mass * r.scene.velocity ** 2
     assert np.max(np.abs(r.total_energy - E0)) / E0 < 0.01
     assert r.summary()["peak_force_nd"] == pytest.approx(base.summary()["peak_force_nd"], rel=0.15)
+
+
+def test_banded_step_bound_takes_fewer_steps_in_the_pancake():
+    # the opt-in banded bound (docs/speed.md) scales each depth band's rest frequency by its own
+    # stiffening: in the pancake the most stretched particles lie below the outer layer, whose rest
+    # frequency is ~0.4-0.5 of the whole ball's, so fewer steps at the same Verlet accuracy
+    base = dict(impact__velocity_ratio=1.5, lattice__resolution=8)
+    g = simulate(make_scene(**base)).summary()
+    b = simulate(make_scene(run__step_bound="banded", **base)).summary()
+    assert b["status"] == g["status"] == "completed"
+    assert b["steps"] < 0.9 * g["steps"]
+    assert b["energy_error"] < 1e-2
+    assert b["peak_force_nd"] == pytest.approx(g["peak_force_nd"], rel=0.03)
