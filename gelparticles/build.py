@@ -42,8 +42,8 @@ class Simulation:
     terms: the enabled terms in application order; elastic: the first elastic term (its J is the
     trajectory's J); reaction: the term that carries the ground reaction; control: the shared step
     scalars; observables: the observable rows; dt0 / dt_crit [s]: first and critical step;
-    fixed_dt [s] (0: none); lam_el [1/s^2]: largest eigenvalue of M^-1 K at rest; lam_bands
-    [1/s^2]: the same for the region of each depth band and below (lam_bands[0] = lam_el); t_device (1,),
+    fixed_dt [s] (0: none); lam_bands [1/s^2]: the largest eigenvalue of M^-1 K at rest of the
+    region of each depth band and below (lam_bands[0], ``lam_el``: the whole ball's); t_device (1,),
     t_buf (CHUNK,) float64 [s] and dt_buf (CHUNK,) [s]: the clock and its per-step record;
     initial_height [m]: z of the ball's centre at t = 0; frames: trajectory buffers (only when the
     scene saves positions)."""
@@ -59,7 +59,6 @@ class Simulation:
     dt0: float
     dt_crit: float
     fixed_dt: float
-    lam_el: float
     lam_bands: list
     t_device: wp.array
     t_buf: wp.array
@@ -68,6 +67,11 @@ class Simulation:
     initial_height: float = 0.0
     frames: dict | None = None
     kernels: object = field(repr=False, default=None)
+
+    @property
+    def lam_el(self) -> float:
+        """The whole ball's largest eigenvalue of M^-1 K at rest [1/s^2]."""
+        return self.lam_bands[0]
 
     @property
     def active_terms(self) -> list[str]:
@@ -162,7 +166,7 @@ def build(scene: Scene) -> Simulation:
     elastic = elastic_terms[0]
     sim = Simulation(
         scene=scene, model=model, state=state, terms=terms, elastic=elastic, reaction=reactions[0],
-        control=control, observables=observables, dt0=dt0, dt_crit=dt_crit, fixed_dt=fixed, lam_el=lam_max, lam_bands=lam_bands,
+        control=control, observables=observables, dt0=dt0, dt_crit=dt_crit, fixed_dt=fixed, lam_bands=lam_bands,
         t_device=wp.zeros(1, dtype=wp.float64, device=device),
         t_buf=wp.zeros(CHUNK, dtype=wp.float64, device=device),
         dt_buf=wp.zeros(CHUNK, dtype=model.scalar, device=device),

@@ -334,15 +334,15 @@ SWEEP_HEADER = (f"{'V/Vc':>8} {'class':>8} {'peaks':>5} {'F_m/Fc':>8} {'t_c':>6}
 
 def _sweep_line(r) -> str:
     """One printed sweep row (as each run finishes, or read back from summary.h5)."""
-    def num(k, spec):
+    def num(k, width, spec):
         v = r.get(k)
-        return format(float(v), spec) if isinstance(v, (int, float)) and v is not None else format("-", ">" + spec.rstrip("g").split(".")[0])
+        return f"{float(v):{width}{spec}}" if isinstance(v, (int, float)) else f"{'-':>{width}}"
     reused = str(r.get("reused")) in ("True", "1", "true")
-    wall = "0" if reused else num("wall_time_s", "7.3g")
     n = r.get("n_peaks")
-    return (f"{num('velocity_nd', '8.4g')} {str(r.get('classification')):>8} {int(n) if n is not None else '-':>5} "
-            f"{num('peak_force_nd', '8.4g')} {num('contact_time_nd', '6.3g')} {num('alpha_min', '9.3g')} "
-            f"{str(r.get('reliability')):>11} {str(r.get('status')):>10} {wall:>7}" + ("  (reused)" if reused else ""))
+    return (f"{num('velocity_nd', 8, '.4g')} {str(r.get('classification')):>8} {int(n) if n is not None else '-':>5} "
+            f"{num('peak_force_nd', 8, '.4g')} {num('contact_time_nd', 6, '.3g')} {num('alpha_min', 9, '.3g')} "
+            f"{str(r.get('reliability')):>11} {str(r.get('status')):>10} "
+            f"{'0' if reused else num('wall_time_s', 7, '.3g'):>7}" + ("  (reused)" if reused else ""))
 
 
 def cmd_sweep(args) -> int:
@@ -359,12 +359,9 @@ def cmd_sweep(args) -> int:
     out_dir = Path(args.out or Path("out") / f"sweep_{scene.name}")
     workers = args.workers or (os.cpu_count() or 1)
     progress = not args.json and sys.stderr.isatty()
-    on_row = None
     if not args.json:
         print(SWEEP_HEADER, flush=True)
-
-        def on_row(r):
-            print(_sweep_line(r), flush=True)
+    on_row = None if args.json else (lambda r: print(_sweep_line(r), flush=True))
     if args.find_critical:
         if len(res) > 1 or len(nus) > 1 or len(gels) > 1:
             raise CLIError("--find-critical sweeps velocity only: give one --resolution/--nu/--gel")

@@ -17,7 +17,7 @@ import numpy as np
 
 from . import sweep
 from .paper import EXPERIMENT_CROSSOVER_ND, FIG2_SCENES
-from .plotting import axes_scale, plt, side_view, snapshot_frames
+from .plotting import axes_scale, plt, save_figure, side_view, snapshot_frames
 from .reduced import affine_impact, critical_state, hertz_impact, hertz_peak_force_printed
 from .result import Result
 from .scene import Scene
@@ -70,8 +70,7 @@ def plot_fig2(rows, path, units: str = "nd"):
     fig.suptitle("Fig. 2 conditions (bonded-particle simulation; resolution "
                  f"{rows[0].get('resolution')}; side views coloured by J). A6B6 at 6.0 m/s is V/Vc = 2.50 with "
                  "Table I's Vc (caption: 2.56)", fontsize=10)
-    fig.savefig(path, dpi=100, bbox_inches="tight")
-    plt.close(fig)
+    save_figure(fig, path, dpi=100, tight=False)
 
 
 def plot_fig3(rows, path):
@@ -100,9 +99,7 @@ def plot_fig3(rows, path):
     ax.set_xlabel("V / Vc")
     ax.set_ylabel("F_m / (E R^2)")
     ax.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    save_figure(fig, path)
 
 
 def plot_fig5(files, path):
@@ -120,9 +117,7 @@ def plot_fig5(files, path):
         axes[1, k].set_xlabel("s = t / tau_c")
     axes[0, 0].legend(fontsize=7)
     axes[1, 0].legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save_figure(fig, path, dpi=110)
 
 
 def plot_energy(fpath, path):
@@ -142,9 +137,7 @@ def plot_energy(fpath, path):
     ax.set_ylabel("energy / (M V^2/2)")
     ax.set_title(f"energy exchange, V/Vc = {res.scene.velocity_nd:.3g}", fontsize=9)
     ax.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    save_figure(fig, path)
 
 
 def make_figures(scenes_dir: Path, out_dir: Path, resolution: int, velocities, workers: int, progress=False,

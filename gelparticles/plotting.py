@@ -11,6 +11,14 @@ from .analysis import smooth  # noqa: E402
 from .reduced import affine_impact, hertz_impact  # noqa: E402
 
 
+def save_figure(fig, path, dpi: int = 120, tight: bool = True):
+    """Lay out, write and close a figure (every plot of the package ends here)."""
+    if tight:
+        fig.tight_layout()
+    fig.savefig(path, dpi=dpi, bbox_inches=None if tight else "tight")
+    plt.close(fig)
+
+
 def plot_models(velocities, path):
     """F(s) of the Hertz and affine models for each V/Vc, one panel each; written to ``path``."""
     n = len(velocities)
@@ -24,9 +32,7 @@ def plot_models(velocities, path):
         ax.set_xlabel("t / tau_c")
         ax.set_ylabel("F / (E R^2)")
         ax.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    save_figure(fig, path)
     return path
 
 
@@ -151,10 +157,7 @@ def plot_file(res, path, snapshots=False, times=None, units: str = "nd"):
                            f"{lab}: t = {tr['time'][i] / res.scene.scales.time:.2f} tau_c", tr.get("J", [None] * (i + 1))[i])
         if sc is not None and tr.get("J") is not None:
             fig.colorbar(sc, ax=fig.axes[-len(frames[:3]):], label="J (volume ratio)", shrink=0.8)
-    if not snapshots:
-        fig.tight_layout()
-    fig.savefig(path, dpi=110, bbox_inches="tight")
-    plt.close(fig)
+    save_figure(fig, path, dpi=110, tight=not snapshots)
     return path
 
 
@@ -171,9 +174,7 @@ def plot_compare(a, b, path):
     ax.set_xlabel("t / tau_c (0: the undeformed sphere touches)")
     ax.set_ylabel("F / (E R^2)")
     ax.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    save_figure(fig, path)
 
 
 def plot_sweep(rows, path, title=""):
@@ -192,6 +193,4 @@ def plot_sweep(rows, path, title=""):
     ax.set_ylabel("F_m / (E R^2)")
     ax.set_title(title or "largest smoothed peak against impact speed", fontsize=9)
     ax.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    save_figure(fig, path)

@@ -16,6 +16,7 @@ import warp as wp
 from tqdm import tqdm
 
 from .build import CHUNK, Simulation, build, expected_duration
+from .observables import KINETIC_COLUMNS
 from .provenance import provenance
 from .result import Result
 from .scene import Scene
@@ -144,9 +145,10 @@ def run_loop(sim: Simulation, record: RawRecord, progress=None) -> tuple[str, st
         on = np.nonzero(record.force[-1] > 0)[0]
         if len(on):
             last_contact_t = float(t_chunk[on[-1]])
+        in_contact = len(on) > 0 and on[-1] == len(record.force[-1]) - 1   # the chunk's last step
         if run.duration:
             if t_now >= run.duration:
-                if record.force[-1][-1] > 0 if len(record.force[-1]) else False:
+                if in_contact:
                     return "ended_in_contact", (f"run.duration = {run.duration:.4g} s ended with the ball still on the "
                                                 "ground: F(t) is cut off, and the summary is not a whole impact")
                 break
@@ -155,7 +157,7 @@ def run_loop(sim: Simulation, record: RawRecord, progress=None) -> tuple[str, st
                 break
         if t_now >= t_cap:
             if not run.duration:
-                if len(record.force[-1]) and record.force[-1][-1] > 0:
+                if in_contact:
                     return "ended_in_contact", (f"reached the cap run.max_duration_nd = {run.max_duration_nd} tau_c "
                                                 "with the ball still on the ground")
                 return "completed", f"reached the cap run.max_duration_nd = {run.max_duration_nd} tau_c"
@@ -187,8 +189,7 @@ def from_record(sim: Simulation, record: RawRecord, status: str, message: str, w
                    "active_terms": ",".join(sim.active_terms), "precision": scene.run.precision,
                    "device": sim.model.device, "ground_kappa": g.kappa, "ground_activation_distance": g.g_hat,
                    "contact_radius": g.contact_radius,
-                   "energy_columns": ",".join(n for n in record.energy_columns
-                                              if n not in ("kinetic_energy_vertical", "kinetic_energy_lateral"))})
+                   "energy_columns": ",".join(n for n in record.energy_columns if n not in KINETIC_COLUMNS)})
     traj = None
     if record.frame_pos:
         traj = {"step": np.asarray(record.frame_steps, dtype=np.int64),

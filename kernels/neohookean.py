@@ -29,6 +29,7 @@ import warp as wp
 
 
 def make(scalar, vec3, mat33):
+    vec2 = wp.types.vector(2, scalar)
     half = scalar(0.5)
     quarter = scalar(0.25)
 
@@ -198,7 +199,7 @@ def make(scalar, vec3, mat33):
             l1 = q + scalar(2.0) * p * wp.cos(phi)
             l3 = q + scalar(2.0) * p * wp.cos(phi + scalar(2.0943951023931953))
             l2 = scalar(3.0) * q - l1 - l3
-        return wp.vec2(float(l1), float(l2))
+        return vec2(l1, l2)
 
     @wp.kernel(module="unique")
     def stiffening(F: wp.array(dtype=mat33), band: wp.array(dtype=wp.int32), s_max: wp.array(dtype=scalar)):
@@ -209,8 +210,8 @@ def make(scalar, vec3, mat33):
         i = wp.tid()
         Fi = F[i]
         ev = top_two_eigenvalues(wp.transpose(Fi) * Fi)
-        l1 = scalar(wp.max(ev[0], 0.0))
-        l2 = scalar(wp.max(ev[1], 0.0))
+        l1 = wp.max(ev[0], scalar(0.0))
+        l2 = wp.max(ev[1], scalar(0.0))
         a = wp.sqrt(l1)
         wp.atomic_max(s_max, band[i], wp.max(wp.sqrt(l1 * l2), a))
 
