@@ -75,6 +75,8 @@ def main(argv=None):
     p.add_argument("--orientations", type=int, default=8)
     p.add_argument("--seeds", type=int, default=4)
     p.add_argument("--workers", type=int, default=2)
+    p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                   help="a scene override for every particle run (e.g. ground.contact=constraint)")
     p.add_argument("--json", required=True)
     a = p.parse_args(argv)
     from gelparticles.analysis import relative_l2
@@ -82,17 +84,18 @@ def main(argv=None):
     vs = [float(x) for x in a.velocity.split(",")]
     ress = [int(x) for x in a.resolution.split(",")]
     cells = [int(x) for x in a.fe_cells.split(",") if x]
-    pjobs = [(v, r, ()) for v in vs for r in sorted(ress, reverse=True)]
-    pjobs += [(v, 12, (f"lattice.rotation={rot}",)) for v in vs for rot in ROTATIONS[1:a.orientations]]
-    pjobs += [(v, 12, (f"lattice.seed={k}",)) for v in vs for k in range(1, a.seeds)]
+    common = tuple(a.set)
+    pjobs = [(v, r, common) for v in vs for r in sorted(ress, reverse=True)]
+    pjobs += [(v, 12, (f"lattice.rotation={rot}",) + common) for v in vs for rot in ROTATIONS[1:a.orientations]]
+    pjobs += [(v, 12, (f"lattice.seed={k}",) + common) for v in vs for k in range(1, a.seeds)]
     fjobs = [(v, c, 7.0 if v < 0.5 else 4.0) for v in vs if v <= 1.0 for c in sorted(cells, reverse=True)]
     with ProcessPoolExecutor(max_workers=a.workers) as ex:
         frows = list(ex.map(fe, fjobs))
         prows = list(ex.map(particle, pjobs))
-    report = {"scene": str(SCENE.name), "smoothing_nd": 0.33, "velocities": []}
+    report = {"scene": str(SCENE.name), "smoothing_nd": 0.33, "overrides": list(common), "velocities": []}
     for v in vs:
         fes = [r for r in frows if r["velocity_nd"] == v and r["status"] == "completed"]
-        base = [r for r in prows if r["velocity_nd"] == v and not r["overrides"]]
+        base = [r for r in prows if r["velocity_nd"] == v and tuple(r["overrides"]) == common]
         ref_fe = max(fes, key=lambda r: r["cells"]) if fes else None
         ref_p = max(base, key=lambda r: r["resolution"])
 
@@ -100,18 +103,28 @@ def main(argv=None):
             if ref is None or r is ref:
                 return None if ref is None else 0.0
             return relative_l2(np.asarray(ref["s"]), np.asarray(ref["f"]), np.asarray(r["s"]), np.asarray(r["f"]))
+
+        def shift(r, ref):
+            """The time shift ds (in tau_c) that brings r closest to ref (r's clock + ds) and that L2:
+            a run that touches early in effect has ds > 0."""
+            if ref is None or r is ref:
+                return None, None
+            return min(((relative_l2(np.asarray(ref["s"]), np.asarray(ref["f"]), np.asarray(r["s"]) + ds,
+                                     np.asarray(r["f"])), float(ds)) for ds in np.arange(-0.1, 0.1001, 0.005)),
+                       key=lambda t: t[0])[::-1]
         rows = []
         for r in sorted(fes, key=lambda r: r["cells"]) + sorted(base, key=lambda r: r["resolution"]):
             fm_i = int(np.argmax(r["f"]))
             rows.append({k: r.get(k) for k in ("kind", "resolution", "cells", "n_peaks", "classification", "steps",
                                                "wall_s", "energy_error", "restitution", "particles", "nodes",
                                                "poissons_ratio", "peak_times_nd", "peak_forces_nd")}
+                        | dict(zip(("time_shift_to_fe_nd", "l2_to_fe_shifted"), shift(r, ref_fe)))
                         | {"l2_to_fe": l2(r, ref_fe), "l2_to_finest_particle": l2(r, ref_p),
                            "f_max_nd": float(r["f"][fm_i]), "t_max_nd": float(r["s"][fm_i])})
         sets = {}
         for name, key in (("orientation", "lattice.rotation"), ("seed", "lattice.seed")):
             members = [r for r in prows if r["velocity_nd"] == v and r["resolution"] == 12
-                       and (not r["overrides"] or r["overrides"][0].startswith(key))]
+                       and (tuple(r["overrides"]) == common or r["overrides"][0].startswith(key))]
             if len(members) < 2:
                 continue
             s0 = np.asarray(members[0]["s"])
