@@ -214,6 +214,47 @@ def continuum():
                   f"{st['median_l2_to_mean']:.3f} | {', '.join(map(str, st['n_peaks']))} |")
 
 
+def contact_layer():
+    """Barrier against constraint ground by resolution, scored against the FE reference."""
+    blocks = [(name, load(f"contact_layer_{name}.json")) for name in ("barrier", "constraint")]
+    if not all(d for _, d in blocks):
+        return
+    print("| ground.contact | run | L2 to FE (finest) | best time shift [tau_c] | L2 after it | L2 to res 24 (same contact) | "
+          "F_m/Fc | peaks (5 % bar) | restitution | energy error | steps | wall [s] |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+    for name, d in blocks:
+        for r in d["velocities"][0]["rows"]:
+            tag = f"FE {r['cells']} cells" if r["kind"] == "fe" else f"particles, res {r['resolution']}"
+            if r["kind"] == "fe" and name != "barrier":
+                continue
+            shift = f(r.get("time_shift_to_fe_nd"), "{:+.3f}")
+            cont = "—" if r["kind"] == "fe" else name
+            print(f"| {cont} | {tag} | {f(r['l2_to_fe'], '{:.3f}')} | {shift} | {f(r.get('l2_to_fe_shifted'), '{:.3f}')} | "
+                  f"{'—' if r['kind'] == 'fe' else f(r['l2_to_finest_particle'], '{:.3f}')} | {r['f_max_nd']:.3f} | "
+                  f"{r['n_peaks']} | {f(r['restitution'], '{:.3f}')} | {f(r['energy_error'], '{:.1e}')} | {r['steps']} | "
+                  f"{r['wall_s']:.3g} |")
+
+
+def variants():
+    """Discretisation variants at one resolution against the FE reference and the finest particle run."""
+    d = load("variants_v0.8.json")
+    if not d:
+        return
+    w = d["windows_nd"]
+    heads = " | ".join(f"s {a:g}-{b:g}" if b < 90 and a > -1 else (f"s < {b:g}" if a <= -1 else f"s > {a:g}") for a, b in w)
+    print(f"| variant (resolution {d['resolution']}) | change | L2 to FE {d['fe_cells']} cells | {heads} | mean error 1 < s < 3 [Fc] | "
+          f"best shift [tau_c] | L2 after it | L2 to res {d['reference_resolution']} | peaks | restitution | energy error | steps |")
+    print("|---|---|---|" + "---|" * len(w) + "---|---|---|---|---|---|---|---|")
+    for r in d["rows"]:
+        if "error" in r:
+            print(f"| {r['variant']} | {r['change']} | failed: {' '.join(r['error'])} |" + " |" * (len(w) + 9))
+            continue
+        print(f"| {r['variant']} | {r['change']} | {r['l2_to_fe']:.3f} | " + " | ".join(f"{x:.3f}" for x in r["l2_to_fe_windows"]) +
+              f" | {r['mean_error_1_3']:+.3f} | {r['time_shift_to_fe_nd']:+.3f} | {r['l2_to_fe_shifted']:.3f} | "
+              f"{r['l2_to_ref']:.3f} | {f(r['n_peaks'], '{}')} | {r['restitution']:.3f} | {f(r['energy_error'], '{:.1e}')} | "
+              f"{r['steps']} |")
+
+
 def peaks():
     """The 5 % rule's verdict and the rule-free late-hill depth at resolution 12 against 24."""
     a, b = load("peaks_res12_sweep.json"), load("peaks_res24_sweep.json")
@@ -243,6 +284,7 @@ if __name__ == "__main__":
                       ("nu", nu_study), ("stability", stability), ("bench", bench), ("contact", contact), ("orientation", orientation),
                       ("critical", lambda: [critical(n) for n in sorted(os.listdir(D)) if n.startswith("critical_")]),
                       ("late_hill", late_hill), ("figures", figures), ("asymmetry", asymmetry),
-                      ("continuum", continuum), ("peaks", peaks), ("tta", tta)):
+                      ("continuum", continuum), ("contact_layer", contact_layer), ("variants", variants),
+                      ("peaks", peaks), ("tta", tta)):
         print(f"\n<!-- {title} -->")
         fn()

@@ -100,3 +100,35 @@ def test_first_peak_follows_the_affine_model_in_the_pancake():
     s = simulate(make_scene(impact__velocity_ratio=1.5, lattice__resolution=10)).summary()
     assert s["peak_force_nd"] == pytest.approx(affine_impact(1.5).peak_force_nd, rel=0.10)
     assert s["peak_force_nd"] > 1.25 * hertz_impact(1.5).peak_force_nd
+
+
+STUDIES = Path(__file__).resolve().parent.parent / "studies"
+
+
+@pytest.mark.parametrize("variant", ["thin-skin", "mass-shift", "spread-contact"])
+def test_discretisation_variants_keep_mass_and_momentum(tmp_path, variant):
+    # studies/variants.py swaps the point set or the masses; the ball must keep its mass M, so the
+    # impulse law holds: J = M (V_in + V_out), i.e. impulse_nd = J / (M V) = 1 + e, to the
+    # accuracy of the recorded ground force (float32 sum per step, trapezoid in time: 1e-3)
+    out = tmp_path / "v.npz"
+    p = subprocess.run([sys.executable, "-P", str(STUDIES / "variants.py"), variant, str(SCENES / "fig2c_A10B4_3.0ms.toml"),
+                        str(out), "--set", "lattice.resolution=5", "--set", "impact.velocity_ratio=0.5"],
+                       capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    import numpy as np
+    s = json.loads(str(np.load(out)["summary"]))
+    assert s["status"] == "completed"
+    assert s["impulse_nd"] == pytest.approx(1.0 + s["restitution"], abs=1e-3)
+    assert s["energy_error"] < 5e-3
+
+
+def test_plot_curves(tmp_path):
+    out = tmp_path / "c.npz"
+    p = subprocess.run([sys.executable, "-P", str(STUDIES / "curve.py"), str(SCENES / "fig2c_A10B4_3.0ms.toml"), str(out),
+                        "--set", "lattice.resolution=4"], capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    png = tmp_path / "c.png"
+    p = subprocess.run([sys.executable, "-P", str(STUDIES / "plot_curves.py"), str(png), f"res 4={out}", "--window", "0.1"],
+                       capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    assert png.stat().st_size > 10000
