@@ -250,7 +250,7 @@ def variants():
             print(f"| {r['variant']} | {r['change']} | failed: {' '.join(r['error'])} |" + " |" * (len(w) + 9))
             continue
         print(f"| {r['variant']} | {r['change']} | {r['l2_to_fe']:.3f} | " + " | ".join(f"{x:.3f}" for x in r["l2_to_fe_windows"]) +
-              f" | {r['mean_error_1_3']:+.3f} | {r['time_shift_to_fe_nd']:+.3f} | {r['l2_to_fe_shifted']:.3f} | "
+              f" | {r['mean_error_1_3']:+.3f} | {f(r['time_shift_to_fe_nd'], '{:+.3f}')} | {f(r['l2_to_fe_shifted'], '{:.3f}')} | "
               f"{r['l2_to_ref']:.3f} | {f(r['n_peaks'], '{}')} | {r['restitution']:.3f} | {f(r['energy_error'], '{:.1e}')} | "
               f"{r['steps']} |")
 

@@ -95,7 +95,8 @@ def main(argv=None):
     rows = [{"variant": "FE reference", "change": f"{fe_summary.get('cells')} cells"} | score(
         {"s": fe["s"], "f": fe["f"], "summary": {"n_peaks": None, "classification": None, "steps": fe_summary["steps"],
                                                  "restitution": fe_summary["restitution"], "energy_error": fe_summary["energy_error"],
-                                                 "wall_time_s": fe_summary["wall_s"], "particles": None}}, fe, ref)]
+                                                 "wall_time_s": fe_summary["wall_s"], "particles": None}}, fe, ref)
+            | {"time_shift_to_fe_nd": None, "l2_to_fe_shifted": None}]
     rows.append({"variant": "finest particle run", "change": f"resolution {ref_summary['resolution']}"} | score(
         {"s": ref["s"], "f": ref["f"], "summary": ref_summary}, fe, ref))
     with tempfile.TemporaryDirectory() as tmp, ThreadPoolExecutor(max_workers=a.workers) as ex:
