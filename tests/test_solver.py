@@ -169,6 +169,24 @@ def test_constraint_contact_balances_momentum_and_only_dissipates():
     assert r.vz_cm[-1] > 0
 
 
+def test_landing_particles_bounce_off_the_barrier_not_off_the_constraint():
+    # The ripple of the raw F(t) (0.05 tau_c window minus 0.5 tau_c window, rms over 0.2 < s < 2,
+    # V/Vc = 0.8) comes from landing particles that the elastic barrier reflects
+    # (docs/convergence.md, "The contact layer"): 0.99 Fc with the barrier at resolution 8, 0.49
+    # with the constraint, which stops them (0.56 / 0.20 at resolution 12). The mean force over
+    # the same interval is the same within 1 % (the impulse does not depend on the contact model).
+    def ripple(r):
+        s, f = r.s - r.touch_time_nd, r.force_nd
+        s1, f1 = analysis.smooth(s, f, 0.05)
+        s2, f2 = analysis.smooth(s, f, 0.5)
+        m = (s1 > 0.2) & (s1 < 2.0)
+        return float(np.sqrt(np.mean((f1 - np.interp(s1, s2, f2))[m] ** 2))), float(np.mean(np.interp(s1, s2, f2)[m]))
+    rb, mb = ripple(simulate(make_scene(impact__velocity_ratio=0.8, lattice__resolution=8)))
+    rc, mc = ripple(simulate(make_scene(impact__velocity_ratio=0.8, lattice__resolution=8, ground__contact="constraint")))
+    assert rc < 0.65 * rb
+    assert mc == pytest.approx(mb, rel=0.01)
+
+
 def test_lattice_rotation():
     # (the cubic lattice; the shells' orientation independence is in test_points) a cubic lattice turned by 90 degrees about z is the same lattice: the same F(t) up to float32
     # summation order; a generic orientation keeps the conservation laws (impulse = M (V_in + V_out),
