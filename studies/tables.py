@@ -255,14 +255,14 @@ def variants():
               f"{r['steps']} |")
 
 
-def peaks():
+def peaks(coarse_name="peaks_res12_sweep.json", fine_name="peaks_res24_sweep.json", crit_name="critical_res12.json"):
     """The 5 % rule's verdict and the rule-free late-hill depth at resolution 12 against 24."""
-    a, b = load("peaks_res12_sweep.json"), load("peaks_res24_sweep.json")
+    a, b = load(coarse_name), load(fine_name)
     if not a:
         return
     fine = {round(r["velocity_nd"], 6): r for r in (b or {}).get("runs", [])}
     coarse = {round(r["velocity_nd"], 6): r for r in a["runs"]}
-    crit = load("critical_res12.json")
+    crit = load(crit_name) if crit_name else None
     for r in (crit or {}).get("runs", []):
         coarse.setdefault(round(r["velocity_nd"], 6), r)
 
@@ -278,6 +278,25 @@ def peaks():
         print(f"| {v:.4g} | {cells(coarse.get(v))} | {cells(fine.get(v))} |")
 
 
+def peaks_constraint():
+    """The same with ground.contact = constraint, with its energy loss and first peak."""
+    a, b = load("peaks_constraint_res12_sweep.json"), load("peaks_constraint_res24_sweep.json")
+    if not a:
+        return
+    fine = {round(r["velocity_nd"], 6): r for r in (b or {}).get("runs", [])}
+    print("| V/Vc | res 12: class | peaks | peak times t/tau_c | F_m/Fc | energy lost | res 24: class | peaks | "
+          "peak times t/tau_c | F_m/Fc | energy lost |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
+
+    def cells(r):
+        if r is None:
+            return "— | — | — | — | —"
+        return (f"{r['classification']} | {r['n_peaks']} | {', '.join(f'{x:.2f}' for x in r['peak_times_nd'])} | "
+                f"{r['peak_force_nd']:.3g} | {100 * r['energy_error']:.1f} % ")
+    for r in sorted(a["runs"], key=lambda r: r["velocity_nd"]):
+        print(f"| {r['velocity_nd']:.3g} | {cells(r)}| {cells(fine.get(round(r['velocity_nd'], 6)))}|")
+
+
 if __name__ == "__main__":
     for title, fn in (("convergence", lambda: (convergence("convergence_v0.3.json"), convergence("convergence_v1.5.json"),
                                                convergence("convergence_horizon_material_v0.3.json"))),
@@ -285,6 +304,6 @@ if __name__ == "__main__":
                       ("critical", lambda: [critical(n) for n in sorted(os.listdir(D)) if n.startswith("critical_")]),
                       ("late_hill", late_hill), ("figures", figures), ("asymmetry", asymmetry),
                       ("continuum", continuum), ("contact_layer", contact_layer), ("variants", variants),
-                      ("peaks", peaks), ("tta", tta)):
+                      ("peaks", peaks), ("peaks_constraint", peaks_constraint), ("tta", tta)):
         print(f"\n<!-- {title} -->")
         fn()
