@@ -169,11 +169,11 @@ def test_constraint_contact_balances_momentum_and_only_dissipates():
     assert r.vz_cm[-1] > 0
 
 
-def test_landing_particles_bounce_off_the_barrier_not_off_the_constraint():
+def test_elastic_landings_on_the_barrier_ripple_inelastic_ones_on_the_constraint_do_not():
     # The ripple of the raw F(t) (0.05 tau_c window minus 0.5 tau_c window, rms over 0.2 < s < 2,
-    # V/Vc = 0.8) comes from landing particles that the elastic barrier reflects
-    # (docs/convergence.md, "The contact layer"): 0.99 Fc with the barrier at resolution 8, 0.49
-    # with the constraint, which stops them (0.56 / 0.20 at resolution 12). The mean force over
+    # V/Vc = 0.8) comes from the elastic landings of particles on the barrier, each a short force
+    # pulse (docs/convergence.md, "The contact layer"): 0.99 Fc with the barrier at resolution 8,
+    # 0.49 with the constraint, whose landings are inelastic (0.56 / 0.20 at resolution 12). The mean force over
     # the same interval is the same within 1 % (the impulse does not depend on the contact model).
     def ripple(r):
         s, f = r.s - r.touch_time_nd, r.force_nd

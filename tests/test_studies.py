@@ -132,3 +132,14 @@ def test_plot_curves(tmp_path):
                        capture_output=True, text=True)
     assert p.returncode == 0, p.stderr
     assert png.stat().st_size > 10000
+
+
+def test_landing_study_follows_particles_to_the_floor():
+    # studies/landing.py: the particle nearest the axis is the first of those followed to carry a
+    # ground force, and the ones further out land later (the contact patch grows outward)
+    p = subprocess.run([sys.executable, "-P", str(STUDIES / "landing.py"), "--resolution", "6", "--duration", "0.4"],
+                       capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    d = json.loads(p.stdout)
+    first = [q["first_contact_nd"] for q in d["particles"][:5] if q["first_contact_nd"] is not None]
+    assert len(first) >= 3 and first == sorted(first)
