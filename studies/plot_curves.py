@@ -4,7 +4,9 @@
 
 Top: the raw F/Fc smoothed over ``--window`` tau_c (a short window shows the ripple the paper's
 0.33 tau_c window hides); bottom: the stored smoothed curve (0.33 tau_c). Every curve is on the clock
-of the undeformed sphere's touch-down (s = 0), as the files store it.
+of the undeformed sphere's touch-down (s = 0), as the files store it. Prints, per curve, the ripple
+rms [Fc]: the raw F smoothed over ``--window`` minus the raw F smoothed over 0.5 tau_c, over
+0.2 < s < 2 (docs/convergence.md, "The contact layer").
 """
 from __future__ import annotations
 
@@ -32,6 +34,9 @@ def main(argv=None):
         label, _, path = item.rpartition("=")
         d = np.load(path)
         s, f = analysis.smooth(d["s_raw"], d["f_raw"], a.window)
+        s2, f2 = analysis.smooth(d["s_raw"], d["f_raw"], 0.5)
+        m = (s > 0.2) & (s < 2.0)
+        print(f"{label or path}: ripple rms {np.sqrt(np.mean((f - np.interp(s, s2, f2))[m] ** 2)):.3f} Fc")
         ax[0].plot(s, f, lw=0.9, label=label or path)
         ax[1].plot(d["s"], d["f"], lw=1.2, label=label or path)
     ax[0].set_ylabel(f"F/Fc ({a.window:g} tau_c window)")
