@@ -57,6 +57,9 @@ def reliability(scene: Scene, classification: str, late_hill: float) -> tuple[st
     * ``indicative``: the studied settings at resolution >= 12 and V/Vc <= 2.0: F_m is within a few %
       of the continuum, but the 5 % rule's peak count and shoulder/double split still depend on
       the resolution; a late hill deeper than 5 % of max F is seen at resolutions 12 and 24 alike;
+    * ``indicative`` too for the constraint ground (the only setting changed) at resolution >= 12
+      and V/Vc <= 2.0: its peak count agreed at resolutions 12 and 24 on the studied grid, at the
+      price of the landings' energy (docs/reproducing.md);
     * ``unvalidated``: a lower resolution, another setting than the studied ones, or a speed
       outside the studied range.
     """
@@ -69,6 +72,10 @@ def reliability(scene: Scene, classification: str, late_hill: float) -> tuple[st
             changed.append(f"{key} = {v}")
     v = scene.velocity_nd
     res = scene.lattice.resolution
+    if changed == ["ground.contact = constraint"] and res >= RELIABLE_RESOLUTION and v <= STUDIED_VELOCITY_ND:
+        return "indicative", ("ground.contact = constraint: resolutions 12 and 24 give the same 5 % rule peak count on "
+                              "the grid V/Vc = 0.2-2.0 (not every orientation at 0.8), but its landings lose energy "
+                              "(energy_error: 1-12 % in the studies)")
     if changed:
         return "unvalidated", "outside the studied settings (" + ", ".join(changed) + ")"
     if res < RELIABLE_RESOLUTION:

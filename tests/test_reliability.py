@@ -14,6 +14,11 @@ from gelparticles.result import reliability
     (dict(lattice__resolution=12, impact__velocity_ratio=3.0), 0.3, "unvalidated"),
     (dict(lattice__resolution=12, impact__velocity_ratio=0.26, lattice__points="cubic"), 0.0, "unvalidated"),
     (dict(lattice__resolution=12, impact__velocity_ratio=0.26, ground__friction=0.5), 0.0, "unvalidated"),
+    (dict(lattice__resolution=12, impact__velocity_ratio=0.8, ground__contact="constraint"), 0.005, "indicative"),
+    (dict(lattice__resolution=8, impact__velocity_ratio=0.8, ground__contact="constraint"), 0.005, "unvalidated"),
+    (dict(lattice__resolution=12, impact__velocity_ratio=2.5, ground__contact="constraint"), 0.3, "unvalidated"),
+    (dict(lattice__resolution=12, impact__velocity_ratio=0.8, ground__contact="constraint", ground__friction=0.5), 0.0,
+     "unvalidated"),
 ])
 def test_reliability_rule(over, late_hill, expected):
     r, note = reliability(make_scene(**over), "shoulder", late_hill)
@@ -23,3 +28,9 @@ def test_reliability_rule(over, late_hill, expected):
 def test_note_names_the_setting_outside_the_studies():
     r, note = reliability(make_scene(lattice__resolution=12, material__stabilization=2.0), "shoulder", 0.0)
     assert r == "unvalidated" and "material.stabilization = 2.0" in note
+
+
+def test_constraint_note_names_its_energy_cost():
+    r, note = reliability(make_scene(lattice__resolution=12, impact__velocity_ratio=1.5, ground__contact="constraint"),
+                          "double", 0.15)
+    assert r == "indicative" and "constraint" in note and "energy" in note
