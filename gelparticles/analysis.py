@@ -100,6 +100,25 @@ def relative_l2(t_ref: np.ndarray, f_ref: np.ndarray, t: np.ndarray, f: np.ndarr
     return float(np.sqrt(np.trapezoid((g - f_ref) ** 2, t_ref) / np.trapezoid(np.asarray(f_ref) ** 2, t_ref)))
 
 
+def best_time_shift(t_ref: np.ndarray, f_ref: np.ndarray, t: np.ndarray, f: np.ndarray,
+                    span: float = 0.1, step: float = 0.005) -> tuple[float, float]:
+    """(shift, L2): the shift ds in [-span, span] (grid ``step``, in the unit of t) that minimises
+    ``relative_l2`` of f on the clock t + ds against f_ref, and that L2. ds > 0: f comes early."""
+    l2, ds = min((relative_l2(t_ref, f_ref, np.asarray(t) + d, f), float(d))
+                 for d in np.arange(-span, span + 0.5 * step, step))
+    return ds, l2
+
+
+def ripple_rms(t: np.ndarray, f: np.ndarray, window: float = 0.05, wide: float = 0.5,
+               interval: tuple[float, float] = (0.2, 2.0)) -> float:
+    """rms of f smoothed over ``window`` minus f smoothed over ``wide`` (moving averages, in the unit
+    of t) on ``interval``: the ripple a short window shows and the paper's window hides (in f's unit)."""
+    t1, f1 = smooth(t, f, window)
+    t2, f2 = smooth(t, f, wide)
+    m = (t1 > interval[0]) & (t1 < interval[1])
+    return float(np.sqrt(np.mean((f1 - np.interp(t1, t2, f2))[m] ** 2)))
+
+
 def contact_interval(t: np.ndarray, f: np.ndarray, threshold: float = 0.0) -> tuple[float, float]:
     """(first, last) time where F > threshold; (nan, nan) if never."""
     on = np.nonzero(np.asarray(f) > threshold)[0]

@@ -37,6 +37,13 @@ STUDIED_DEFAULTS = {"lattice.points": "shells", "material.model": "neo-hookean",
                     "ground.stiffness": "auto", "ground.ramp": 0.5, "ground.damping": 0.0,
                     "ground.friction": 0.0, "ground.adhesion": 0.0, "material.viscosity": 0.0,
                     "material.stabilization": "auto", "lattice.horizon": 2.0, "gravity": 0.0}
+#: settings studied beside the defaults (docs/reproducing.md), each with what the studies found: a
+#: run with one of them (and the rest as studied) is at best "indicative"
+STUDIED_VARIANTS = {
+    ("ground.contact", "constraint"): ("ground.contact = constraint: resolutions 12 and 24 give the same 5 % rule "
+                                       "peak count on the grid V/Vc = 0.2-2.0 (not every orientation at 0.8), but "
+                                       "its landings lose energy (energy_error: 1-12 % in the studies)"),
+}
 #: resolution from which the studies compare the particle F(t) with the continuum and resolution 24
 RELIABLE_RESOLUTION = 12
 #: V/Vc up to which resolution 12 gives the continuum's single peak (2.3 % L2 from it at 0.26;
@@ -57,25 +64,24 @@ def reliability(scene: Scene, classification: str, late_hill: float) -> tuple[st
     * ``indicative``: the studied settings at resolution >= 12 and V/Vc <= 2.0: F_m is within a few %
       of the continuum, but the 5 % rule's peak count and shoulder/double split still depend on
       the resolution; a late hill deeper than 5 % of max F is seen at resolutions 12 and 24 alike;
-    * ``indicative`` too for the constraint ground (the only setting changed) at resolution >= 12
-      and V/Vc <= 2.0: its peak count agreed at resolutions 12 and 24 on the studied grid, at the
-      price of the landings' energy (docs/reproducing.md);
+    * ``indicative`` too where a setting of ``STUDIED_VARIANTS`` (the constraint ground) replaces
+      its default, at resolution >= 12 and V/Vc <= 2.0, with what its study found as the note;
     * ``unvalidated``: a lower resolution, another setting than the studied ones, or a speed
       outside the studied range.
     """
     d = scene.to_dict()
-    changed = []
+    changed, variants = [], []
     for key, ref in STUDIED_DEFAULTS.items():
         sec, _, k = key.rpartition(".")
         v = d[sec][k] if sec else d[k]
-        if v != ref:
+        if v == ref:
+            continue
+        if (key, v) in STUDIED_VARIANTS:
+            variants.append(STUDIED_VARIANTS[(key, v)])
+        else:
             changed.append(f"{key} = {v}")
     v = scene.velocity_nd
     res = scene.lattice.resolution
-    if changed == ["ground.contact = constraint"] and res >= RELIABLE_RESOLUTION and v <= STUDIED_VELOCITY_ND:
-        return "indicative", ("ground.contact = constraint: resolutions 12 and 24 give the same 5 % rule peak count on "
-                              "the grid V/Vc = 0.2-2.0 (not every orientation at 0.8), but its landings lose energy "
-                              "(energy_error: 1-12 % in the studies)")
     if changed:
         return "unvalidated", "outside the studied settings (" + ", ".join(changed) + ")"
     if res < RELIABLE_RESOLUTION:
@@ -83,6 +89,8 @@ def reliability(scene: Scene, classification: str, late_hill: float) -> tuple[st
                                "shaped by the discretisation")
     if v > STUDIED_VELOCITY_ND:
         return "unvalidated", f"V/Vc = {v:.3g} above the studied range (<= {STUDIED_VELOCITY_ND})"
+    if variants:
+        return "indicative", "; ".join(variants)
     if v <= CONVERGED_VELOCITY_ND:
         return "converged", f"V/Vc <= {CONVERGED_VELOCITY_ND} at resolution >= {RELIABLE_RESOLUTION}: F(t) within 2.3 % of the continuum"
     if late_hill >= ROBUST_LATE_HILL:

@@ -79,7 +79,7 @@ def main(argv=None):
                    help="a scene override for every particle run (e.g. ground.contact=constraint)")
     p.add_argument("--json", required=True)
     a = p.parse_args(argv)
-    from gelparticles.analysis import relative_l2
+    from gelparticles.analysis import best_time_shift, relative_l2
 
     vs = [float(x) for x in a.velocity.split(",")]
     ress = [int(x) for x in a.resolution.split(",")]
@@ -105,13 +105,9 @@ def main(argv=None):
             return relative_l2(np.asarray(ref["s"]), np.asarray(ref["f"]), np.asarray(r["s"]), np.asarray(r["f"]))
 
         def shift(r, ref):
-            """The time shift ds (in tau_c) that brings r closest to ref (r's clock + ds) and that L2:
-            a run that touches early in effect has ds > 0."""
             if ref is None or r is ref:
                 return None, None
-            return min(((relative_l2(np.asarray(ref["s"]), np.asarray(ref["f"]), np.asarray(r["s"]) + ds,
-                                     np.asarray(r["f"])), float(ds)) for ds in np.arange(-0.1, 0.1001, 0.005)),
-                       key=lambda t: t[0])[::-1]
+            return best_time_shift(np.asarray(ref["s"]), np.asarray(ref["f"]), np.asarray(r["s"]), np.asarray(r["f"]))
         rows = []
         for r in sorted(fes, key=lambda r: r["cells"]) + sorted(base, key=lambda r: r["resolution"]):
             fm_i = int(np.argmax(r["f"]))

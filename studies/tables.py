@@ -255,14 +255,14 @@ def variants():
               f"{r['steps']} |")
 
 
-def peaks(coarse_name="peaks_res12_sweep.json", fine_name="peaks_res24_sweep.json", crit_name="critical_res12.json"):
+def peaks():
     """The 5 % rule's verdict and the rule-free late-hill depth at resolution 12 against 24."""
-    a, b = load(coarse_name), load(fine_name)
+    a, b = load("peaks_res12_sweep.json"), load("peaks_res24_sweep.json")
     if not a:
         return
     fine = {round(r["velocity_nd"], 6): r for r in (b or {}).get("runs", [])}
     coarse = {round(r["velocity_nd"], 6): r for r in a["runs"]}
-    crit = load(crit_name) if crit_name else None
+    crit = load("critical_res12.json")
     for r in (crit or {}).get("runs", []):
         coarse.setdefault(round(r["velocity_nd"], 6), r)
 

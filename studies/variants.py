@@ -119,10 +119,20 @@ def spread_contact(radius: float):
     x_min = wp.constant(1e-3)
 
     @wp.func
-    def bstiff(g: float, g_hat: float, kappa: float):
+    def barrier(g: float, g_hat: float, kappa: float):
+        """(force, energy, stiffness) of the barrier of kernels/contact.py at height g (g < g_hat),
+        with its linear continuation below x_min g_hat."""
         r = wp.max(g / g_hat, x_min)
         om = 1.0 - r
-        return kappa * (4.0 * om / r + om * om / (r * r) - 2.0 * wp.log(r))
+        lr = wp.log(r)
+        fz = kappa * g_hat * (om * om / r - 2.0 * om * lr)
+        u = -kappa * g_hat * g_hat * om * om * lr
+        kk = kappa * (4.0 * om / r + om * om / (r * r) - 2.0 * lr)
+        if g < x_min * g_hat:
+            dg = x_min * g_hat - g
+            u = u + fz * dg + 0.5 * kk * dg * dg
+            fz = fz + kk * dg
+        return wp.vec3(fz, u, kk)
 
     @wp.kernel
     def patch_force(x: wp.array(dtype=wp.vec3), sidx: wp.array(dtype=wp.int32), off: wp.array(dtype=wp.int32),
@@ -133,23 +143,12 @@ def spread_contact(radius: float):
         for k in range(off[p], off[p + 1]):
             g += w[k] * x[nbr[k]][2]
         pg[p] = g
-        fz = float(0.0)
-        u = float(0.0)
-        kk = float(0.0)
+        b = wp.vec3(0.0, 0.0, 0.0)
         if g < g_hat:
-            r = wp.max(g / g_hat, x_min)
-            om = 1.0 - r
-            lr = wp.log(r)
-            fz = kappa * g_hat * (om * om / r - 2.0 * om * lr)
-            u = -kappa * g_hat * g_hat * om * om * lr
-            kk = bstiff(g, g_hat, kappa)
-            if g < x_min * g_hat:
-                dg = x_min * g_hat - g
-                u = u + fz * dg + 0.5 * kk * dg * dg
-                fz = fz + kk * dg
-        pf[p] = fz
-        pk[p] = kk
-        e_c[sidx[p]] = u
+            b = barrier(g, g_hat, kappa)
+        pf[p] = b[0]
+        pk[p] = b[2]
+        e_c[sidx[p]] = b[1]
 
     @wp.kernel
     def apply_ground(x: wp.array(dtype=wp.vec3), v: wp.array(dtype=wp.vec3), inv_mass: wp.array(dtype=float),
@@ -178,20 +177,16 @@ def spread_contact(radius: float):
             g = x[i][2]
             if g < 2.0 * g_hat and vz < 0.0:
                 wp.atomic_min(dt_next, 0, 0.5 * wp.max(g, x_min * g_hat) / (-vz))
-            u = float(0.0)
+            b = wp.vec3(0.0, 0.0, 0.0)
             if g < g_hat:
-                r = wp.max(g / g_hat, x_min)
-                om = 1.0 - r
-                lr = wp.log(r)
-                fz = kappa * g_hat * (om * om / r - 2.0 * om * lr)
-                u = -kappa * g_hat * g_hat * om * om * lr
-                wp.atomic_min(dt_next, 0, safety * 2.0 / wp.sqrt(w2_el[0] + 4.0 * bstiff(g, g_hat, kappa) * inv_mass[i]))
-            e_c[i] = u
+                b = barrier(g, g_hat, kappa)
+                wp.atomic_min(dt_next, 0, safety * 2.0 / wp.sqrt(w2_el[0] + 4.0 * b[2] * inv_mass[i]))
+            fz = b[0]
+            e_c[i] = b[1]
         if fz != 0.0:
             f[i] = f[i] + wp.vec3(0.0, 0.0, fz)
             wp.atomic_add(ground_force, slot, fz)
         fn[i] = fz
-
 
     class SpreadGround(T.GroundContactTerm):
         def __init__(self, model, *a, **k):

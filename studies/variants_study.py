@@ -65,16 +65,16 @@ def run(job):
 
 
 def score(d, fe, ref):
-    from gelparticles.analysis import relative_l2
+    from gelparticles.analysis import best_time_shift, relative_l2
     s, fr = fe["s"], fe["f"]
     g = np.interp(s, d["s"], d["f"], left=0.0, right=0.0)
     den = np.trapezoid(fr**2, s)
     parts = [float(np.sqrt(np.trapezoid(np.where((s >= a) & (s < b), (g - fr) ** 2, 0.0), s) / den)) for a, b in WINDOWS]
     mid = (s > 1.0) & (s < 3.0)
-    best = min(((relative_l2(s, fr, d["s"] + ds, d["f"]), float(ds)) for ds in np.arange(-0.1, 0.1001, 0.005)))
+    shift, l2_shifted = best_time_shift(s, fr, d["s"], d["f"])
     summ = d["summary"]
     return {"l2_to_fe": relative_l2(s, fr, d["s"], d["f"]), "l2_to_fe_windows": parts,
-            "mean_error_1_3": float(np.mean((g - fr)[mid])), "time_shift_to_fe_nd": best[1], "l2_to_fe_shifted": best[0],
+            "mean_error_1_3": float(np.mean((g - fr)[mid])), "time_shift_to_fe_nd": shift, "l2_to_fe_shifted": l2_shifted,
             "l2_to_ref": relative_l2(ref["s"], ref["f"], d["s"], d["f"]), "f_max_nd": float(np.max(d["f"])),
             "n_peaks": summ["n_peaks"], "classification": summ["classification"], "restitution": summ["restitution"],
             "energy_error": summ["energy_error"], "steps": summ["steps"], "wall_s": summ["wall_time_s"],

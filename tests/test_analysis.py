@@ -101,3 +101,25 @@ def test_late_hill_is_the_dip_of_two_hills():
     assert t == pytest.approx(2.0, abs=1e-3) and d == pytest.approx(0.5, abs=2e-3)
     fall = np.clip(1 - s / 4, 0, None) + 0.02 * np.sin(2 * np.pi * s / 0.3)
     assert late_hill(s, fall)[1] < 0.05
+
+
+def test_best_time_shift_finds_a_known_shift():
+    # a pulse exp(-((t - 1)/0.2)^2) moved 0.03 earlier: the shift that undoes it is +0.03 (grid
+    # 0.005), and the L2 after it is the interpolation error only (< 1e-3)
+    from gelparticles.analysis import best_time_shift
+    t = np.linspace(0, 3, 3001)
+    ds, l2 = best_time_shift(t, np.exp(-((t - 1) / 0.2) ** 2), t, np.exp(-((t - 0.97) / 0.2) ** 2))
+    assert ds == pytest.approx(0.03, abs=1e-9) and l2 < 1e-3
+
+
+def test_ripple_rms_of_a_sine():
+    # a sine of amplitude a and period 0.01 under a 0.05 window averages out; with a 0.001 window
+    # it passes (rms a/sqrt(2)); a smooth ramp alone gives ~0 against the 0.5 window (the record
+    # starts at t = -1, so neither window reaches its edge on 0.2 < t < 2)
+    from gelparticles.analysis import ripple_rms
+    t = np.linspace(-1, 3, 40001)
+    base = 1 + 0.1 * t
+    a = 0.2
+    assert ripple_rms(t, base) < 1e-3
+    assert ripple_rms(t, base + a * np.sin(2 * np.pi * t / 0.01), window=0.001) == pytest.approx(a / np.sqrt(2), rel=0.05)
+    assert ripple_rms(t, base + a * np.sin(2 * np.pi * t / 0.01), window=0.05) < 0.01

@@ -177,10 +177,8 @@ def test_elastic_landings_on_the_barrier_ripple_inelastic_ones_on_the_constraint
     # the same interval is the same within 1 % (the impulse does not depend on the contact model).
     def ripple(r):
         s, f = r.s - r.touch_time_nd, r.force_nd
-        s1, f1 = analysis.smooth(s, f, 0.05)
         s2, f2 = analysis.smooth(s, f, 0.5)
-        m = (s1 > 0.2) & (s1 < 2.0)
-        return float(np.sqrt(np.mean((f1 - np.interp(s1, s2, f2))[m] ** 2))), float(np.mean(np.interp(s1, s2, f2)[m]))
+        return analysis.ripple_rms(s, f), float(np.mean(f2[(s2 > 0.2) & (s2 < 2.0)]))
     rb, mb = ripple(simulate(make_scene(impact__velocity_ratio=0.8, lattice__resolution=8)))
     rc, mc = ripple(simulate(make_scene(impact__velocity_ratio=0.8, lattice__resolution=8, ground__contact="constraint")))
     assert rc < 0.65 * rb
