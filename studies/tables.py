@@ -236,22 +236,32 @@ def contact_layer():
 
 
 def variants():
-    """Discretisation variants at one resolution against the FE reference and the finest particle run."""
-    d = load("variants_v0.8.json")
-    if not d:
-        return
+    """Discretisation variants at one resolution against the FE reference and the finest particle run
+    (V/Vc = 0.8, then the subset run at 0.26)."""
+    for k, name in enumerate(("variants_v0.8.json", "variants_v0.26.json")):
+        d = load(name)
+        if d:
+            if k:
+                print()
+            print(f"V/Vc = {d['velocity_nd']:g} (`docs/data/{name}`):")
+            print()
+            variants_table(d)
+
+
+def variants_table(d):
     w = d["windows_nd"]
     heads = " | ".join(f"s {a:g}-{b:g}" if b < 90 and a > -1 else (f"s < {b:g}" if a <= -1 else f"s > {a:g}") for a, b in w)
     print(f"| variant (resolution {d['resolution']}) | change | L2 to FE {d['fe_cells']} cells | {heads} | mean error 1 < s < 3 [Fc] | "
-          f"best shift [tau_c] | L2 after it | L2 to res {d['reference_resolution']} | peaks | restitution | energy error | steps |")
-    print("|---|---|---|" + "---|" * len(w) + "---|---|---|---|---|---|---|---|")
+          f"best shift [tau_c] | L2 after it | L2 to res {d['reference_resolution']} | impulse lead by s = 1 | peaks | restitution | "
+          "energy error | steps |")
+    print("|---|---|---|" + "---|" * len(w) + "---|---|---|---|---|---|---|---|---|")
     for r in d["rows"]:
         if "error" in r:
-            print(f"| {r['variant']} | {r['change']} | failed: {' '.join(r['error'])} |" + " |" * (len(w) + 9))
+            print(f"| {r['variant']} | {r['change']} | failed: {' '.join(r['error'])} |" + " |" * (len(w) + 10))
             continue
         print(f"| {r['variant']} | {r['change']} | {r['l2_to_fe']:.3f} | " + " | ".join(f"{x:.3f}" for x in r["l2_to_fe_windows"]) +
               f" | {r['mean_error_1_3']:+.3f} | {f(r['time_shift_to_fe_nd'], '{:+.3f}')} | {f(r['l2_to_fe_shifted'], '{:.3f}')} | "
-              f"{r['l2_to_ref']:.3f} | {f(r['n_peaks'], '{}')} | {r['restitution']:.3f} | {f(r['energy_error'], '{:.1e}')} | "
+              f"{r['l2_to_ref']:.3f} | {f(r.get('impulse_lead'), '{:+.3f}')} | {f(r['n_peaks'], '{}')} | {r['restitution']:.3f} | {f(r['energy_error'], '{:.1e}')} | "
               f"{r['steps']} |")
 
 

@@ -3,6 +3,9 @@
     python studies/variants.py thin-skin SCENE OUT.npz [--skin 0.5] [--set key=value ...]
     python studies/variants.py mass-shift SCENE OUT.npz [--mass-fraction 0.25] [--set key=value ...]
     python studies/variants.py spread-contact SCENE OUT.npz [--spread 1.2] [--set key=value ...]
+    python studies/variants.py bulk-viscosity SCENE OUT.npz [--coefficient 0.3] [--compression-only] [--set ...]
+    python studies/variants.py constraint-height SCENE OUT.npz [--height 0.3] [--set ...]
+    python studies/variants.py hold-contact SCENE OUT.npz [--height 0.5] [--set ...]
 
 Each runs one scene like studies/curve.py (same OUT.npz) with the package's point set or masses
 replaced for this process only:
@@ -21,6 +24,15 @@ replaced for this process only:
   contact patches, so the force is its exact gradient and the run conserves energy. Interior
   particles keep their own barrier. (A float32 prototype with its own warp kernels, for this study
   only: the package's kernels live in kernels/.)
+* ``bulk-viscosity``: the Kelvin-Voigt term replaced by a volumetric viscosity zeta = ``--coefficient``
+  rho c_d h (Cauchy stress zeta tr(D) I: it damps only changes of volume, which the nearly
+  incompressible gel hardly makes, and it vanishes with h like the artificial viscosity of shock
+  codes). ``--also-bulk-viscosity C`` adds it to any other variant. Its step is not bounded for the
+  viscosity: at V/Vc = 2.5 it runs into the energy guard.
+* ``constraint-height``: ``ground.contact = constraint`` with the plane of the particle centres at
+  ``--height`` h instead of h/2.
+* ``hold-contact``: the constraint, but a particle that has landed is held on the plane (pulled back
+  as well as pushed) while the ball's momentum points down; unilateral again once it points up.
 
 docs/convergence.md ("The contact layer") records what they gave.
 """
@@ -232,18 +244,144 @@ def spread_contact(radius: float):
     return []
 
 
+def bulk_viscosity(coefficient: float, compression_only: bool = False):
+    """Replace the Kelvin-Voigt term by a bulk (volumetric) viscosity zeta = coefficient rho c_d h:
+    Cauchy stress zeta tr(D) I, tr(D) = tr(dF/dt F^-1), first Piola-Kirchhoff J zeta tr(D) F^-T.
+    Needs material.viscosity > 0 in the scene (any value: it only switches the term on)."""
+    import warp as wp
+
+    import gelparticles.terms as T
+    from gelparticles.materials import wave_speeds
+
+    @wp.kernel
+    def bulk_stress(v: wp.array(dtype=wp.vec3), X: wp.array(dtype=wp.vec3), offsets: wp.array(dtype=wp.int32),
+                    nbrs: wp.array(dtype=wp.int32), wvol: wp.array(dtype=float), Kinv: wp.array(dtype=wp.mat33),
+                    F: wp.array(dtype=wp.mat33), zeta: float, only_comp: int, Av: wp.array(dtype=wp.mat33)):
+        i = wp.tid()
+        S = wp.mat33()
+        for k in range(offsets[i], offsets[i + 1]):
+            j = nbrs[k]
+            S += wvol[k] * wp.outer(v[j] - v[i], X[j] - X[i])
+        dF = S * Kinv[i]
+        Fi = F[i]
+        J = wp.determinant(Fi)
+        Finv = wp.inverse(Fi)
+        trD = wp.trace(dF * Finv)
+        if only_comp == 1 and trD > 0.0:
+            trD = 0.0
+        Av[i] = (J * zeta * trD) * wp.transpose(Finv) * Kinv[i]
+
+    class BulkViscosity(T.ViscosityTerm):
+        def __init__(self, model, eta_v, elastic):
+            super().__init__(model, eta_v, elastic)
+            c_d = wave_speeds(model.youngs_modulus, model.density, model.poissons_ratio)[0]
+            self.zeta = coefficient * model.density * c_d * model.spacing
+            print(f"bulk-viscosity: zeta = {self.zeta:.4g} Pa s (c_d = {c_d:.4g} m/s)", file=sys.stderr)
+
+        def apply(self, model, state, slot=0):
+            wp.launch(bulk_stress, model.count, device=model.device,
+                      inputs=[state.v, model.X, model.offsets, model.nbrs, model.wvol, model.Kinv,
+                              self.elastic_term.F, float(self.zeta), int(compression_only)], outputs=[self.Bv])
+            wp.launch(self.k.visc_force, model.count, device=model.device,
+                      inputs=[model.X, model.offsets, model.nbrs, model.wvol, model.vol, self.Bv], outputs=[state.f])
+
+    T.ViscosityTerm = BulkViscosity
+    return ["material.viscosity=1e-9"]
+
+
+def constraint_height(height: float):
+    """ground.contact = constraint with the plane of the particle centres at ``height`` h (0.5 in
+    the package)."""
+    import gelparticles.terms as T
+    init = T.GroundConstraintTerm.__init__
+
+    def shifted(self, model, *a, **k):
+        init(self, model, *a, **k)
+        self.z0 = height * model.spacing
+
+    T.GroundConstraintTerm.__init__ = shifted
+    return ["ground.contact=constraint"]
+
+
+def hold_contact(height: float = 0.5):
+    """ground.contact = constraint, but a particle that has landed is held on the plane (pulled
+    back as well as pushed) while the ball's momentum still points down; once it points up, the
+    constraint is unilateral again. Prints the largest share of pull in the held reaction."""
+    import warp as wp
+
+    import gelparticles.terms as T
+
+    @wp.kernel
+    def momentum(v: wp.array(dtype=wp.vec3), mass: wp.array(dtype=float), pz: wp.array(dtype=float)):
+        i = wp.tid()
+        wp.atomic_add(pz, 0, mass[i] * v[i][2])
+
+    @wp.kernel
+    def hold(x: wp.array(dtype=wp.vec3), v: wp.array(dtype=wp.vec3), mass: wp.array(dtype=float), z0: float,
+             dt: wp.array(dtype=float), slot: int, pz: wp.array(dtype=float), landed: wp.array(dtype=wp.int32),
+             f: wp.array(dtype=wp.vec3), fn: wp.array(dtype=float), e_c: wp.array(dtype=float),
+             ground_force: wp.array(dtype=float), pull: wp.array(dtype=float)):
+        i = wp.tid()
+        h = dt[0]
+        lam = mass[i] * ((z0 - x[i][2]) / h - v[i][2]) / h - f[i][2]
+        fz = float(0.0)
+        if lam > 0.0:
+            fz = lam
+            landed[i] = 1
+        elif landed[i] == 1 and pz[0] < 0.0:
+            fz = lam
+            wp.atomic_add(pull, slot, -lam)
+        if fz != 0.0:
+            f[i] = f[i] + wp.vec3(0.0, 0.0, fz)
+            wp.atomic_add(ground_force, slot, fz)
+        fn[i] = fz
+        e_c[i] = 0.0
+
+    init = T.GroundConstraintTerm.__init__
+
+    class Held(T.GroundConstraintTerm):
+        def __init__(self, model, *a, **k):
+            init(self, model, *a, **k)
+            self.z0 = height * model.spacing
+            self.pz = wp.zeros(1, dtype=float, device=model.device)
+            self.landed = wp.zeros(model.count, dtype=wp.int32, device=model.device)
+            self.pull = wp.zeros(len(self.ground_force), dtype=float, device=model.device)
+            self.max_share = 0.0
+
+        def apply(self, model, state, slot=0):
+            self.pz.zero_()
+            wp.launch(momentum, model.count, device=model.device, inputs=[state.v, model.mass], outputs=[self.pz])
+            wp.launch(hold, model.count, device=model.device,
+                      inputs=[state.x, state.v, model.mass, float(self.z0), self.control.dt, int(slot), self.pz, self.landed],
+                      outputs=[state.f, self.fn, self.energy, self.ground_force, self.pull])
+
+    T.GroundConstraintTerm = Held
+    return ["ground.contact=constraint"]
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    p.add_argument("variant", choices=["thin-skin", "mass-shift", "spread-contact"])
+    p.add_argument("variant", choices=["thin-skin", "mass-shift", "spread-contact", "bulk-viscosity",
+                                      "constraint-height", "hold-contact"])
     p.add_argument("scene")
     p.add_argument("out")
     p.add_argument("--skin", type=float, default=0.5)
     p.add_argument("--mass-fraction", type=float, default=0.25)
     p.add_argument("--spread", type=float, default=1.2, help="patch radius of spread-contact, in h")
+    p.add_argument("--coefficient", type=float, default=0.3, help="bulk-viscosity: zeta / (rho c_d h)")
+    p.add_argument("--compression-only", action="store_true")
+    p.add_argument("--height", type=float, default=0.5, help="constraint-height: plane of the centres, in h")
+    p.add_argument("--also-bulk-viscosity", type=float, default=0.0,
+                   help="add the bulk viscosity of bulk-viscosity with this coefficient to any variant")
     p.add_argument("--set", action="append", default=[])
     a = p.parse_args(argv)
     extra = {"thin-skin": lambda: thin_skin(a.skin), "mass-shift": lambda: mass_shift(a.mass_fraction),
-             "spread-contact": lambda: spread_contact(a.spread)}[a.variant]()
+             "spread-contact": lambda: spread_contact(a.spread),
+             "bulk-viscosity": lambda: bulk_viscosity(a.coefficient, a.compression_only),
+             "constraint-height": lambda: constraint_height(a.height),
+             "hold-contact": lambda: hold_contact(a.height)}[a.variant]()
+    if a.also_bulk_viscosity > 0 and a.variant != "bulk-viscosity":
+        extra += bulk_viscosity(a.also_bulk_viscosity, a.compression_only)
     import curve
     sets = [x for s in a.set + extra for x in ("--set", s)]
     return curve.main([a.scene, a.out] + sets)

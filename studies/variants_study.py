@@ -13,7 +13,9 @@ otherwise, 0.33 tau_c window, every curve on the clock of the undeformed sphere'
 Rows: relative L2 of the smoothed F(t) to the FE reference (total and over the windows
 s < 0.3, 0.3-1, 1-2, 2-3, > 3), the mean signed error over 1 < s < 3, the time shift that brings
 the curve closest to the FE reference and the L2 after it, the L2 to the finest particle run, the
-5 % rule's peak count, restitution, energy error, steps and wall time.
+5 % rule's peak count, restitution, energy error, steps and wall time, and the impulse lead: the
+largest excess of the cumulative impulse int F ds over the FE reference's for s <= 1, as a fraction
+of the whole impulse (how much momentum the contact layer takes out too early).
 """
 from __future__ import annotations
 
@@ -48,6 +50,12 @@ VARIANTS = [
     ("constraint + mass shift 0.25", "both", "mass-shift", ["--mass-fraction", "0.25"], ["ground.contact=constraint"]),
     ("spread contact 1.2", "barrier on the mean height of a 1.2 h surface patch", "spread-contact", ["--spread", "1.2"], []),
     ("spread contact 1.8", "barrier on the mean height of a 1.8 h surface patch", "spread-contact", ["--spread", "1.8"], []),
+    ("bulk viscosity 0.3", "volumetric viscosity 0.3 rho c_d h", "bulk-viscosity", ["--coefficient", "0.3"], []),
+    ("constraint + bulk viscosity 0.3", "both", "bulk-viscosity", ["--coefficient", "0.3"], ["ground.contact=constraint"]),
+    ("constraint at 0.3 h", "constraint plane of the centres at 0.3 h (0.5 h in the package)", "constraint-height",
+     ["--height", "0.3"], []),
+    ("constraint held while descending", "a landed particle is held on the plane (pulled too) while the ball's momentum "
+     "points down", "hold-contact", [], []),
 ]
 
 
@@ -61,7 +69,22 @@ def run(job):
     if p.returncode != 0 or not out.exists():
         return name, None, (p.stderr or p.stdout).strip().splitlines()[-1:]
     d = np.load(out)
-    return name, {k: d[k] for k in ("s", "f")} | {"summary": json.loads(str(d["summary"]))}, None
+    return name, {k: d[k] for k in ("s", "f", "s_raw", "f_raw")} | {"summary": json.loads(str(d["summary"]))}, None
+
+
+def impulse(s, f):
+    """Cumulative impulse int_0^s F ds' [Fc tau_c] of a raw record."""
+    return np.concatenate([[0.0], np.cumsum(0.5 * (f[1:] + f[:-1]) * np.diff(s))])
+
+
+def impulse_lead(d, fe, until=1.0):
+    """Largest lead of the cumulative impulse over the FE reference's for s <= until, as a fraction
+    of the FE reference's whole impulse (M (1 + e) V): how much momentum the contact layer takes
+    out too early."""
+    s = fe["s_raw"][fe["s_raw"] <= until]
+    i_fe = impulse(fe["s_raw"], fe["f_raw"])
+    mine = np.interp(s, d["s_raw"], impulse(d["s_raw"], d["f_raw"]), left=0.0)
+    return float(np.max(mine - i_fe[: len(s)]) / i_fe[-1])
 
 
 def score(d, fe, ref):
@@ -73,7 +96,8 @@ def score(d, fe, ref):
     mid = (s > 1.0) & (s < 3.0)
     shift, l2_shifted = best_time_shift(s, fr, d["s"], d["f"])
     summ = d["summary"]
-    return {"l2_to_fe": relative_l2(s, fr, d["s"], d["f"]), "l2_to_fe_windows": parts,
+    lead = impulse_lead(d, fe) if "s_raw" in d else None
+    return {"impulse_lead": lead, "l2_to_fe": relative_l2(s, fr, d["s"], d["f"]), "l2_to_fe_windows": parts,
             "mean_error_1_3": float(np.mean((g - fr)[mid])), "time_shift_to_fe_nd": shift, "l2_to_fe_shifted": l2_shifted,
             "l2_to_ref": relative_l2(ref["s"], ref["f"], d["s"], d["f"]), "f_max_nd": float(np.max(d["f"])),
             "n_peaks": summ["n_peaks"], "classification": summ["classification"], "restitution": summ["restitution"],
@@ -88,19 +112,25 @@ def main(argv=None):
     p.add_argument("--velocity-ratio", dest="velocity", type=float, default=0.8)
     p.add_argument("--resolution", type=int, default=12)
     p.add_argument("--workers", type=int, default=2)
+    p.add_argument("--only", default="", help="comma-separated variant names: run only these, and replace or add "
+                                                 "their rows in an existing --json file")
     p.add_argument("--json", required=True)
     a = p.parse_args(argv)
+    only = [x.strip() for x in a.only.split(",") if x.strip()]
+    unknown = [x for x in only if x not in [v[0] for v in VARIANTS]]
+    if unknown:
+        p.error(f"--only: unknown variant(s) {unknown}; known: {[v[0] for v in VARIANTS]}")
     fe, ref = np.load(a.fe), np.load(a.ref)
     fe_summary, ref_summary = json.loads(str(fe["summary"])), json.loads(str(ref["summary"]))
     rows = [{"variant": "FE reference", "change": f"{fe_summary.get('cells')} cells"} | score(
-        {"s": fe["s"], "f": fe["f"], "summary": {"n_peaks": None, "classification": None, "steps": fe_summary["steps"],
+        {"s": fe["s"], "f": fe["f"], "s_raw": fe["s_raw"], "f_raw": fe["f_raw"], "summary": {"n_peaks": None, "classification": None, "steps": fe_summary["steps"],
                                                  "restitution": fe_summary["restitution"], "energy_error": fe_summary["energy_error"],
                                                  "wall_time_s": fe_summary["wall_s"], "particles": None}}, fe, ref)
             | {"time_shift_to_fe_nd": None, "l2_to_fe_shifted": None}]
     rows.append({"variant": "finest particle run", "change": f"resolution {ref_summary['resolution']}"} | score(
-        {"s": ref["s"], "f": ref["f"], "summary": ref_summary}, fe, ref))
+        {"s": ref["s"], "f": ref["f"], "s_raw": ref["s_raw"], "f_raw": ref["f_raw"], "summary": ref_summary}, fe, ref))
     with tempfile.TemporaryDirectory() as tmp, ThreadPoolExecutor(max_workers=a.workers) as ex:
-        jobs = [(n, r, fl, ov, a.velocity, a.resolution, tmp) for n, _, r, fl, ov in VARIANTS]
+        jobs = [(n, r, fl, ov, a.velocity, a.resolution, tmp) for n, _, r, fl, ov in VARIANTS if not only or n in only]
         for name, d, err in ex.map(run, jobs):
             change = next(c for n, c, *_ in VARIANTS if n == name)
             if d is None:
@@ -114,6 +144,13 @@ def main(argv=None):
     report = {"scene": SCENE.name, "velocity_nd": a.velocity, "resolution": a.resolution, "smoothing_nd": 0.33,
               "fe_cells": fe_summary.get("cells"), "reference_resolution": ref_summary.get("resolution"),
               "windows_nd": WINDOWS, "rows": rows}
+    old = Path(a.json)
+    if only and old.exists():
+        prev = json.loads(old.read_text())
+        if (prev.get("velocity_nd"), prev.get("resolution")) == (a.velocity, a.resolution):
+            mine = {r["variant"]: r for r in rows}
+            kept = [mine.pop(r["variant"], r) for r in prev["rows"]]
+            report["rows"] = kept + list(mine.values())
     Path(a.json).parent.mkdir(parents=True, exist_ok=True)
     Path(a.json).write_text(json.dumps(report, indent=1))
 
