@@ -8,7 +8,8 @@ from the measured frequency gives.
 ``ratios`` steps a default A10B4 scene with the package's bound and, at the times ``--at`` (tau_c),
 prints the elastic part of the bound, w2_el = omega_0^2 max(1, sigma_1 sigma_2)^2, against the
 largest eigenvalue of M^-1 K of the elastic terms at the current state (K by finite differences of
-the force, ARPACK's Lanczos, as at build time).
+the force, ARPACK's Lanczos, as at build time), and the last estimate of ``--iterations`` power
+iterations run every ``--every`` steps (warm-started) against it.
 
 ``run`` replaces the elastic part of the bound, every ``--every`` steps, by ``--margin`` x the
 measured largest eigenvalue (never below the value at rest) and lets it grow with max(1, sigma_1
@@ -89,19 +90,23 @@ def ratios(a):
     sim = build(sc)
     st = Stepper(sim)
     est = Estimator(sim, "lanczos", 0)
-    tau, t, k = sc.scales.time, 0.0, 0
+    power = Estimator(sim, "power", a.iterations)
+    tau, t, k, lam_p = sc.scales.time, 0.0, 0, float("nan")
     at = [float(x) for x in a.at.split(",")]
-    print(f"omega_0^2 at rest {sim.lam_bands[0]:.4g} 1/s^2")
-    print("| s | w2_el (bound) [1/s^2] | largest eigenvalue now [1/s^2] | bound / largest | max sigma_1 sigma_2 |")
-    print("|---|---|---|---|---|")
+    print(f"omega_0^2 at rest {sim.lam_bands[0]:.4g} 1/s^2; power estimate: {a.iterations} iterations every {a.every} steps")
+    print("| s | w2_el (bound) [1/s^2] | largest eigenvalue now [1/s^2] | bound / largest | power estimate / largest | "
+          "max sigma_1 sigma_2 |")
+    print("|---|---|---|---|---|---|")
     for i in range(10**7):
+        if i % a.every == 0 and i > 0:
+            lam_p = power(sim.state.x.numpy().astype(float))
         st.step(i % 256, i)
         t += float(sim.control.dt.numpy()[0])
         if t / tau >= at[k]:
             w2 = float(sim.control.w2_el.numpy()[0])
             lam = est(sim.state.x.numpy().astype(float))
-            print(f"| {t / tau:.2f} | {w2:.3g} | {lam:.3g} | {w2 / lam:.2f} | {float(sim.elastic.s_max.numpy()[0]):.2f} |",
-                  flush=True)
+            print(f"| {t / tau:.2f} | {w2:.3g} | {lam:.3g} | {w2 / lam:.2f} | {lam_p / lam:.2f} | "
+                  f"{float(sim.elastic.s_max.numpy()[0]):.2f} |", flush=True)
             k += 1
             if k == len(at):
                 return 0
