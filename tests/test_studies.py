@@ -122,6 +122,45 @@ def test_discretisation_variants_keep_mass_and_momentum(tmp_path, variant):
     assert s["energy_error"] < 5e-3
 
 
+@pytest.mark.parametrize("variant,extra", [
+    ("bulk-viscosity", ["--coefficient", "0.3"]),
+    ("constraint-height", ["--height", "0.3"]),
+    ("hold-contact", []),
+])
+def test_contact_and_viscosity_variants_keep_momentum_and_never_gain_energy(tmp_path, variant, extra):
+    # the internal forces of every variant are equal and opposite (the viscous force has the elastic
+    # assembly; the constraints act only between a particle and the ground), so the impulse law
+    # J = M (V_in + V_out) holds: impulse_nd = 1 + e to the accuracy of the recorded force (1e-3).
+    # The volumetric viscosity dissipates and the constraints stop landing particles inelastically:
+    # the total energy ends below its start and never rises above it by more than the integrator's
+    # error (1e-3 at this resolution, as for the conservative runs)
+    out = tmp_path / "v.npz"
+    p = subprocess.run([sys.executable, "-P", str(STUDIES / "variants.py"), variant, str(SCENES / "fig2c_A10B4_3.0ms.toml"),
+                        str(out), *extra, "--set", "lattice.resolution=5", "--set", "impact.velocity_ratio=0.5"],
+                       capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    import numpy as np
+    s = json.loads(str(np.load(out)["summary"]))
+    assert s["status"] == "completed"
+    assert s["impulse_nd"] == pytest.approx(1.0 + s["restitution"], abs=1e-3)
+    e = np.load(out)["energy"]
+    assert e.max() <= 1.0 + 1e-3
+    assert e[-1] < 1.0 - 1e-3
+
+
+def test_tracked_step_study_finds_the_bound_above_the_measured_frequency():
+    # studies/tracked_step.py ratios: the package's elastic bound omega_0^2 max(1, s1 s2)^2 must not
+    # fall below the largest eigenvalue of M^-1 K at the deformed state (ARPACK to 1e-3), or the
+    # default step would be unstable; 0.95 allows the eigen-solver's tolerance and the 4-step lag
+    # of the stiffening update
+    p = subprocess.run([sys.executable, "-P", str(STUDIES / "tracked_step.py"), "ratios", "--resolution", "4",
+                        "--velocity-ratio", "1.5", "--at", "0.4,0.8", "--every", "32"], capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    rows = [line.split("|") for line in p.stdout.splitlines() if line.startswith("| 0.")]
+    assert len(rows) == 2
+    assert all(float(r[4]) >= 0.95 for r in rows)
+
+
 def test_plot_curves(tmp_path):
     out = tmp_path / "c.npz"
     p = subprocess.run([sys.executable, "-P", str(STUDIES / "curve.py"), str(SCENES / "fig2c_A10B4_3.0ms.toml"), str(out),
