@@ -17,7 +17,8 @@ sigma_2)^2 in between, as the package's bound does. ``--estimate lanczos`` measu
 (a fixed start vector, so runs repeat), ``--estimate power`` with ``--iterations`` power iterations
 warm-started from the last estimate's vector (what a device kernel would do cheaply). The contact's
 step proposals read the same w2_el, so they relax with it; ``--contact-on-bound`` keeps them on the
-package's bound and applies the measured one to the global step only. It prints steps, energy error
+package's bound and applies the measured one to the global step only; ``--contact-safety`` sets the
+safety factor of the barrier's proposals (0.7 in the package). It prints steps, energy error
 and status; ``--out`` stores the energy and the step against time (.npz).
 
 A study prototype: the estimate runs on the host, between steps.
@@ -138,6 +139,14 @@ def run(a):
 
     if a.estimate != "none":
         Stepper.step = step
+    if a.contact_safety > 0:
+        import gelparticles.terms as T
+        init = T.GroundContactTerm.__init__
+
+        def stricter(self, *args, **kw):
+            init(self, *args, **kw)
+            self.safety = a.contact_safety
+        T.GroundContactTerm.__init__ = stricter
     sc = scene_for(a)
     r = simulate(sc)
     summ = r.summary()
@@ -158,6 +167,8 @@ def main(argv=None):
     p.add_argument("--every", type=int, default=64)
     p.add_argument("--margin", type=float, default=2.0)
     p.add_argument("--contact-on-bound", action="store_true")
+    p.add_argument("--contact-safety", type=float, default=0.0,
+                   help="the barrier's own safety factor in its step proposals (0: the package's 0.7)")
     p.add_argument("--out", default="")
     a = p.parse_args(argv)
     return ratios(a) if a.mode == "ratios" else run(a)
