@@ -254,7 +254,9 @@ def cmd_run(args) -> int:
         print(jsonout.dumps(summary))
     else:
         print(f"{scene.name}: {summary['status']}" + (f" ({res.status_message})" if res.status_message else ""))
-        print(f"  verdict: {summary['classification']}, {summary['n_peaks']} peak"
+        # the verdict is the peak count: `classification`'s shoulder is not resolution-independent
+        # (docs/reproducing.md), so it stays a label of the summary, not part of the verdict
+        print(f"  verdict: {summary['n_peaks']} peak"
               f"{'s' if summary['n_peaks'] != 1 else ''}, late hill {100 * summary['late_hill_prominence']:.1f} % "
               f"of max F; {summary['reliability']}: {summary['reliability_note']}")
         for k in SUMMARY_KEYS[1:]:

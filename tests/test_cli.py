@@ -78,6 +78,20 @@ def test_run_json_contract(tmp_path):
     assert d["late_hill_time_nd"] is None or d["late_hill_time_nd"] > 1.5
 
 
+def test_verdict_line_is_the_peak_count_not_the_shape_label(tmp_path):
+    # the verdict reports the 5 % rule's peak count; `shoulder` is not resolution-independent
+    # (docs/reproducing.md), so the classification is printed as a summary key only
+    p = run("run", "scenes/fig2a_A10B30_2.0ms.toml", "--set", "lattice.resolution=3", "--out", str(tmp_path / "a.h5"))
+    assert p.returncode == 0, p.stderr
+    verdict = [line for line in p.stdout.splitlines() if line.strip().startswith("verdict:")]
+    assert len(verdict) == 1
+    head = verdict[0].split(":", 1)[1].split(",")[0].strip()
+    n = int(head.split()[0])
+    assert head == f"{n} peak{'s' if n != 1 else ''}"
+    assert not any(w in verdict[0].split(";")[0] for w in ("single", "shoulder", "double"))
+    assert any(line.split()[:1] == ["classification"] for line in p.stdout.splitlines())
+
+
 def test_every_option_has_help_text():
     import argparse
 
