@@ -25,9 +25,12 @@ CONTACT_THRESHOLD = 0.01
 SUMMARY_KEYS = ("status", "velocity_nd", "peak_force_nd", "peak_force_raw_nd", "n_peaks", "peak_times_nd",
                 "peak_forces_nd", "classification", "late_hill_time_nd", "late_hill_prominence",
                 "contact_time_nd", "deformation_time_nd", "restitution", "alpha_min", "spreading_radius_max_nd",
-                "velocity_over_wave_speed", "impulse_nd", "energy_error", "min_J", "max_penetration_nd",
+                "velocity_over_wave_speed", "impulse_nd", "energy_error", "energy_dissipated_fraction", "min_J", "max_penetration_nd",
                 "particles", "bonds", "steps", "dt", "dt_initial", "resolution", "points", "poissons_ratio",
                 "touch_time_nd", "reliability", "reliability_note", "warnings", "wall_time_s")
+#: the energy column of a term that dissipates and accounts for it (the constraint ground): part of
+#: the total energy, so energy_error stays the integration error; energy_dissipated_fraction reports it
+DISSIPATED_COLUMN = "ground_dissipated_energy"
 #: plausible ball radii [m]: outside them a run warns (a gel ball of the paper is 1-5 cm)
 RADIUS_RANGE_M = (1e-3, 1.0)
 
@@ -42,7 +45,7 @@ STUDIED_DEFAULTS = {"lattice.points": "shells", "material.model": "neo-hookean",
 STUDIED_VARIANTS = {
     ("ground.contact", "constraint"): ("ground.contact = constraint: resolutions 12 and 24 give the same 5 % rule "
                                        "peak count on the grid V/Vc = 0.2-2.0 (not every orientation at 0.8), but "
-                                       "its landings lose energy (energy_error: 1-12 % in the studies)"),
+                                       "its landings lose energy (energy_dissipated_fraction: 1-12 % in the studies)"),
 }
 #: resolution from which the studies compare the particle F(t) with the continuum and resolution 24
 RELIABLE_RESOLUTION = 12
@@ -229,6 +232,8 @@ class Result:
             "velocity_over_wave_speed": self.params["velocity_over_wave_speed"],
             "impulse_nd": self.impulse() / (sc.mass * V),
             "energy_error": float(np.max(np.abs(e - e_ref)) / e_ref) if len(e) else float("nan"),
+            "energy_dissipated_fraction": (float(self.energies[DISSIPATED_COLUMN][-1] / e_ref)
+                                           if len(self.energies.get(DISSIPATED_COLUMN, ())) else 0.0),
             "min_J": float(self.min_J.min()) if len(self.min_J) else float("nan"),
             "max_penetration_nd": (float(max(0.0, 0.5 * self.params["lattice_spacing"] - np.min(self.min_z)) / R)
                                    if self.min_z is not None and len(self.min_z) else float("nan")),

@@ -292,9 +292,12 @@ class GroundConstraintTerm(GroundContactTerm):
     plane at the next step, so a particle that lands is stopped within one step (no contact spring,
     no stiffness of its own, no time-step limit; the kinetic energy of the landing particle's
     normal approach is lost, which vanishes as the surface meets the ground tangentially).
-    Same buffers as GroundContactTerm; its energy stays 0."""
+    Same buffers as GroundContactTerm; its energy column, ``ground_dissipated_energy`` [J], is the
+    energy the constraint has taken out so far (per particle, accumulated), so the total energy
+    stays conserved and ``energy_error`` measures the integration alone."""
 
     name = "ground"
+    energy_column = "ground_dissipated_energy"
     nominal_stiffness = 0.0
     working_stiffness = 0.0
 

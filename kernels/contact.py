@@ -107,17 +107,22 @@ def make(scalar, vec3, mat33):
         """Unilateral constraint z_i >= z0 [m] enforced one step ahead: the normal force [N]
         lambda_i = max(0, m [(z0 - z_i)/dt - v_z]/dt - f_z) is the least push that keeps the
         particle from going below z0 at the next drift (v holds the half-step velocity here and f the
-        other forces). Added to f, written to fn, summed into ground_force[slot]; no energy (e_c = 0)."""
+        other forces). Added to f, written to fn, summed into ground_force[slot].
+        e_c[i] accumulates the energy the constraint has taken from particle i [J]: minus its work
+        over the step it acts in, lambda dt (v_z + v_z') / 2 with v_z' = (z0 - z_i)/dt the velocity it
+        leaves (>= 0: the particle is stopped on the plane or slowed towards it; a particle stopped
+        from v_z in one step gives m v_z^2 / 2, its approach energy)."""
         i = wp.tid()
         h = dt[0]
-        lam = mass[i] * ((z0 - x[i][2]) / h - v[i][2]) / h - f[i][2]
+        z = x[i][2]
+        lam = mass[i] * ((z0 - z) / h - v[i][2]) / h - f[i][2]
         fz = zero
         if lam > zero:
             fz = lam
             f[i] = f[i] + vec3(zero, zero, fz)
             wp.atomic_add(ground_force, slot, fz)
+            e_c[i] = e_c[i] - lam * h * half * (v[i][2] + (z0 - z) / h)
         fn[i] = fz
-        e_c[i] = zero
 
     return {"ground_contact": ground_contact, "ground_friction": ground_friction,
             "ground_constraint": ground_constraint}

@@ -253,15 +253,15 @@ def variants_table(d):
     heads = " | ".join(f"s {a:g}-{b:g}" if b < 90 and a > -1 else (f"s < {b:g}" if a <= -1 else f"s > {a:g}") for a, b in w)
     print(f"| variant (resolution {d['resolution']}) | change | L2 to FE {d['fe_cells']} cells | {heads} | mean error 1 < s < 3 [Fc] | "
           f"best shift [tau_c] | L2 after it | L2 to res {d['reference_resolution']} | impulse lead by s = 1 | peaks | restitution | "
-          "energy error | steps |")
-    print("|---|---|---|" + "---|" * len(w) + "---|---|---|---|---|---|---|---|---|")
+          "energy error | energy the ground took | steps |")
+    print("|---|---|---|" + "---|" * len(w) + "---|---|---|---|---|---|---|---|---|---|")
     for r in d["rows"]:
         if "error" in r:
-            print(f"| {r['variant']} | {r['change']} | failed: {' '.join(r['error'])} |" + " |" * (len(w) + 10))
+            print(f"| {r['variant']} | {r['change']} | failed: {' '.join(r['error'])} |" + " |" * (len(w) + 11))
             continue
         print(f"| {r['variant']} | {r['change']} | {r['l2_to_fe']:.3f} | " + " | ".join(f"{x:.3f}" for x in r["l2_to_fe_windows"]) +
               f" | {r['mean_error_1_3']:+.3f} | {f(r['time_shift_to_fe_nd'], '{:+.3f}')} | {f(r['l2_to_fe_shifted'], '{:.3f}')} | "
-              f"{r['l2_to_ref']:.3f} | {f(r.get('impulse_lead'), '{:+.3f}')} | {f(r['n_peaks'], '{}')} | {r['restitution']:.3f} | {f(r['energy_error'], '{:.1e}')} | "
+              f"{r['l2_to_ref']:.3f} | {f(r.get('impulse_lead'), '{:+.3f}')} | {f(r['n_peaks'], '{}')} | {r['restitution']:.3f} | {f(r['energy_error'], '{:.1e}')} | {f(r.get('energy_dissipated_fraction'), '{:.1e}')} | "
               f"{r['steps']} |")
 
 
@@ -302,7 +302,7 @@ def peaks_constraint():
         if r is None:
             return "— | — | — | — | —"
         return (f"{r['classification']} | {r['n_peaks']} | {', '.join(f'{x:.2f}' for x in r['peak_times_nd'])} | "
-                f"{r['peak_force_nd']:.3g} | {100 * r['energy_error']:.1f} % ")
+                f"{r['peak_force_nd']:.3g} | {100 * r.get('energy_dissipated_fraction', r['energy_error']):.1f} % ")
     for r in sorted(a["runs"], key=lambda r: r["velocity_nd"]):
         print(f"| {r['velocity_nd']:.3g} | {cells(r)}| {cells(fine.get(round(r['velocity_nd'], 6)))}|")
 

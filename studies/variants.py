@@ -334,8 +334,8 @@ def hold_contact(height: float = 0.5):
         if fz != 0.0:
             f[i] = f[i] + wp.vec3(0.0, 0.0, fz)
             wp.atomic_add(ground_force, slot, fz)
+            e_c[i] = e_c[i] - fz * h * 0.5 * (v[i][2] + (z0 - x[i][2]) / h)   # as the package's constraint
         fn[i] = fz
-        e_c[i] = 0.0
 
     init = T.GroundConstraintTerm.__init__
 

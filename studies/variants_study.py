@@ -101,7 +101,8 @@ def score(d, fe, ref):
             "mean_error_1_3": float(np.mean((g - fr)[mid])), "time_shift_to_fe_nd": shift, "l2_to_fe_shifted": l2_shifted,
             "l2_to_ref": relative_l2(ref["s"], ref["f"], d["s"], d["f"]), "f_max_nd": float(np.max(d["f"])),
             "n_peaks": summ["n_peaks"], "classification": summ["classification"], "restitution": summ["restitution"],
-            "energy_error": summ["energy_error"], "steps": summ["steps"], "wall_s": summ["wall_time_s"],
+            "energy_error": summ["energy_error"], "energy_dissipated_fraction": summ.get("energy_dissipated_fraction"),
+            "steps": summ["steps"], "wall_s": summ["wall_time_s"],
             "particles": summ["particles"]}
 
 

@@ -163,9 +163,18 @@ def test_constraint_contact_balances_momentum_and_only_dissipates():
     assert r.impulse() == pytest.approx(r.scene.scales.mass * (r.scene.velocity + r.vz_cm[-1]), rel=0.01)
     h = r.scene.lattice_spacing
     assert r.min_z.min() > 0.5 * h - 1e-3 * h
+    # energy balance: kinetic + elastic + what the constraint took (its accumulated work, the
+    # ground_dissipated_energy column) is conserved to Verlet's O(dt^2) oscillation plus the error
+    # of the work's trapezoid rule over steps where the landing is not completed in one step
+    # (1.1e-3 measured here, 2.4e-4 for the barrier; the 4.6 % loss itself is 40x larger); what it
+    # took is positive and never decreases
     E = r.total_energy
-    assert np.max(E - E[0]) < 1e-3 * E[0]   # Verlet's O(dt^2) oscillation (1e-4 seen) on top of the loss
-    assert 0.0 < (E[0] - E[-1]) / E[0] < 0.2
+    lost = r.energy("ground_dissipated_energy")
+    assert np.max(np.abs(E - E[0])) < 2e-3 * E[0]
+    assert np.all(np.diff(lost) >= -1e-9 * E[0])
+    s = r.summary()
+    assert 0.02 < s["energy_dissipated_fraction"] < 0.2 and s["energy_error"] < 2e-3
+    assert s["energy_dissipated_fraction"] == pytest.approx(lost[-1] / (0.5 * r.scene.scales.mass * r.scene.velocity**2))
     assert r.vz_cm[-1] > 0
 
 
