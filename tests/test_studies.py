@@ -122,18 +122,20 @@ def test_discretisation_variants_keep_mass_and_momentum(tmp_path, variant):
     assert s["energy_error"] < 5e-3
 
 
-@pytest.mark.parametrize("variant,extra", [
-    ("bulk-viscosity", ["--coefficient", "0.3"]),
-    ("constraint-height", ["--height", "0.3"]),
-    ("hold-contact", []),
+@pytest.mark.parametrize("variant,extra,accounted", [
+    ("bulk-viscosity", ["--coefficient", "0.3"], False),
+    ("constraint-height", ["--height", "0.3"], True),
+    ("hold-contact", [], True),
 ])
-def test_contact_and_viscosity_variants_keep_momentum_and_never_gain_energy(tmp_path, variant, extra):
+def test_contact_and_viscosity_variants_keep_momentum_and_never_gain_energy(tmp_path, variant, extra, accounted):
     # the internal forces of every variant are equal and opposite (the viscous force has the elastic
     # assembly; the constraints act only between a particle and the ground), so the impulse law
     # J = M (V_in + V_out) holds: impulse_nd = 1 + e to the accuracy of the recorded force (1e-3).
-    # The volumetric viscosity dissipates and the constraints stop landing particles inelastically:
-    # the total energy ends below its start and never rises above it by more than the integrator's
-    # error (1e-3 at this resolution, as for the conservative runs)
+    # The volumetric viscosity dissipates: the total energy ends below its start and never rises
+    # above it by more than the integrator's error (1e-3 at this resolution, as for the
+    # conservative runs). The constraints stop landing particles inelastically and account for it
+    # (the ground_dissipated_energy column): the total with it stays within 2e-3 (the package's
+    # constraint test) while the accounted loss is larger than that
     out = tmp_path / "v.npz"
     p = subprocess.run([sys.executable, "-P", str(STUDIES / "variants.py"), variant, str(SCENES / "fig2c_A10B4_3.0ms.toml"),
                         str(out), *extra, "--set", "lattice.resolution=5", "--set", "impact.velocity_ratio=0.5"],
@@ -144,8 +146,12 @@ def test_contact_and_viscosity_variants_keep_momentum_and_never_gain_energy(tmp_
     assert s["status"] == "completed"
     assert s["impulse_nd"] == pytest.approx(1.0 + s["restitution"], abs=1e-3)
     e = np.load(out)["energy"]
-    assert e.max() <= 1.0 + 1e-3
-    assert e[-1] < 1.0 - 1e-3
+    if accounted:
+        assert np.max(np.abs(e - 1.0)) < 2e-3
+        assert s["energy_dissipated_fraction"] > 1e-2
+    else:
+        assert e.max() <= 1.0 + 1e-3
+        assert e[-1] < 1.0 - 1e-3
 
 
 def test_tracked_step_study_finds_the_bound_above_the_measured_frequency():
