@@ -76,8 +76,8 @@ def plot_result(res, path=None, ax=None, units: str = "nd"):
     ax.set_ylabel(yl)
     d = res.summary()
     ax.set_title(f"{res.scene.name}: V/Vc = {v:.3g}, resolution {res.scene.lattice.resolution}, "
-                 f"nu = {res.scene.poissons_ratio:.4g}\n{d['classification']} ({d['n_peaks']} peak"
-                 f"{'s' if d['n_peaks'] != 1 else ''}, {d['reliability']})", fontsize=9)
+                 f"nu = {res.scene.poissons_ratio:.4g}\n{d['n_peaks']} peak{'s' if d['n_peaks'] != 1 else ''}, "
+                 f"{d['reliability']} (shape: {d['classification']})", fontsize=9)
     ax.legend(fontsize=7)
     if own:
         fig.tight_layout()
@@ -127,8 +127,13 @@ def plot_file(res, path, snapshots=False, times=None, units: str = "nd"):
     ax2 = fig.add_subplot(nrow, 3, 2)
     E0 = 0.5 * res.scene.scales.mass * res.scene.velocity**2
     s_obs = res.t_obs / res.scene.scales.time
-    for y, lab in ((res.k_vertical, "K_alpha = sum m v_z^2/2"), (res.k_lateral, "K_beta = sum m (v_x^2+v_y^2)/2"),
-                   (res.elastic, "elastic"), (res.contact, "ground barrier"), (res.total_energy, "total")):
+    curves = [(res.k_vertical, "K_alpha = sum m v_z^2/2"), (res.k_lateral, "K_beta = sum m (v_x^2+v_y^2)/2"),
+              (res.elastic, "elastic")]
+    if "ground_dissipated_energy" in res.energies:       # the constraint ground: what its landings took
+        curves.append((res.energy("ground_dissipated_energy"), "taken by the ground (constraint)"))
+    else:
+        curves.append((res.contact, "ground barrier"))
+    for y, lab in curves + [(res.total_energy, "total")]:
         ax2.plot(s_obs, y / E0, label=lab)
     ax2.set_xlabel("t / tau_c")
     ax2.set_ylabel("energy / (M V^2 / 2)")
@@ -170,7 +175,7 @@ def plot_compare(a, b, path):
         s, f = res.smoothed_nd()
         d = res.summary()
         ax.plot(s - s0, f, lw=2, color=c, label=f"{name}: V/Vc {d['velocity_nd']:.3g}, resolution {d['resolution']}, "
-                                              f"{d['classification']}")
+                                              f"{d['n_peaks']} peak{'s' if d['n_peaks'] != 1 else ''}")
     ax.set_xlabel("t / tau_c (0: the undeformed sphere touches)")
     ax.set_ylabel("F / (E R^2)")
     ax.legend(fontsize=7)
