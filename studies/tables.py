@@ -307,6 +307,23 @@ def peaks_constraint():
         print(f"| {r['velocity_nd']:.3g} | {cells(r)}| {cells(fine.get(round(r['velocity_nd'], 6)))}|")
 
 
+def callgrind():
+    """Instructions per kernel launch (studies/callgrind_kernels.py)."""
+    d = load("callgrind_kernels.json")
+    if not d:
+        return
+    r0 = d["rows"][0]
+    print(f"Resolution {d['resolution']} ({r0['particles']} particles, {r0['bonds']} bonds), {d['launches']} launches a kernel; "
+          f"two baselines of the same process differ by {d['baseline_repeat_difference']:.3g} instructions "
+          f"({d['baseline_repeat_difference'] / d['launches']:.3g} a launch).")
+    print()
+    print("| bond loop | kernel | instructions per launch | per particle | per bond (unordered pair) |")
+    print("|---|---|---|---|---|")
+    for r in d["rows"]:
+        print(f"| {r['bond_loop']} | {r['kernel']} | {r['instructions_per_launch']:.3g} | {r['instructions_per_particle']:.4g} | "
+              f"{r['instructions_per_bond']:.4g} |")
+
+
 if __name__ == "__main__":
     for title, fn in (("convergence", lambda: (convergence("convergence_v0.3.json"), convergence("convergence_v1.5.json"),
                                                convergence("convergence_horizon_material_v0.3.json"))),
@@ -314,6 +331,6 @@ if __name__ == "__main__":
                       ("critical", lambda: [critical(n) for n in sorted(os.listdir(D)) if n.startswith("critical_")]),
                       ("late_hill", late_hill), ("figures", figures), ("asymmetry", asymmetry),
                       ("continuum", continuum), ("contact_layer", contact_layer), ("variants", variants),
-                      ("peaks", peaks), ("peaks_constraint", peaks_constraint), ("tta", tta)):
+                      ("peaks", peaks), ("peaks_constraint", peaks_constraint), ("tta", tta), ("callgrind", callgrind)):
         print(f"\n<!-- {title} -->")
         fn()

@@ -167,6 +167,18 @@ def test_tracked_step_study_finds_the_bound_above_the_measured_frequency():
     assert all(float(r[4]) >= 0.95 for r in rows)
 
 
+@pytest.mark.parametrize("kernel", ["nh_shape_pairs", "nh_stress", "nh_force_pairs", "nh_deformation", "nh_force"])
+def test_callgrind_study_launches_each_kernel(kernel):
+    # studies/callgrind_kernels.py counts a kernel by launching it alone N times in a built scene
+    # (here without valgrind): every launch signature must match its kernel, and the bond count it
+    # divides by is the scene's unordered pairs
+    p = subprocess.run([sys.executable, "-P", str(STUDIES / "callgrind_kernels.py"), "--worker", "--kernel", kernel,
+                        "--launches", "2", "--resolution", "4"], capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    info = json.loads(p.stdout.strip().splitlines()[-1])
+    assert info["particles"] > 100 and info["bonds"] > 5 * info["particles"]
+
+
 def test_plot_curves(tmp_path):
     out = tmp_path / "c.npz"
     p = subprocess.run([sys.executable, "-P", str(STUDIES / "curve.py"), str(SCENES / "fig2c_A10B4_3.0ms.toml"), str(out),
