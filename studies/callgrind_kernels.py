@@ -41,7 +41,10 @@ def worker(a):
     sc = Scene.from_dict({"name": "cg", "ball": {"gel": "A10B4"}, "impact": {"velocity_ratio": 0.8},
                           "lattice": {"resolution": a.resolution}, "run": {"bond_loop": loop}})
     sim = build(sc)
-    Stepper(sim)                      # the forces once: every buffer holds a real state
+    stepper = Stepper(sim)            # the forces once: every buffer holds a real state
+    stepper.step(0, 0)                # and one step, in every run, baseline included: its first call
+    # loads the modules of the step's other kernels (kicks, clock, stiffening), a JIT link that would
+    # otherwise be counted in the --step run
     m, t, x = sim.model, sim.elastic, sim.state
     S, n, d = m.scalar, m.count, m.device
     launches = {
@@ -60,9 +63,13 @@ def worker(a):
                                       inputs=[x.x, m.X, m.offsets, m.nbrs, m.wvol, m.vol, t.B, S(t.c_s)],
                                       outputs=[x.f]),
     }
-    go = launches[a.kernel]
-    for _ in range(a.launches):
-        go()
+    if a.kernel == "step":            # a whole step: every term, the stiffening every 4 steps
+        for i in range(1, a.launches + 1):
+            stepper.step(i % 256, i)
+    else:
+        go = launches[a.kernel]
+        for _ in range(a.launches):
+            go()
     wp.synchronize()
     bonds = int(m.hnbrs.shape[0])
     print(json.dumps({"particles": n, "bonds": bonds}))
@@ -91,17 +98,44 @@ def counted(kernel, launches, resolution, tmp, tag=""):
     return total_ir(out), info
 
 
+def count_step(a):
+    """A whole step (Stepper.step) against the pair loop's baseline; the step's instructions outside
+    the force kernels are what the other terms, the stiffening, the step control and the Python
+    launches take."""
+    k0 = KERNELS["pairs"][0]
+    with tempfile.TemporaryDirectory() as tmp, ThreadPoolExecutor(max_workers=a.workers) as ex:
+        (ir0, info), (ir1, _) = ex.map(lambda j: counted(j[0], j[1], a.resolution, tmp), [(k0, 0), ("step", a.launches)])
+    per = (ir1 - ir0) / a.launches
+    d = json.loads(Path(a.json).read_text()) if a.json and Path(a.json).exists() else {"rows": []}
+    force = next((r["instructions_per_launch"] for r in d["rows"] if r["bond_loop"] == "pairs" and r["kernel"].startswith("force")),
+                 None)
+    row = {"bond_loop": "pairs", "kernel": "whole step", "instructions_per_launch": per,
+           "instructions_per_particle": per / info["particles"], "instructions_per_bond": per / info["bonds"],
+           "particles": info["particles"], "bonds": info["bonds"],
+           "force_share": force / per if force else None}
+    print(f"a whole step: {per:.4g} instructions" + (f"; the force kernels are {100 * force / per:.1f} % of it" if force else ""))
+    if a.json:
+        d["rows"] = [r for r in d["rows"] if r["kernel"] != "whole step"] + [row]
+        Path(a.json).write_text(json.dumps(d, indent=1))
+    return 0
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     p.add_argument("--resolution", type=int, default=10)
     p.add_argument("--launches", type=int, default=200)
     p.add_argument("--workers", type=int, default=2)
     p.add_argument("--json", default="")
+    p.add_argument("--step", action="store_true",
+                   help="count a whole velocity-Verlet step (Stepper.step, pair loop; not the observables) instead, against the same baseline, and add it "
+                        "to the --json file's rows")
     p.add_argument("--worker", action="store_true", help=argparse.SUPPRESS)
     p.add_argument("--kernel", default="nh_force_pairs", help=argparse.SUPPRESS)
     a = p.parse_args(argv)
     if a.worker:
         return worker(a)
+    if a.step:
+        return count_step(a)
     # one baseline (no launch) per bond loop: it builds the same scene and computes the same first
     # forces as the counted runs of that loop's kernels
     jobs = [(ks[0], 0, "") for ks in KERNELS.values()] + [(k, a.launches, "") for ks in KERNELS.values() for k in ks]

@@ -322,6 +322,12 @@ def callgrind():
     for r in d["rows"]:
         print(f"| {r['bond_loop']} | {r['kernel']} | {r['instructions_per_launch']:.3g} | {r['instructions_per_particle']:.4g} | "
               f"{r['instructions_per_bond']:.4g} |")
+    step = next((r for r in d["rows"] if r["kernel"] == "whole step"), None)
+    if step and step.get("force_share"):
+        print()
+        print(f"A whole step (`--step`: every term, the stiffening every 4 steps, the step control and the Python "
+              f"launches; the observables, which the run loop samples, are not in it) takes {step['instructions_per_launch']:.3g} instructions; the force kernels are "
+              f"{100 * step['force_share']:.0f} % of them.")
 
 
 if __name__ == "__main__":
