@@ -167,7 +167,7 @@ def test_tracked_step_study_finds_the_bound_above_the_measured_frequency():
     assert all(float(r[4]) >= 0.95 for r in rows)
 
 
-@pytest.mark.parametrize("kernel", ["nh_shape_pairs", "nh_stress", "nh_force_pairs", "nh_deformation", "nh_force"])
+@pytest.mark.parametrize("kernel", ["nh_shape_pairs", "nh_stress", "nh_force_pairs", "nh_deformation", "nh_force", "step"])
 def test_callgrind_study_launches_each_kernel(kernel):
     # studies/callgrind_kernels.py counts a kernel by launching it alone N times in a built scene
     # (here without valgrind): every launch signature must match its kernel, and the bond count it
