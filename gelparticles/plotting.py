@@ -127,10 +127,11 @@ def plot_file(res, path, snapshots=False, times=None, units: str = "nd"):
     ax2 = fig.add_subplot(nrow, 3, 2)
     E0 = 0.5 * res.scene.scales.mass * res.scene.velocity**2
     s_obs = res.t_obs / res.scene.scales.time
+    from .result import DISSIPATED_COLUMN   # result imports this module: read it at call time
     curves = [(res.k_vertical, "K_alpha = sum m v_z^2/2"), (res.k_lateral, "K_beta = sum m (v_x^2+v_y^2)/2"),
               (res.elastic, "elastic")]
-    if "ground_dissipated_energy" in res.energies:       # the constraint ground: what its landings took
-        curves.append((res.energy("ground_dissipated_energy"), "taken by the ground (constraint)"))
+    if DISSIPATED_COLUMN in res.energies:                # the constraint ground: what its landings took
+        curves.append((res.energy(DISSIPATED_COLUMN), "taken by the ground (constraint)"))
     else:
         curves.append((res.contact, "ground barrier"))
     for y, lab in curves + [(res.total_energy, "total")]:

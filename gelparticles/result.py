@@ -28,8 +28,9 @@ SUMMARY_KEYS = ("status", "velocity_nd", "peak_force_nd", "peak_force_raw_nd", "
                 "velocity_over_wave_speed", "impulse_nd", "energy_error", "energy_dissipated_fraction", "min_J", "max_penetration_nd",
                 "particles", "bonds", "steps", "dt", "dt_initial", "resolution", "points", "poissons_ratio",
                 "touch_time_nd", "reliability", "reliability_note", "warnings", "wall_time_s")
-#: the energy column of a term that dissipates and accounts for it (the constraint ground): part of
-#: the total energy, so energy_error stays the integration error; energy_dissipated_fraction reports it
+#: the energy column of a term that dissipates and accounts for it (GroundConstraintTerm.energy_column,
+#: the constraint ground): part of the total energy, so energy_error stays the integration error;
+#: energy_dissipated_fraction reports it
 DISSIPATED_COLUMN = "ground_dissipated_energy"
 #: plausible ball radii [m]: outside them a run warns (a gel ball of the paper is 1-5 cm)
 RADIUS_RANGE_M = (1e-3, 1.0)

@@ -1,6 +1,7 @@
 """Instruction counts per kernel of the neo-Hookean force, from valgrind's callgrind.
 
-    python studies/callgrind_kernels.py --resolution 10 --launches 20 --json docs/data/callgrind_kernels.json
+    python studies/callgrind_kernels.py --resolution 10 --launches 200 --json docs/data/callgrind_kernels.json
+    python studies/callgrind_kernels.py --step --resolution 10 --launches 200 --json docs/data/callgrind_kernels.json
 
 warp runs its CPU kernels as code that LLVM compiles into the process at load time, and callgrind
 attributes that code to anonymous addresses, not to kernel names. So each kernel is counted by

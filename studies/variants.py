@@ -306,7 +306,8 @@ def constraint_height(height: float):
 def hold_contact(height: float = 0.5):
     """ground.contact = constraint, but a particle that has landed is held on the plane (pulled
     back as well as pushed) while the ball's momentum still points down; once it points up, the
-    constraint is unilateral again. Prints the largest share of pull in the held reaction."""
+    constraint is unilateral again. Its energy column accumulates minus the constraint's work, as
+    the package's constraint does."""
     import warp as wp
 
     import gelparticles.terms as T
@@ -320,7 +321,7 @@ def hold_contact(height: float = 0.5):
     def hold(x: wp.array(dtype=wp.vec3), v: wp.array(dtype=wp.vec3), mass: wp.array(dtype=float), z0: float,
              dt: wp.array(dtype=float), slot: int, pz: wp.array(dtype=float), landed: wp.array(dtype=wp.int32),
              f: wp.array(dtype=wp.vec3), fn: wp.array(dtype=float), e_c: wp.array(dtype=float),
-             ground_force: wp.array(dtype=float), pull: wp.array(dtype=float)):
+             ground_force: wp.array(dtype=float)):
         i = wp.tid()
         h = dt[0]
         lam = mass[i] * ((z0 - x[i][2]) / h - v[i][2]) / h - f[i][2]
@@ -330,7 +331,6 @@ def hold_contact(height: float = 0.5):
             landed[i] = 1
         elif landed[i] == 1 and pz[0] < 0.0:
             fz = lam
-            wp.atomic_add(pull, slot, -lam)
         if fz != 0.0:
             f[i] = f[i] + wp.vec3(0.0, 0.0, fz)
             wp.atomic_add(ground_force, slot, fz)
@@ -345,15 +345,13 @@ def hold_contact(height: float = 0.5):
             self.z0 = height * model.spacing
             self.pz = wp.zeros(1, dtype=float, device=model.device)
             self.landed = wp.zeros(model.count, dtype=wp.int32, device=model.device)
-            self.pull = wp.zeros(len(self.ground_force), dtype=float, device=model.device)
-            self.max_share = 0.0
 
         def apply(self, model, state, slot=0):
             self.pz.zero_()
             wp.launch(momentum, model.count, device=model.device, inputs=[state.v, model.mass], outputs=[self.pz])
             wp.launch(hold, model.count, device=model.device,
                       inputs=[state.x, state.v, model.mass, float(self.z0), self.control.dt, int(slot), self.pz, self.landed],
-                      outputs=[state.f, self.fn, self.energy, self.ground_force, self.pull])
+                      outputs=[state.f, self.fn, self.energy, self.ground_force])
 
     T.GroundConstraintTerm = Held
     return ["ground.contact=constraint"]

@@ -72,18 +72,14 @@ def run(job):
     return name, {k: d[k] for k in ("s", "f", "s_raw", "f_raw")} | {"summary": json.loads(str(d["summary"]))}, None
 
 
-def impulse(s, f):
-    """Cumulative impulse int_0^s F ds' [Fc tau_c] of a raw record."""
-    return np.concatenate([[0.0], np.cumsum(0.5 * (f[1:] + f[:-1]) * np.diff(s))])
-
-
 def impulse_lead(d, fe, until=1.0):
     """Largest lead of the cumulative impulse over the FE reference's for s <= until, as a fraction
     of the FE reference's whole impulse (M (1 + e) V): how much momentum the contact layer takes
     out too early."""
+    from scipy.integrate import cumulative_trapezoid
     s = fe["s_raw"][fe["s_raw"] <= until]
-    i_fe = impulse(fe["s_raw"], fe["f_raw"])
-    mine = np.interp(s, d["s_raw"], impulse(d["s_raw"], d["f_raw"]), left=0.0)
+    i_fe = cumulative_trapezoid(fe["f_raw"], fe["s_raw"], initial=0.0)        # int_0^s F ds' [Fc tau_c]
+    mine = np.interp(s, d["s_raw"], cumulative_trapezoid(d["f_raw"], d["s_raw"], initial=0.0), left=0.0)
     return float(np.max(mine - i_fe[: len(s)]) / i_fe[-1])
 
 
@@ -96,8 +92,7 @@ def score(d, fe, ref):
     mid = (s > 1.0) & (s < 3.0)
     shift, l2_shifted = best_time_shift(s, fr, d["s"], d["f"])
     summ = d["summary"]
-    lead = impulse_lead(d, fe) if "s_raw" in d else None
-    return {"impulse_lead": lead, "l2_to_fe": relative_l2(s, fr, d["s"], d["f"]), "l2_to_fe_windows": parts,
+    return {"impulse_lead": impulse_lead(d, fe), "l2_to_fe": relative_l2(s, fr, d["s"], d["f"]), "l2_to_fe_windows": parts,
             "mean_error_1_3": float(np.mean((g - fr)[mid])), "time_shift_to_fe_nd": shift, "l2_to_fe_shifted": l2_shifted,
             "l2_to_ref": relative_l2(ref["s"], ref["f"], d["s"], d["f"]), "f_max_nd": float(np.max(d["f"])),
             "n_peaks": summ["n_peaks"], "classification": summ["classification"], "restitution": summ["restitution"],
