@@ -508,7 +508,7 @@ def cmd_figures(args) -> int:
 
 # ---- stability ------------------------------------------------------------------------------
 def cmd_stability(args) -> int:
-    cases = matrix(full=args.full)
+    cases = matrix(full=args.full, step_bound=args.step_bound, contact=args.contact)
     if args.resolution:
         for c in cases:
             c["resolution"] = args.resolution
@@ -742,6 +742,11 @@ def build_parser() -> argparse.ArgumentParser:
     sb = sub.add_parser("stability", help="stability matrix on stiff and extreme cases (coarsest resolution)")
     sb.add_argument("--resolution", type=int, help="override the resolution of every case (default 3)")
     sb.add_argument("--full", action="store_true", help="add the whole nu x E x V/Vc product")
+    sb.add_argument("--step-bound", choices=["global", "banded", "measured"], default="global",
+                    help="run.step_bound of every case (default global)")
+    sb.add_argument("--contact", choices=["barrier", "constraint"], default="barrier",
+                    help="ground.contact of every case (default barrier; constraint leaves out the "
+                         "ground-stiffness rows)")
     sb.add_argument("--workers", type=_workers, help="parallel processes (default: CPU count)")
     sb.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     sb.set_defaults(func=cmd_stability)

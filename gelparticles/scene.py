@@ -165,10 +165,13 @@ class Run(_Section):
     safety: float = Field(0.7, gt=0, le=10, description="time step = safety x stable limit")
     dt: Optional[float] = Field(None, gt=0, description="fixed time step [s] (overrides safety)")
     adaptive: bool = Field(True, description="re-estimate the stable step during the run")
-    step_bound: Literal["global", "banded"] = Field(
+    step_bound: Literal["global", "banded", "measured"] = Field(
         "global", description="stable-step bound of the adaptive step: 'global' (the largest stiffening anywhere "
-                              "times the whole ball's rest frequency) or 'banded' (per depth band below the "
-                              "surface; 27 % fewer steps at V/Vc = 1.5, but it can break down near V/Vc = 2.5: "
+                              "times the whole ball's rest frequency), 'banded' (per depth band below the "
+                              "surface; 27 % fewer steps at V/Vc = 1.5, but it can break down near V/Vc = 2.5) "
+                              "or 'measured' (twice the largest frequency^2 of the deformed ball, by power "
+                              "iteration every 128 steps, never above 'global'; the barrier's own step "
+                              "proposals stay on 'global', so it pays with ground.contact = 'constraint': "
                               "docs/speed.md)")
     duration: Optional[float] = Field(None, gt=0, description="simulated time [s] (default: until take-off)")
     max_duration_nd: float = Field(30.0, gt=0, description="safety cap on simulated time [tau_c]")

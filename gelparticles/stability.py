@@ -16,12 +16,22 @@ from .runner import simulate
 from .scene import Scene
 
 BASE = {"nu": 0.499, "youngs_modulus": 1.0e4, "velocity_nd": 1.5, "resolution": 3, "safety": 0.7,
-        "ground_stiffness": "auto", "adaptive": True}
+        "ground_stiffness": "auto", "adaptive": True, "step_bound": "global", "contact": "barrier"}
 
 
-def matrix(full: bool = False) -> list[dict]:
+def matrix(full: bool = False, step_bound: str = "global", contact: str = "barrier") -> list[dict]:
     """One-factor-at-a-time around BASE, plus nu x V/Vc, plus time-step factors with and without
-    adaptation (``full``: the whole nu x E x V/Vc product as well)."""
+    adaptation (``full``: the whole nu x E x V/Vc product as well). Every case runs with
+    run.step_bound = ``step_bound`` and ground.contact = ``contact``; the constraint ground has no
+    stiffness, so its matrix leaves out the ground-stiffness rows."""
+    rows = _cases(full)
+    rows = [dict(r, step_bound=step_bound, contact=contact) for r in rows]
+    if contact == "constraint":
+        rows = [r for r in rows if r["ground_stiffness"] == "auto"]
+    return rows
+
+
+def _cases(full: bool) -> list[dict]:
     rows = []
     for nu, v in itertools.product((0.45, 0.49, 0.495, 0.499), (0.01, 0.3, 1.5, 5.0)):
         rows.append(dict(BASE, nu=nu, velocity_nd=v))
@@ -50,8 +60,10 @@ def run_case(case: dict) -> dict:
                                       "density": 1000.0, "poissons_ratio": float(case["nu"])},
         "impact": {"velocity_ratio": float(case["velocity_nd"])},
         "lattice": {"resolution": int(case["resolution"])},
-        "ground": {"stiffness": st if st == "auto" else float(st)},
-        "run": {"safety": float(case["safety"]), "adaptive": bool(case["adaptive"])},
+        "ground": ({"stiffness": st if st == "auto" else float(st)} if case.get("contact", "barrier") == "barrier"
+                   else {"contact": case["contact"]}),
+        "run": {"safety": float(case["safety"]), "adaptive": bool(case["adaptive"]),
+                "step_bound": case.get("step_bound", "global")},
     })
     r = simulate(scene)
     s = r.summary()

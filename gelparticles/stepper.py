@@ -5,9 +5,81 @@ import numpy as np
 import warp as wp
 
 from .build import Simulation
+from .model import State
 
 #: the adaptive step re-reads the elastic stiffening every ADAPT_EVERY steps
 ADAPT_EVERY = 4
+#: run.step_bound = "measured": MEASURE_ITERATIONS warm-started power iterations every MEASURE_EVERY
+#: steps (a multiple of ADAPT_EVERY), and the margin the measured eigenvalue is multiplied by (the
+#: Rayleigh quotient of a few iterations is a lower bound: 0.81-1.04 of ARPACK's value in the
+#: pancake, docs/speed.md)
+MEASURE_EVERY = 128
+MEASURE_ITERATIONS = 6
+MEASURE_MARGIN = 2.0
+
+
+class MeasuredBound:
+    """The largest eigenvalue of M^-1 K of the elastic terms at the current positions, by
+    warm-started power iteration on the device (kernels/spectrum.py), for the global step.
+
+    Buffers (N,) vec3: u, the iteration vector (max-norm 1); w, M^-1 K u [1/s^2 x u]; f0, f_p the
+    elastic force [N] at x and at the probe x + eps u; a scratch State for the probe. Device scalars:
+    lam_meas (2,): max(margin x the last estimate, the value at rest) [1/s^2] and the stiffening
+    max(1, s) when it was taken (the rest value and 1 until the first estimate); w2_step [1/s^2],
+    what the global step reads (``rate``). Nothing goes to the host."""
+
+    def __init__(self, sim: Simulation, s_max, margin: float | None = None, iterations: int | None = None):
+        m = sim.model
+        margin = MEASURE_MARGIN if margin is None else margin
+        self.sim, self.iterations = sim, int(MEASURE_ITERATIONS if iterations is None else iterations)
+        self.k = sim.kernels
+        self.elastic = [t for t in sim.terms if t.elastic]
+        self.s_max = s_max        # (>= 1,) the global stiffening factor, 0 where nothing stiffens
+        self.scratch = State.at_rest(m)
+        n, d = m.count, m.device
+        rng = np.random.default_rng(0)
+        self.u = wp.array(rng.choice([-1.0, 1.0], size=(n, 3)), dtype=self.k.vec3, device=d)
+        self.w = wp.zeros(n, dtype=self.k.vec3, device=d)
+        self.f0 = wp.zeros(n, dtype=self.k.vec3, device=d)
+        self.sums = wp.zeros(2, dtype=wp.float64, device=d)
+        self.w_max = wp.zeros(1, dtype=m.scalar, device=d)
+        self.eps = m.scalar(1e-3 * m.spacing)
+        self.margin = m.scalar(margin)
+        self.lam_rest = m.scalar(sim.lam_bands[0])
+        # until the first measurement: the stiffening bound (the rest value grown with the stiffening)
+        self.lam_meas = wp.array([sim.lam_bands[0], 1.0], dtype=m.scalar, device=d)
+        self.w2_step = wp.array([sim.lam_bands[0]], dtype=m.scalar, device=d)
+
+    def _elastic_force(self, x, out):
+        m, st = self.sim.model, self.scratch
+        wp.copy(st.x, x)
+        st.f.zero_()
+        for t in self.elastic:
+            t.apply(m, st)
+        wp.copy(out, st.f)
+
+    def measure(self, x):
+        """``iterations`` power iterations at positions x (N,) vec3 [m] -> lam_meas."""
+        m, k, d, n = self.sim.model, self.k, self.sim.model.device, self.sim.model.count
+        self._elastic_force(x, self.f0)
+        st = self.scratch
+        for _ in range(self.iterations):
+            self.sums.zero_()
+            self.w_max.zero_()
+            wp.launch(k.spectrum_probe, n, device=d, inputs=[x, self.u, self.eps], outputs=[st.x])
+            st.f.zero_()
+            for t in self.elastic:
+                t.apply(m, st)
+            wp.launch(k.spectrum_rayleigh, n, device=d, inputs=[self.f0, st.f, self.u, m.mass, self.eps],
+                      outputs=[self.w, self.sums, self.w_max])
+            wp.launch(k.spectrum_normalise, n, device=d, inputs=[self.w, self.w_max], outputs=[self.u])
+        wp.launch(k.spectrum_estimate, 1, device=d, inputs=[self.sums, self.s_max, self.margin, self.lam_rest],
+                  outputs=[self.lam_meas])
+
+    def rate(self, w2_el):
+        """w2_step from the last estimate, the current stiffening and the stiffening bound w2_el."""
+        wp.launch(self.k.measured_rate, 1, device=self.sim.model.device,
+                  inputs=[self.lam_meas, self.s_max, w2_el], outputs=[self.w2_step])
 
 
 class Stepper:
@@ -16,6 +88,10 @@ class Stepper:
         [every ADAPT_EVERY steps: stiffening of the elastic terms -> elastic part of omega^2]
         v += dt/2 f/m; x += dt v; f = sum of the terms; v += dt/2 f/m; t += dt;
         dt <- min(safety 2 / omega, the steps the terms proposed)
+
+    With run.step_bound = "measured" the global step reads MeasuredBound's w2_step (re-measured
+    every MEASURE_EVERY steps) instead of the stiffening bound w2_el; the terms' own step proposals
+    (the barrier's) keep reading w2_el.
 
     Creating it sets the first step and computes the initial forces."""
 
@@ -38,7 +114,12 @@ class Stepper:
         bands = min(len(sim.lam_bands), s_max.shape[0])
         self.lam = wp.array(np.asarray(sim.lam_bands[:bands]), dtype=m.scalar, device=m.device)
         self.rate_args = [s_max, self.lam, int(bands)]
+        self.measured = MeasuredBound(sim, s_max) if (sim.adaptive and run.step_bound == "measured") else None
+        if self.measured:
+            self.adapt_args[0] = self.measured.w2_step
         wp.launch(k.elastic_rate, 1, device=m.device, inputs=self.rate_args, outputs=[c.w2_el])
+        if self.measured:
+            self.measured.rate(c.w2_el)
         wp.launch(k.adapt_dt, 1, device=m.device, inputs=self.adapt_args, outputs=self.adapt_out)
         self.forces(0)
 
@@ -56,6 +137,12 @@ class Stepper:
         if sim.adaptive and step_index % ADAPT_EVERY == 0 and self.stiffening:
             self.stiffening[0].stiffening(m)
             wp.launch(k.elastic_rate, 1, device=d, inputs=self.rate_args, outputs=[c.w2_el])
+        if self.measured and step_index % ADAPT_EVERY == 0:
+            # after the stiffening has read the last step's F; the probes' forces are overwritten
+            # by this step's own force evaluation below
+            if step_index % MEASURE_EVERY == 0 and step_index > 0:
+                self.measured.measure(st.x)
+            self.measured.rate(c.w2_el)
         wp.launch(k.kick_drift, m.count, device=d, inputs=[st.f, m.inv_mass, c.dt], outputs=[st.v, st.x])
         self.forces(slot)
         wp.launch(k.kick, m.count, device=d, inputs=[st.f, m.inv_mass, c.dt], outputs=[st.v])

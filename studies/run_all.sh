@@ -33,7 +33,18 @@ peaks_res24() { log "peaks res24"; gelparticles sweep $S --velocity-ratio 0.5,1.
 figures() { log "figures"; gelparticles figures --resolution 12 --velocity-ratio 0.05:3.0:16 --out docs/figures --workers 1 \
       --set analysis.prominence=0.15 --json > docs/data/figures.json; }
 asymmetry() { log "asymmetry"; python studies/asymmetry.py 12 docs/data/asymmetry_res12.json; }
-stability() { log "stability"; gelparticles stability --workers 1 --json > docs/data/stability.json; }
+stability() { log "stability"; gelparticles stability --workers 1 --json > docs/data/stability.json
+  gelparticles stability --step-bound measured --workers 1 --json > docs/data/stability_measured.json
+  gelparticles stability --contact constraint --workers 1 --json > docs/data/stability_constraint.json
+  gelparticles stability --contact constraint --step-bound measured --workers 1 --json \
+      > docs/data/stability_constraint_measured.json; }
+measured_bound() { log "measured bound"  # run.step_bound = measured against global, both grounds
+  local M=studies/measured_bound.py
+  python $M --resolution 16 --velocity-ratio 1.5 --contact constraint --json docs/data/measured_bound_c16_v1.5.json
+  python $M --resolution 10 --velocity-ratio 2.56 --contact constraint --json docs/data/measured_bound_c10_v2.56.json
+  python $M --resolution 12 --velocity-ratio 0.8 --contact constraint --json docs/data/measured_bound_c12_v0.8.json
+  python $M --resolution 16 --velocity-ratio 1.5 --contact barrier --json docs/data/measured_bound_b16_v1.5.json
+  python $M --resolution 10 --velocity-ratio 2.56 --contact barrier --json docs/data/measured_bound_b10_v2.56.json; }
 nu() { log "nu"; python studies/nu_study.py 10 docs/data/nu_study_res10.json 0.45,0.49,0.495,0.499,0.4995,0.4999; }
 conv() { log "conv 0.3"; gelparticles convergence $S --resolution 8,12,16,20 --set impact.velocity_ratio=0.3 --workers 1 \
       --json --plot docs/convergence_v0.3.png > docs/data/convergence_v0.3.json
@@ -66,7 +77,7 @@ cubic_contact() { log "contact"; studies/contact_study.sh
       --variant "lattice.resolution=16;ground.damping=0.3;$C" --variant "lattice.resolution=16;$C" \
       --json docs/data/damping_study.json; }
 lane1() { continuum; critical_res12; critical_res16; asymmetry; nu; conv; cubic_critical; log "lane1 done"; }
-lane2() { peaks_res12; figures; stability; horizons; late_hill; peaks_res24; cubic_orientation; cubic_contact; log "lane2 done"; }
+lane2() { peaks_res12; figures; stability; measured_bound; horizons; late_hill; peaks_res24; cubic_orientation; cubic_contact; log "lane2 done"; }
 if [ $# -gt 0 ]; then
   for name in "$@"; do "$name"; done
   exit 0

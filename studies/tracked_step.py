@@ -83,7 +83,7 @@ class Estimator:
 
 def scene_for(a) -> Scene:
     return Scene.from_dict({"name": "tracked", "ball": {"gel": "A10B4"}, "impact": {"velocity_ratio": a.velocity},
-                            "lattice": {"resolution": a.resolution}})
+                            "lattice": {"resolution": a.resolution}, "ground": {"contact": a.contact}})
 
 
 def ratios(a):
@@ -166,6 +166,8 @@ def main(argv=None):
     p.add_argument("--iterations", type=int, default=6)
     p.add_argument("--every", type=int, default=64)
     p.add_argument("--margin", type=float, default=2.0)
+    p.add_argument("--contact", choices=["barrier", "constraint"], default="barrier",
+                   help="ground.contact of the scene")
     p.add_argument("--contact-on-bound", action="store_true")
     p.add_argument("--contact-safety", type=float, default=0.0,
                    help="the barrier's own safety factor in its step proposals (0: the package's 0.7)")
