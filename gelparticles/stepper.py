@@ -11,8 +11,8 @@ from .model import State
 ADAPT_EVERY = 4
 #: run.step_bound = "measured": MEASURE_ITERATIONS warm-started power iterations every MEASURE_EVERY
 #: steps (a multiple of ADAPT_EVERY), and the margin the measured eigenvalue is multiplied by (the
-#: Rayleigh quotient of a few iterations is a lower bound: 0.81-1.04 of ARPACK's value in the
-#: pancake, docs/speed.md)
+#: Rayleigh quotient of a few iterations is a lower bound: 0.76-1.04 of ARPACK's value through the
+#: pancake, docs/speed.md and tests/test_step_bound.py)
 MEASURE_EVERY = 128
 MEASURE_ITERATIONS = 6
 MEASURE_MARGIN = 2.0
@@ -22,8 +22,9 @@ class MeasuredBound:
     """The largest eigenvalue of M^-1 K of the elastic terms at the current positions, by
     warm-started power iteration on the device (kernels/spectrum.py), for the global step.
 
-    Buffers (N,) vec3: u, the iteration vector (max-norm 1); w, M^-1 K u [1/s^2 x u]; f0, f_p the
-    elastic force [N] at x and at the probe x + eps u; a scratch State for the probe. Device scalars:
+    Buffers (N,) vec3: u, the iteration vector (max-norm 1) [1]; w, M^-1 K u [1/s^2]; f0, the elastic
+    force [N] at x; a scratch State whose x is the probe x + eps u [m] and f its elastic force [N].
+    Device scalars:
     lam_meas (2,): max(margin x the last estimate, the value at rest) [1/s^2] and the stiffening
     max(1, s) when it was taken (the rest value and 1 until the first estimate); w2_step [1/s^2],
     what the global step reads (``rate``). Nothing goes to the host."""

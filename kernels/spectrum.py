@@ -30,7 +30,7 @@ def make(scalar, vec3, mat33):
                           mass: wp.array(dtype=scalar), eps: scalar,
                           w: wp.array(dtype=vec3), sums: wp.array(dtype=wp.float64),
                           w_max: wp.array(dtype=scalar)):
-        """w = -(f_p - f0) / (eps m) [1/s^2 m per unit of u] ~ M^-1 K u; sums[0] += m u.w,
+        """w = -(f_p - f0) / (eps m) [1/s^2] ~ M^-1 K u (f0, f_p [N]; mass [kg]); sums[0] += m u.w,
         sums[1] += m u.u [kg] (float64); w_max[0] = max |w_i| components (atomic max)."""
         i = wp.tid()
         wi = (f0[i] - f_p[i]) / (eps * mass[i])
