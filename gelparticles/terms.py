@@ -293,8 +293,10 @@ class GroundConstraintTerm(GroundContactTerm):
     no stiffness of its own, no time-step limit; the kinetic energy of the landing particle's
     normal approach is lost, which vanishes as the surface meets the ground tangentially).
     Same buffers as GroundContactTerm; its energy column, ``ground_dissipated_energy`` [J], is the
-    energy the constraint has taken out so far (per particle, accumulated), so the total energy
-    stays conserved and ``energy_error`` measures the integration alone."""
+    energy the constraint has taken out so far (per particle, accumulated over the half kicks that
+    have applied its force; energy_next (N,) [J] holds the next half kick's part), so the total
+    energy sampled at full steps stays conserved and ``energy_error`` measures the integration
+    alone."""
 
     name = "ground"
     energy_column = "ground_dissipated_energy"
@@ -304,11 +306,13 @@ class GroundConstraintTerm(GroundContactTerm):
     def __init__(self, model, control: StepControl, chunk: int):
         super().__init__(model, control, 0.0, 0.5, chunk, 0.0)
         self.z0 = 0.5 * model.spacing
+        # (N,) [J]: the constraint's work of the next half kick, accounted at the next step
+        self.energy_next = wp.zeros(model.count, dtype=model.scalar, device=model.device)
 
     def apply(self, model, state, slot=0):
         wp.launch(self.k.ground_constraint, model.count, device=model.device,
                   inputs=[state.x, state.v, model.mass, model.scalar(self.z0), self.control.dt, int(slot)],
-                  outputs=[state.f, self.fn, self.energy, self.ground_force])
+                  outputs=[state.f, self.fn, self.energy, self.energy_next, self.ground_force])
 
 
 class FrictionTerm(Term):

@@ -4,9 +4,10 @@ import math
 
 import numpy as np
 import pytest
+import warp as wp
 
 from conftest import make_scene
-from gelparticles import analysis
+from gelparticles import analysis, kernels_loader
 from gelparticles.reduced import hertz_impact
 from gelparticles.result import CONTACT_THRESHOLD
 from gelparticles.runner import simulate
@@ -166,7 +167,7 @@ def test_constraint_contact_balances_momentum_and_only_dissipates():
     # energy balance: kinetic + elastic + what the constraint took (its accumulated work, the
     # ground_dissipated_energy column) is conserved to Verlet's O(dt^2) oscillation plus the error
     # of the work's trapezoid rule over steps where the landing is not completed in one step
-    # (1.1e-3 measured here, 2.4e-4 for the barrier; the 4.6 % loss itself is 40x larger); what it
+    # (7.9e-4 measured here, 2.4e-4 for the barrier; the 4.6 % loss itself is 60x larger); what it
     # took is positive and never decreases
     E = r.total_energy
     lost = r.energy("ground_dissipated_energy")
@@ -176,6 +177,39 @@ def test_constraint_contact_balances_momentum_and_only_dissipates():
     assert 0.02 < s["energy_dissipated_fraction"] < 0.2 and s["energy_error"] < 2e-3
     assert s["energy_dissipated_fraction"] == pytest.approx(lost[-1] / (0.5 * r.scene.scales.mass * r.scene.velocity**2))
     assert r.vz_cm[-1] > 0
+
+
+def test_constraint_accounts_its_work_in_the_half_kicks_that_apply_it():
+    # One free particle (no other force) that would pass the plane z0 at the next drift: the
+    # constraint's lambda acts in this step's closing half kick (v_a -> v_b) and the next step's
+    # opening one (v_b -> v_c = (z0 - z)/dt). At the full step in between, where energies are
+    # sampled, kinetic energy + the accounted loss must equal the energy before, exactly
+    # (1/2 m (v_b^2 - v_a^2) = lambda dt/4 (v_a + v_b)); after the opening half kick, the same with
+    # v_c. float64: round-off only.
+    k = kernels_loader.get(wp.float64)
+    m, h, z0, v_a = 2.0, 1e-3, 0.01, -1.5
+    x = wp.array([[0.0, 0.0, z0 + 0.4 * h * abs(v_a)]], dtype=k.vec3)
+    v = wp.array([[0.0, 0.0, v_a]], dtype=k.vec3)
+    f = wp.zeros(1, dtype=k.vec3)
+    mass = wp.array([m], dtype=wp.float64)
+    inv = wp.array([1.0 / m], dtype=wp.float64)
+    dt = wp.array([h], dtype=wp.float64)
+    fn, e_c, e_next, gf = (wp.zeros(1, dtype=wp.float64) for _ in range(4))
+    wp.launch(k.ground_constraint, 1, inputs=[x, v, mass, z0, dt, 0], outputs=[f, fn, e_c, e_next, gf])
+    assert fn.numpy()[0] > 0
+    wp.launch(k.kick, 1, inputs=[f, inv, dt], outputs=[v])               # closes the step: v_b
+    ke0 = 0.5 * m * v_a**2
+    v_b = v.numpy()[0][2]
+    assert 0.5 * m * v_b**2 + e_c.numpy()[0] == pytest.approx(ke0, rel=1e-12)
+    wp.launch(k.kick_drift, 1, inputs=[f, inv, dt], outputs=[v, x])      # opens the next: v_c
+    assert x.numpy()[0][2] == pytest.approx(z0, rel=1e-12)                # on the plane
+    f.zero_()
+    wp.launch(k.ground_constraint, 1, inputs=[x, v, mass, z0, dt, 0], outputs=[f, fn, e_c, e_next, gf])
+    # this call adds the first lambda's second half and the first half of the new lambda, which
+    # stops the particle on the plane
+    assert fn.numpy()[0] > 0
+    wp.launch(k.kick, 1, inputs=[f, inv, dt], outputs=[v])
+    assert 0.5 * m * v.numpy()[0][2] ** 2 + e_c.numpy()[0] == pytest.approx(ke0, rel=1e-12)
 
 
 def test_elastic_landings_on_the_barrier_ripple_inelastic_ones_on_the_constraint_do_not():
