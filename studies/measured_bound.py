@@ -8,13 +8,15 @@ Runs the A10B4 scene twice (both bounds, the same settings otherwise) and prints
 plus the relative L2 distance of the smoothed F(t) of the 'measured' run from the 'global' one
 (gelparticles.analysis.relative_l2; time discretisation only: both runs resolve the same model).
 ``--margin``, ``--every`` and ``--iterations`` replace gelparticles.stepper's MEASURE_MARGIN,
-MEASURE_EVERY and MEASURE_ITERATIONS for the measured run.
+MEASURE_EVERY and MEASURE_ITERATIONS for the measured run. ``--barrier-on-measured`` lets the
+barrier's step proposals read the measured bound too (the package keeps them on the global one).
 """
 from __future__ import annotations
 
 import argparse
 import json
 import sys
+import types
 
 import gelparticles.stepper as stepper
 from gelparticles.analysis import relative_l2
@@ -42,11 +44,22 @@ def main(argv=None):
     p.add_argument("--margin", type=float, default=stepper.MEASURE_MARGIN)
     p.add_argument("--every", type=int, default=stepper.MEASURE_EVERY)
     p.add_argument("--iterations", type=int, default=stepper.MEASURE_ITERATIONS)
+    p.add_argument("--barrier-on-measured", action="store_true",
+                   help="the barrier's step proposals read the measured bound (a study variant)")
     p.add_argument("--json", default="")
     a = p.parse_args(argv)
     if a.every % stepper.ADAPT_EVERY:
         p.error(f"--every {a.every}: must be a multiple of {stepper.ADAPT_EVERY}")
     stepper.MEASURE_MARGIN, stepper.MEASURE_EVERY, stepper.MEASURE_ITERATIONS = a.margin, a.every, a.iterations
+    if a.barrier_on_measured:
+        init = stepper.Stepper.__init__
+
+        def relaxed(self, sim):
+            init(self, sim)
+            if self.measured:       # the barrier reads control.w2_el: give it the measured w2_step
+                c = sim.reaction.control
+                sim.reaction.control = types.SimpleNamespace(w2_el=self.measured.w2_step, dt_next=c.dt_next, dt=c.dt)
+        stepper.Stepper.__init__ = relaxed
     _, tg, fg, g = run(a, "global")
     _, tm, fm, m = run(a, "measured")
     m["l2_to_global"] = relative_l2(tg, fg, tm, fm) if m["status"] == "completed" else None
@@ -54,7 +67,7 @@ def main(argv=None):
     for r in rows:
         print(" ".join(f"{k}={v:.4g}" if isinstance(v, float) else f"{k}={v}" for k, v in r.items()), flush=True)
     out = {"resolution": a.resolution, "velocity_ratio": a.velocity, "contact": a.contact, "margin": a.margin,
-           "every": a.every, "iterations": a.iterations, "rows": rows,
+           "every": a.every, "iterations": a.iterations, "barrier_on_measured": a.barrier_on_measured, "rows": rows,
            "step_reduction": 1.0 - m["steps"] / g["steps"]}
     print(f"steps {g['steps']} -> {m['steps']} ({-100 * out['step_reduction']:+.1f} %)")
     if a.json:
