@@ -167,6 +167,26 @@ def test_tracked_step_study_finds_the_bound_above_the_measured_frequency():
     assert all(float(r[4]) >= 0.95 for r in rows)
 
 
+@pytest.mark.parametrize("extra", [[], ["--barrier-on-measured"]], ids=["package", "barrier-on-measured"])
+def test_measured_bound_study_runs_both_bounds(tmp_path, extra):
+    # studies/measured_bound.py: one scene on run.step_bound = global and measured; on the constraint
+    # ground the measured run takes fewer steps (no contact proposals hold it) and stays within
+    # 2 % L2 of the global run's F(t); with the barrier and --barrier-on-measured both complete
+    contact = "barrier" if extra else "constraint"
+    out = tmp_path / "mb.json"
+    p = subprocess.run([sys.executable, "-P", str(STUDIES / "measured_bound.py"), "--resolution", "6",
+                        "--velocity-ratio", "1.5", "--contact", contact, "--json", str(out)] + extra,
+                       capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    d = json.loads(out.read_text())
+    g, m = d["rows"]
+    assert g["step_bound"] == "global" and m["step_bound"] == "measured"
+    assert g["status"] == m["status"] == "completed"
+    assert m["l2_to_global"] < 0.02
+    if contact == "constraint":
+        assert d["step_reduction"] > 0.1
+
+
 @pytest.mark.parametrize("kernel", ["nh_shape_pairs", "nh_stress", "nh_force_pairs", "nh_deformation", "nh_force", "step"])
 def test_callgrind_study_launches_each_kernel(kernel):
     # studies/callgrind_kernels.py counts a kernel by launching it alone N times in a built scene
