@@ -516,11 +516,13 @@ def cmd_stability(args) -> int:
     if args.json:
         print(jsonout.dumps({"rows": rows}))
         return 0
+    def ground(r):   # the barrier's stiffness, or "constr." for the constraint ground
+        return "constr." if r.get("contact") == "constraint" else str(r["ground_stiffness"])
     print(f"{'nu':>6} {'E[Pa]':>8} {'V/Vc':>5} {'res':>3} {'safety':>6} {'adapt':>5} {'ground':>6} {'status':>13} "
           f"{'E err':>8} {'pen/R':>8} {'min J':>7} {'steps':>6} {'V/c_d':>6}  message")
     for r in rows:
         print(f"{r['nu']:6.4g} {r['youngs_modulus']:8.0e} {r['velocity_nd']:5.3g} {r['resolution']:3d} {r['safety']:6.2g} "
-              f"{str(r['adaptive']):>5} {str(r['ground_stiffness']):>6} {r['status']:>13} {r['energy_error']:8.2e} "
+              f"{str(r['adaptive']):>5} {ground(r):>6} {r['status']:>13} {r['energy_error']:8.2e} "
               f"{r['max_penetration_nd']:8.2e} {r['min_J']:7.3f} {r['steps']:6d} {r['velocity_over_wave_speed']:6.3f}  "
               f"{r['message'][:70]}")
     return 0
