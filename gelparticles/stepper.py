@@ -51,26 +51,25 @@ class MeasuredBound:
         self.lam_meas = wp.array([sim.lam_bands[0], 1.0], dtype=m.scalar, device=d)
         self.w2_step = wp.array([sim.lam_bands[0]], dtype=m.scalar, device=d)
 
-    def _elastic_force(self, x, out):
-        m, st = self.sim.model, self.scratch
-        wp.copy(st.x, x)
+    def _scratch_force(self):
+        """The elastic force [N] at the scratch positions, into the scratch State's f."""
+        st = self.scratch
         st.f.zero_()
         for t in self.elastic:
-            t.apply(m, st)
-        wp.copy(out, st.f)
+            t.apply(self.sim.model, st)
 
     def measure(self, x):
         """``iterations`` power iterations at positions x (N,) vec3 [m] -> lam_meas."""
         m, k, d, n = self.sim.model, self.k, self.sim.model.device, self.sim.model.count
-        self._elastic_force(x, self.f0)
         st = self.scratch
+        wp.copy(st.x, x)
+        self._scratch_force()
+        wp.copy(self.f0, st.f)
         for _ in range(self.iterations):
             self.sums.zero_()
             self.w_max.zero_()
             wp.launch(k.spectrum_probe, n, device=d, inputs=[x, self.u, self.eps], outputs=[st.x])
-            st.f.zero_()
-            for t in self.elastic:
-                t.apply(m, st)
+            self._scratch_force()
             wp.launch(k.spectrum_rayleigh, n, device=d, inputs=[self.f0, st.f, self.u, m.mass, self.eps],
                       outputs=[self.w, self.sums, self.w_max])
             wp.launch(k.spectrum_normalise, n, device=d, inputs=[self.w, self.w_max], outputs=[self.u])

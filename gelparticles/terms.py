@@ -39,6 +39,7 @@ from scipy.sparse.linalg import ArpackNoConvergence, LinearOperator, eigsh
 from . import kernels_loader
 from .model import STEP_BANDS_H, State
 from .observables import Column
+from .result import DISSIPATED_COLUMN
 from .scene import SceneError
 
 
@@ -299,7 +300,7 @@ class GroundConstraintTerm(GroundContactTerm):
     alone."""
 
     name = "ground"
-    energy_column = "ground_dissipated_energy"
+    energy_column = DISSIPATED_COLUMN
     nominal_stiffness = 0.0
     working_stiffness = 0.0
 
@@ -383,8 +384,10 @@ class GravityTerm(Term):
                   inputs=[state.x, model.mass, model.scalar(self.g)], outputs=[state.f, self.energy])
 
 
-def stable_frequency_sq(model, elastic_terms, iterations: int = 60, seed: int = 0, free=None) -> float:
-    """Largest eigenvalue of M^{-1} K [1/s^2] of the elastic operator at the reference state.
+def stable_frequency_sq(model, elastic_terms, iterations: int = 60, seed: int = 0, free=None,
+                        positions=None) -> float:
+    """Largest eigenvalue of M^{-1} K [1/s^2] of the elastic operator at the reference state, or at
+    ``positions`` (N, 3) [m] (a deformed state: what the measured step bound estimates).
 
     K is applied matrix-free by finite differences of the force, K u ~ -(f(X + s u) - f(X)) / s
     (s scaled so that the largest displacement is 1e-3 h), and the largest eigenvalue of the
@@ -396,6 +399,7 @@ def stable_frequency_sq(model, elastic_terms, iterations: int = 60, seed: int = 
     are held at rest), which gives the largest frequency of a region (the depth bands of the step).
     """
     lat = model.lattice
+    x0 = lat.positions if positions is None else np.asarray(positions, dtype=np.float64).reshape(-1, 3)
     eps = 1e-3 * model.spacing
     st = State.at_rest(model)
     vec3 = wp.types.vector(3, model.scalar)
@@ -407,14 +411,14 @@ def stable_frequency_sq(model, elastic_terms, iterations: int = 60, seed: int = 
             t.apply(model, st)
         return st.f.numpy().astype(np.float64)
 
-    f0 = force(lat.positions)
+    f0 = force(x0)
     m = model.density * lat.volumes[:, None]
     dofs = np.repeat(np.ones(model.count, bool) if free is None else np.asarray(free, bool), 3)
     msq = np.sqrt(np.repeat(m[:, 0], 3))[dofs]
 
     def K(u):
         scale = eps / max(np.abs(u).max(), 1e-300)
-        return -(force(lat.positions + scale * u) - f0) / scale
+        return -(force(x0 + scale * u) - f0) / scale
 
     def matvec(v):
         u = np.zeros(3 * model.count)

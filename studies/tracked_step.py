@@ -30,12 +30,12 @@ import sys
 
 import numpy as np
 import warp as wp
-from scipy.sparse.linalg import LinearOperator, eigsh
 
 from gelparticles.build import build
 from gelparticles.model import State
 from gelparticles.scene import Scene
 from gelparticles.stepper import ADAPT_EVERY, Stepper
+from gelparticles.terms import stable_frequency_sq
 
 
 class Estimator:
@@ -60,6 +60,8 @@ class Estimator:
         return st.f.numpy().astype(np.float64).reshape(-1)
 
     def __call__(self, x0: np.ndarray) -> float:
+        if self.method == "lanczos":      # ARPACK at these positions, as at build time
+            return stable_frequency_sq(self.sim.model, self.elastic, positions=x0)
         x0 = x0.reshape(-1)
         f0 = self._force(x0)
 
@@ -67,12 +69,6 @@ class Estimator:
             s = self.eps / max(np.abs(u).max(), 1e-300)
             return -(self._force(x0 + s * u) - f0) / s / self.mass
 
-        if self.method == "lanczos":
-            msq = np.sqrt(self.mass)
-            op = LinearOperator((len(x0),) * 2, matvec=lambda v: minv_k(np.asarray(v).reshape(-1) / msq) * msq,
-                                dtype=np.float64)
-            return float(eigsh(op, k=1, which="LA", tol=1e-3, ncv=24, v0=self.u * msq,
-                               return_eigenvectors=False)[0])
         lam = 0.0
         for _ in range(self.iterations):
             w = minv_k(self.u)

@@ -3,45 +3,13 @@ its estimate against ARPACK at deformed states, its clamps, and that a run on it
 conservation laws with fewer steps."""
 import numpy as np
 import pytest
-import warp as wp
-from scipy.sparse.linalg import LinearOperator, eigsh
 
 from conftest import make_scene
 from gelparticles import analysis
 from gelparticles.build import build
-from gelparticles.model import State
 from gelparticles.runner import simulate
 from gelparticles.stepper import ADAPT_EVERY, MEASURE_EVERY, MEASURE_MARGIN, Stepper
-
-
-def lanczos(sim, x0):
-    """The largest eigenvalue of M^-1 K_el at positions x0 (N, 3) [1/s^2]: ARPACK on the symmetric
-    M^-1/2 K M^-1/2, K u by a forward difference of the elastic force (as at build time)."""
-    m = sim.model
-    st = State.at_rest(m)
-    vec3 = wp.types.vector(3, m.scalar)
-    elastic = [t for t in sim.terms if t.elastic]
-
-    def force(x):
-        st.x.assign(wp.array(x.reshape(-1, 3), dtype=vec3, device=m.device))
-        st.f.zero_()
-        for t in elastic:
-            t.apply(m, st)
-        return st.f.numpy().astype(np.float64).reshape(-1)
-
-    x0 = x0.reshape(-1)
-    f0 = force(x0)
-    msq = np.sqrt(np.repeat(m.mass.numpy().astype(float), 3))
-    eps = 1e-3 * m.spacing
-
-    def matvec(v):
-        u = np.asarray(v).reshape(-1) / msq
-        s = eps / np.abs(u).max()
-        return -(force(x0 + s * u) - f0) / s / msq
-
-    op = LinearOperator((len(x0),) * 2, matvec=matvec, dtype=np.float64)
-    v0 = np.random.default_rng(1).choice([-1.0, 1.0], size=len(x0))
-    return float(eigsh(op, k=1, which="LA", tol=1e-4, ncv=32, v0=v0, return_eigenvectors=False)[0])
+from gelparticles.terms import stable_frequency_sq
 
 
 def test_measured_bound_is_a_margin_over_the_largest_eigenvalue_and_below_the_stiffening_bound():
@@ -67,7 +35,8 @@ def test_measured_bound_is_a_margin_over_the_largest_eigenvalue_and_below_the_st
             # the estimate this step took at its start positions: lam_meas[0] = margin x estimate
             est = float(mb.lam_meas.numpy()[0]) / MEASURE_MARGIN
             if est * MEASURE_MARGIN > lam_rest * 1.001:      # not clamped to the rest value
-                ref = lanczos(sim, x_before)
+                # ARPACK at the same positions, as at build time
+                ref = stable_frequency_sq(sim.model, [t for t in sim.terms if t.elastic], positions=x_before)
                 assert 0.6 * ref <= est <= 1.01 * ref, (i, est / ref)
                 checked += 1
     assert checked >= 3
