@@ -118,7 +118,7 @@ def cmd_models(args) -> int:
         sc = scene.scales
         out["scene"] = {"name": scene.name, "Vc": sc.velocity, "Fc": sc.force, "tau_c": sc.time}
     if args.plot:
-
+        writable_path(args.plot, "--plot")
         plot_models(vels, args.plot)
         out["plot"] = args.plot
     if args.json:
@@ -178,6 +178,27 @@ def scene_hash(scene: Scene) -> str:
     return hashlib.sha256(json.dumps(scene.to_dict(), sort_keys=True).encode()).hexdigest()[:8]
 
 
+def writable_path(path, what: str) -> str:
+    """Check, before any work, that a file can be written at ``path`` (its folder made if missing,
+    a probe file written and removed there); a CLIError naming the path and the reason if not.
+    ``what`` names the option (``--out``, ``--plot``)."""
+    p = Path(path)
+    if p.is_dir():
+        raise CLIError(f"{what} {path}: is a folder; give a file name")
+    parent = p.parent if str(p.parent) else Path(".")
+    try:
+        parent.mkdir(parents=True, exist_ok=True)
+    except OSError as err:
+        raise CLIError(f"{what} {path}: cannot make its folder {parent} ({err.strerror or err})") from None
+    probe = parent / f".gelparticles-probe-{os.getpid()}"
+    try:
+        probe.write_bytes(b"")
+        probe.unlink()
+    except OSError as err:
+        raise CLIError(f"{what} {path}: cannot write in {parent} ({err.strerror or err})") from None
+    return str(p)
+
+
 def _run_file(scene: Scene, args) -> str:
     """The result file of ``run``: --out, else out/<name>.h5 (no overrides) or out/<name>-<hash>.h5.
     A file that holds a run of another scene is not overwritten without --overwrite."""
@@ -187,6 +208,7 @@ def _run_file(scene: Scene, args) -> str:
         out = Path("out") / f"{scene.name}-{scene_hash(scene)}.h5"
     else:
         out = Path("out") / f"{scene.name}.h5"
+    writable_path(out, "--out")
     if out.exists() and not args.overwrite and not _same_scene(out, scene):
         raise CLIError(f"{out}: holds a run of another scene; give another --out, or --overwrite")
     return str(out)
@@ -237,7 +259,7 @@ def cmd_run(args) -> int:
 
     out = _run_file(scene, args)
     if args.plot:
-        Path(args.plot).parent.mkdir(parents=True, exist_ok=True)
+        writable_path(args.plot, "--plot")
 
     def started(sim):
         print(f"{scene.name}: {sim.model.count} particles, dt {sim.dt0:.3g} s; running "
@@ -246,7 +268,9 @@ def cmd_run(args) -> int:
     res = simulate(scene, progress=not args.json and sys.stderr.isatty(), out=out,
                    on_start=None if args.json else started)
     summary = res.summary()
-    summary["file"] = out
+    summary["file"] = res.saved_to or out
+    if res.save_error:
+        print(f"gelparticles run: warning: {res.save_error}", file=sys.stderr)
     if args.plot:
         res.plot(args.plot, units=args.units)
         summary["plot"] = args.plot
@@ -256,9 +280,13 @@ def cmd_run(args) -> int:
         print(f"{scene.name}: {summary['status']}" + (f" ({res.status_message})" if res.status_message else ""))
         # the verdict is the peak count: `classification`'s shoulder is not resolution-independent
         # (docs/reproducing.md), so it stays a label of the summary, not part of the verdict
-        print(f"  verdict: {summary['n_peaks']} peak"
-              f"{'s' if summary['n_peaks'] != 1 else ''}, late hill {100 * summary['late_hill_prominence']:.1f} % "
-              f"of max F; {summary['reliability']}: {summary['reliability_note']}")
+        if res.status == "completed":
+            print(f"  verdict: {summary['n_peaks']} peak"
+                  f"{'s' if summary['n_peaks'] != 1 else ''}, late hill {100 * summary['late_hill_prominence']:.1f} % "
+                  f"of max F; {summary['reliability']}: {summary['reliability_note']}")
+        else:
+            # an incomplete record is not an impact: no peak count is offered as a verdict
+            print(f"  no verdict: {res.stop_reason()}")
         for k in SUMMARY_KEYS[1:]:
             if k in ("reliability_note", "warnings"):     # in the verdict line and on stderr
                 continue
@@ -273,7 +301,9 @@ def cmd_run(args) -> int:
             print(f"  plot                       {args.plot}")
     for w in summary["warnings"]:
         print(f"gelparticles run: warning: {w}", file=sys.stderr)
-    return 0 if res.status in ("completed", "interrupted", "ended_in_contact") else 1
+    if res.status == "interrupted":
+        return 130          # as a shell reports SIGINT (sweep does the same)
+    return 0 if res.status in ("completed", "ended_in_contact") else 1
 
 
 # ---- convergence ----------------------------------------------------------------------------
@@ -300,6 +330,8 @@ def cmd_convergence(args) -> int:
     res = _list(args.resolution, int, "--resolution")
     if any(r is None or r < 2 for r in res):
         raise CLIError(f"--resolution {args.resolution!r}: every resolution must be >= 2")
+    if args.plot:
+        writable_path(args.plot, "--plot")
     prog = None
     if not args.json:
         def prog(i, n):
@@ -378,7 +410,7 @@ def cmd_sweep(args) -> int:
         out = {"runs": rows}
     sweep.write_summary(rows, out_dir)
     if args.plot:
-        Path(args.plot).parent.mkdir(parents=True, exist_ok=True)
+        writable_path(args.plot, "--plot")
         plot_sweep(rows, args.plot, f"{scene.name}: F_m against V/Vc")
     c = critical_state()
     out.update({"out": str(out_dir), "affine_critical_velocity_nd": c.velocity_nd,
@@ -402,14 +434,12 @@ def cmd_sweep(args) -> int:
 # ---- plot / export --------------------------------------------------------------------------
 def cmd_plot(args) -> int:
     if sweep.is_summary(args.file):
-        out = args.out or str(Path(args.file).with_suffix(".png"))
-        Path(out).parent.mkdir(parents=True, exist_ok=True)
+        out = writable_path(args.out or str(Path(args.file).with_suffix(".png")), "--out")
         plot_sweep(sweep.read_summary(args.file), out, f"{args.file}: F_m against V/Vc")
         print(jsonout.dumps({"plot": out}) if args.json else f"plot written to {out}")
         return 0
     res = Result.load(args.file)
-    out = args.out or str(Path(args.file).with_suffix(".png"))
-    Path(out).parent.mkdir(parents=True, exist_ok=True)
+    out = writable_path(args.out or str(Path(args.file).with_suffix(".png")), "--out")
     times = _list(args.times, float, "--times") if args.times else None
     try:
         plot_file(res, out, snapshots=args.snapshots or bool(times), times=times, units=args.units)
@@ -472,7 +502,7 @@ def cmd_compare(args) -> int:
     a, b = Result.load(args.a), Result.load(args.b)
     out = {"file_a": args.a, "file_b": args.b, **compare_results(a, b)}
     if args.plot:
-        Path(args.plot).parent.mkdir(parents=True, exist_ok=True)
+        writable_path(args.plot, "--plot")
         plot_compare(a, b, args.plot)
         out["plot"] = args.plot
     if args.json:
@@ -744,7 +774,7 @@ def build_parser() -> argparse.ArgumentParser:
     sb = sub.add_parser("stability", help="stability matrix on stiff and extreme cases (coarsest resolution)")
     sb.add_argument("--resolution", type=int, help="override the resolution of every case (default 3)")
     sb.add_argument("--full", action="store_true", help="add the whole nu x E x V/Vc product")
-    sb.add_argument("--step-bound", choices=["global", "banded", "measured"], default="global",
+    sb.add_argument("--step-bound", choices=["global", "measured"], default="global",
                     help="run.step_bound of every case (default global)")
     sb.add_argument("--contact", choices=["barrier", "constraint"], default="barrier",
                     help="ground.contact of every case (default barrier; constraint leaves out the "

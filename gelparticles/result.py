@@ -7,6 +7,7 @@ module: runs are made by gelparticles.runner (``simulate``), files by gelparticl
 from __future__ import annotations
 
 import json
+import math
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -35,50 +36,95 @@ DISSIPATED_COLUMN = "ground_dissipated_energy"
 #: plausible ball radii [m]: outside them a run warns (a gel ball of the paper is 1-5 cm)
 RADIUS_RANGE_M = (1e-3, 1.0)
 
-#: the settings the convergence studies ran (docs/convergence.md); a run that changes one of them is
-#: outside what they show
-STUDIED_DEFAULTS = {"lattice.points": "shells", "material.model": "neo-hookean", "ground.contact": "barrier",
-                    "ground.stiffness": "auto", "ground.ramp": 0.5, "ground.damping": 0.0,
-                    "ground.friction": 0.0, "ground.adhesion": 0.0, "material.viscosity": 0.0,
-                    "material.stabilization": "auto", "lattice.horizon": 2.0, "gravity": 0.0}
-#: settings studied beside the defaults (docs/reproducing.md), each with what the studies found: a
-#: run with one of them (and the rest as studied) is at best "indicative"
+#: keys a run may set freely and keep the studies' backing: they fix the units and the case
+#: (nondimensional results are scale invariant, tests/test_validation.py), the orientation and seed
+#: of the point set (studied: docs/convergence.md, within 2.1 % L2 at resolution 12), the analysis
+#: window, or how the run is carried out without changing F(t) (bond loop, device, output)
+FREE_KEYS = frozenset({
+    "name", "description", "ball.radius", "ball.gel", "ball.youngs_modulus", "ball.density",
+    "impact.velocity", "impact.velocity_ratio", "lattice.resolution", "lattice.seed", "lattice.rotation",
+    "analysis.smoothing", "analysis.smoothing_s", "run.duration", "run.max_duration_nd", "run.device",
+    "run.bond_loop", "run.observe_every", "run.save_every", "run.energy_tolerance"})
+#: settings studied beside the defaults (docs/reproducing.md, docs/speed.md), each with what the
+#: studies found: a run with one of them (and the rest as studied) is at best "indicative"
 STUDIED_VARIANTS = {
     ("ground.contact", "constraint"): ("ground.contact = constraint: resolutions 12 and 24 give the same 5 % rule "
                                        "peak count on the grid V/Vc = 0.2-2.0 (not every orientation at 0.8), but "
                                        "its landings lose energy (energy_dissipated_fraction: 1-12 % in the studies)"),
+    ("run.step_bound", "measured"): ("run.step_bound = measured: the same peak counts and classes as the global bound "
+                                     "on V/Vc = 0.2-2.0 at resolution 12 (constraint ground), F(t) within 0.4 % L2"),
 }
 #: resolution from which the studies compare the particle F(t) with the continuum and resolution 24
 RELIABLE_RESOLUTION = 12
 #: V/Vc up to which resolution 12 gives the continuum's single peak (2.3 % L2 from it at 0.26;
-#: one peak at resolutions 12, 16, 24 and on the FE mesh) -> "converged"
+#: one peak at resolutions 12, 16, 24 and on the FE mesh: docs/data/continuum_study.json) -> "converged"
 CONVERGED_VELOCITY_ND = 0.3
-#: V/Vc up to which the studies ran (peak table 0.2-2.0)
+#: V/Vc up to which the studies ran (peak table 0.2-2.0: docs/data/peaks_res12_sweep.json)
 STUDIED_VELOCITY_ND = 2.0
 #: late-hill depth (fraction of max F) above which both resolutions 12 and 24 show the second hill
+#: (docs/data/late_hill.json)
 ROBUST_LATE_HILL = 0.05
 
 
-def reliability(scene: Scene, classification: str, late_hill: float) -> tuple[str, str]:
-    """(reliability, note) of a run's verdict, by what the convergence studies show
-    (docs/convergence.md, docs/commands.md):
+def _settings(scene: Scene) -> dict:
+    """Every scene key outside FREE_KEYS with its resolved value ("auto" replaced by what it
+    means for this scene), so a value written out equals its "auto"."""
+    d = scene.to_dict()
+    out = {}
+    for sec, val in d.items():
+        items = val.items() if isinstance(val, dict) else [(None, val)]
+        for k, v in items:
+            key = f"{sec}.{k}" if k is not None else sec
+            if key not in FREE_KEYS:
+                out[key] = v
+    out["ball.poissons_ratio"] = round(float(scene.poissons_ratio), 9)
+    out["material.stabilization"] = float(scene.stabilization)
+    out["ground.stiffness"] = round(float(scene.ground_stiffness), 9)
+    return out
 
+
+def studied_reference(scene: Scene) -> Scene:
+    """The scene the studies ran for this case: the same gel, size, speed and resolution, every
+    other key at its default."""
+    b = scene.ball
+    ball = {"radius": b.radius} | ({"gel": b.gel} if b.gel else {"youngs_modulus": b.youngs_modulus,
+                                                                 "density": b.density})
+    return Scene.from_dict({"ball": ball, "impact": {"velocity_ratio": scene.velocity_nd},
+                            "lattice": {"resolution": scene.lattice.resolution}})
+
+
+def reliability(scene: Scene, classification: str, late_hill: float, status: str = "completed",
+                stop_reason: str = "") -> tuple[str, str]:
+    """(reliability, note) of a run's verdict, by the run itself and by what the convergence
+    studies show (docs/convergence.md, docs/commands.md):
+
+    * ``unvalidated``, first, for a run that did not complete (a guard stopped it, it was
+      interrupted, or it ended with the ball on the ground): its record is not a whole impact, and
+      the note says where it stopped;
     * ``converged``: the studied settings at resolution >= 12 and V/Vc <= 0.3, where F(t) is within
-      2.3 % L2 of the continuum and every resolution gives one peak;
-    * ``indicative``: the studied settings at resolution >= 12 and V/Vc <= 2.0: F_m is within a few %
-      of the continuum, but the 5 % rule's peak count and shoulder/double split still depend on
+      2.3 % L2 of the continuum and every resolution gives one peak (the continuum study at
+      V/Vc = 0.26, docs/data/continuum_study.json);
+    * ``indicative``: the studied settings at resolution >= 12 and V/Vc <= 2.0 (the peak grid,
+      docs/data/peaks_res12_sweep.json and peaks_res24_sweep.json): F_m is within a few % of the
+      continuum, but the 5 % rule's peak count and shoulder/double split still depend on
       the resolution; a late hill deeper than 5 % of max F is seen at resolutions 12 and 24 alike;
-    * ``indicative`` too where a setting of ``STUDIED_VARIANTS`` (the constraint ground) replaces
-      its default, at resolution >= 12 and V/Vc <= 2.0, with what its study found as the note;
-    * ``unvalidated``: a lower resolution, another setting than the studied ones, or a speed
+    * ``indicative`` too where a setting of ``STUDIED_VARIANTS`` replaces its default, at
+      resolution >= 12 and V/Vc <= 2.0, with what its study found as the note;
+    * ``unvalidated``: a lower resolution, any key off the studied set (compared by resolved
+      value: an "auto" written out is the same setting; the note names the key), or a speed
       outside the studied range.
     """
-    d = scene.to_dict()
+    if status != "completed":
+        return "unvalidated", f"no verdict: the run {stop_reason or status}; its record is not a whole impact"
+    mine, ref = _settings(scene), _settings(studied_reference(scene))
+    if scene.ground.contact != "barrier":      # the barrier's own keys mean nothing there (scene.py)
+        for key in ("ground.stiffness", "ground.ramp", "ground.damping"):
+            mine.pop(key, None)
+            ref.pop(key, None)
     changed, variants = [], []
-    for key, ref in STUDIED_DEFAULTS.items():
-        sec, _, k = key.rpartition(".")
-        v = d[sec][k] if sec else d[k]
-        if v == ref:
+    for key in sorted(set(mine) | set(ref)):
+        v, r = mine.get(key), ref.get(key)
+        if v == r or (isinstance(v, float) and isinstance(r, float) and math.isclose(v, r, rel_tol=1e-9)):
             continue
         if (key, v) in STUDIED_VARIANTS:
             variants.append(STUDIED_VARIANTS[(key, v)])
@@ -138,6 +184,10 @@ class Result:
     trajectory: dict | None = None
     """Optional: {"step" (k,), "time" (k,) [s], "position" (k, N, 3) [m], "velocity" (k, N, 3) [m/s],
     "J" (k, N)} saved every run.save_every steps."""
+    saved_to: str = ""
+    """The file ``simulate(out=...)`` wrote ("" if none)."""
+    save_error: str = ""
+    """Why ``simulate`` could not write its ``out`` (the result then went to ``saved_to``)."""
 
     # ---- nondimensional views --------------------------------------------------------------
     @property
@@ -214,6 +264,11 @@ class Result:
         i_low = int(np.argmin(self.z_cm)) if len(self.z_cm) else 0
         e = self.total_energy
         e_ref = 0.5 * sc.mass * V**2
+        # the energy the run started with (kinetic + m g z above the ground): the reference of
+        # energy_error; files written before it was recorded fall back to the kinetic energy
+        e_start = float(self.params.get("initial_energy", float("nan")))
+        if not np.isfinite(e_start) or e_start <= 0:
+            e_start = e_ref
         out = {
             "status": self.status,
             "velocity_nd": self.scene.velocity_nd,
@@ -232,7 +287,7 @@ class Result:
             "spreading_radius_max_nd": float(self.spreading_radius.max() / R) if len(self.z_cm) else float("nan"),
             "velocity_over_wave_speed": self.params["velocity_over_wave_speed"],
             "impulse_nd": self.impulse() / (sc.mass * V),
-            "energy_error": float(np.max(np.abs(e - e_ref)) / e_ref) if len(e) else float("nan"),
+            "energy_error": float(np.max(np.abs(e - e_start)) / e_start) if len(e) else float("nan"),
             "energy_dissipated_fraction": (float(self.energies[DISSIPATED_COLUMN][-1] / e_ref)
                                            if len(self.energies.get(DISSIPATED_COLUMN, ())) else 0.0),
             "min_J": float(self.min_J.min()) if len(self.min_J) else float("nan"),
@@ -251,7 +306,7 @@ class Result:
             "provenance": self.provenance,
         }
         out["reliability"], out["reliability_note"] = reliability(self.scene, out["classification"],
-                                                                  float(lh[1]))
+                                                                  float(lh[1]), self.status, self.stop_reason())
         out["warnings"] = self.warnings(out["contact_time_nd"])
         out = {k: out[k] for k in SUMMARY_KEYS if k in out} | {k: v for k, v in out.items() if k not in SUMMARY_KEYS}
         if self.status_message:
@@ -259,6 +314,16 @@ class Result:
         if self.guard:
             out["guard"] = self.guard
         return out
+
+    def stop_reason(self) -> str:
+        """Why a run that is not ``completed`` has no verdict, with the time it stopped (s = t/tau_c
+        from first contact); "" for a completed run."""
+        if self.status == "completed":
+            return ""
+        s_end = float(self.s[-1]) if len(self.t) else 0.0
+        what = {"stopped_by_guard": f"stopped by the {self.guard or 'a'} guard",
+                "interrupted": "interrupted", "ended_in_contact": "ended in contact"}.get(self.status, self.status)
+        return f"{what} at s = {s_end:.3g}"
 
     def warnings(self, contact_time_nd: float) -> list[str]:
         """One line for each plausibility check the run fails (the CLI prints them on stderr)."""

@@ -8,8 +8,10 @@ once, the guards are checked and the stop rule (the ball has left the ground) is
 """
 from __future__ import annotations
 
+import os
 import time
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 import warp as wp
@@ -49,6 +51,7 @@ class RawRecord:
     frame_vel: list = field(default_factory=list)
     frame_J: list = field(default_factory=list)
     guard: str = ""
+    initial_energy: float = float("nan")   # kinetic + weight above the ground at the start [J]
 
 
 def _guard(obs: np.ndarray, rec: RawRecord, e0: float, h: float, tol: float, t_now: float) -> str | None:
@@ -93,6 +96,7 @@ def run_loop(sim: Simulation, record: RawRecord, progress=None) -> tuple[str, st
     z0 = st.x.numpy()[:, 2]
     # the energy the ball starts with (kinetic + weight above the ground): the guard's reference
     e0 = 0.5 * M * scene.velocity**2 + float(np.sum(m.lattice.volumes * scene.density * scene.gravity * z0))
+    record.initial_energy = e0
     z_cm0 = float(np.sum(m.lattice.volumes * scene.density * z0)) / M
     reaction = sim.reaction.ground_force
     step = 0
@@ -188,7 +192,7 @@ def from_record(sim: Simulation, record: RawRecord, status: str, message: str, w
                    "horizon": scene.lattice.horizon, "material": scene.material.model,
                    "active_terms": ",".join(sim.active_terms), "precision": scene.run.precision,
                    "device": sim.model.device, "ground_kappa": g.kappa, "ground_activation_distance": g.g_hat,
-                   "contact_radius": g.contact_radius,
+                   "contact_radius": g.contact_radius, "initial_energy": record.initial_energy,
                    "energy_columns": ",".join(n for n in record.energy_columns if n not in KINETIC_COLUMNS)})
     traj = None
     if record.frame_pos:
@@ -236,5 +240,11 @@ def simulate(scene: Scene, progress: bool = False, out=None, on_start=None) -> R
             bar.close()
     res = from_record(sim, record, status, message, time.perf_counter() - t0)
     if out is not None:
-        res.save(out)
+        try:
+            res.saved_to = str(res.save(out))
+        except OSError as err:
+            # nothing computed is lost: the result goes to the current folder, and the caller is told
+            rescue = Path.cwd() / f"gelparticles-unsaved-{time.strftime('%Y%m%d-%H%M%S')}-{os.getpid()}.h5"
+            res.saved_to = str(res.save(rescue))
+            res.save_error = f"could not write {out} ({err.strerror or err}); the result is in {res.saved_to}"
     return res

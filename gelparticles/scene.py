@@ -165,10 +165,9 @@ class Run(_Section):
     safety: float = Field(0.7, gt=0, le=10, description="time step = safety x stable limit")
     dt: Optional[float] = Field(None, gt=0, description="fixed time step [s] (overrides safety)")
     adaptive: bool = Field(True, description="re-estimate the stable step during the run")
-    step_bound: Literal["global", "banded", "measured"] = Field(
+    step_bound: Literal["global", "measured"] = Field(
         "global", description="stable-step bound of the adaptive step: 'global' (the largest stiffening anywhere "
-                              "times the whole ball's rest frequency), 'banded' (per depth band below the "
-                              "surface; 27 % fewer steps at V/Vc = 1.5, but it can break down near V/Vc = 2.5) "
+                              "times the whole ball's rest frequency) "
                               "or 'measured' (twice the largest frequency^2 of the deformed ball, by power "
                               "iteration every 128 steps, never above 'global'; the barrier's own step "
                               "proposals stay on 'global', so it pays with ground.contact = 'constraint': "
@@ -241,6 +240,14 @@ class Scene(_Section):
             # the ball starts 2 g_hat above the floor: outside the well only if its range <= g_hat
             raise ValueError(f"ground.adhesion_range = {g.adhesion_range}: must not exceed ground.ramp = {g.ramp} "
                              "(the ball must start outside the adhesive well)")
+        r = self.run
+        # the adaptive step's keys mean nothing to a fixed step: say so rather than drop them
+        if r.dt is not None and r.safety != Run.model_fields["safety"].default:
+            raise ValueError(f"run.safety = {r.safety}: not used with run.dt = {r.dt} (a fixed step); "
+                             "remove one")
+        if (r.dt is not None or not r.adaptive) and r.step_bound != Run.model_fields["step_bound"].default:
+            why = f"run.dt = {r.dt} (a fixed step)" if r.dt is not None else "run.adaptive = false"
+            raise ValueError(f"run.step_bound = {r.step_bound!r}: bounds the adaptive step, not used with {why}")
         if self.analysis.smoothing_s is not None and "smoothing" in self.analysis.model_fields_set:
             raise ValueError("analysis.smoothing and analysis.smoothing_s are both given: give one")
         return self

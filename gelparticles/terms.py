@@ -37,7 +37,7 @@ from scipy.optimize import brentq
 from scipy.sparse.linalg import ArpackNoConvergence, LinearOperator, eigsh
 
 from . import kernels_loader
-from .model import STEP_BANDS_H, State
+from .model import State
 from .observables import Column
 from .result import DISSIPATED_COLUMN
 from .scene import SceneError
@@ -104,12 +104,13 @@ class NeoHookeanTerm(Term):
     energy_column = "elastic_energy"
     elastic = True
 
-    def __init__(self, model, stabilization: float, bond_loop: str = "pairs", banded: bool = True):
+    def __init__(self, model, stabilization: float, bond_loop: str = "pairs"):
         self.k = kernels_loader.get(model.scalar)
         self.bond_loop = bond_loop
-        # the depth band of each particle for the stable-step bound (one band: the global bound)
-        self.band = model.band if banded else wp.zeros(model.count, dtype=wp.int32, device=model.device)
-        self.bands = (len(STEP_BANDS_H) + 1) if banded else 1
+        # one band of the stable-step bound: the global bound (a per-depth-band bound broke down
+        # near V/Vc = 2.5 and was removed)
+        self.band = wp.zeros(model.count, dtype=wp.int32, device=model.device)
+        self.bands = 1
         n, d = model.count, model.device
         lam, mu = model.lame
         self.mu = mu
@@ -449,7 +450,7 @@ def build_terms(scene, model, chunk: int, control: StepControl) -> list[Term]:
     friction."""
     terms: list[Term] = []
     if scene.material.model == "neo-hookean":
-        elastic = NeoHookeanTerm(model, scene.stabilization, scene.bond_loop, scene.run.step_bound == "banded")
+        elastic = NeoHookeanTerm(model, scene.stabilization, scene.bond_loop)
     else:
         elastic = SpringTerm(model)
     terms.append(elastic)

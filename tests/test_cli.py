@@ -110,3 +110,70 @@ def test_non_finite_or_huge_speed_lists_are_one_line(args):
     # found by tests/test_cli_errors.py: inf reached the Hertz integrator as an initial speed
     p = run(*args)
     assert p.returncode == 2 and "--velocity-ratio" in p.stderr and "Traceback" not in p.stderr
+
+
+def test_a_guard_stopped_run_gives_no_verdict(tmp_path):
+    # run.dt = 1 s is far above the stable step: the non-finite guard stops the run
+    p = run("run", "scenes/hertz_low_speed.toml", "--set", "lattice.resolution=4", "--set", "run.dt=1",
+            "--out", str(tmp_path / "g.h5"))
+    assert p.returncode == 1 and "Traceback" not in p.stderr
+    assert "no verdict: stopped by the " in p.stdout and " guard at s = " in p.stdout
+    assert "  verdict:" not in p.stdout
+    pj = run("run", "scenes/hertz_low_speed.toml", "--set", "lattice.resolution=4", "--set", "run.dt=1",
+             "--out", str(tmp_path / "g2.h5"), "--json")
+    s = json.loads(pj.stdout)
+    assert s["status"] == "stopped_by_guard" and s["reliability"] == "unvalidated"
+    assert s["reliability_note"].startswith("no verdict")
+
+
+@pytest.mark.parametrize("flag, target", [
+    ("--out", "{f}/x.h5"),            # the parent is a file
+    ("--out", "/proc/x.h5"),          # a folder nobody may write in
+    ("--out", "{d}"),                 # a folder, not a file
+    ("--plot", "{f}/p.png"),
+    ("--plot", "{d}"),
+])
+def test_output_paths_are_checked_before_the_run(tmp_path, flag, target):
+    f = tmp_path / "fig.png"
+    f.write_text("not a folder")
+    d = tmp_path / "folder"
+    d.mkdir()
+    path = target.format(f=f, d=d)
+    p = run("run", "scenes/fig2a_A10B30_2.0ms.toml", "--set", "lattice.resolution=3", flag, path,
+            *(["--out", str(tmp_path / "ok.h5")] if flag != "--out" else []))
+    assert p.returncode == 2 and "Traceback" not in p.stderr
+    assert p.stderr.count("\n") == 1 and flag in p.stderr and path in p.stderr
+    assert "particles, dt" not in p.stderr        # refused before building or running anything
+
+
+def test_compare_plot_path_is_checked(tmp_path):
+    from gelparticles.runner import simulate
+    from conftest import make_scene
+    a = simulate(make_scene(lattice__resolution=3)).save(tmp_path / "a.h5")
+    f = tmp_path / "fig.png"
+    f.write_text("x")
+    p = run("compare", str(a), str(a), "--plot", f"{f}/c.png")
+    assert p.returncode == 2 and "Traceback" not in p.stderr and "--plot" in p.stderr
+
+
+def test_a_result_that_cannot_be_saved_is_kept(tmp_path, monkeypatch):
+    # a save that fails after the run (the disk fills, the folder goes away) leaves the result in
+    # gelparticles-unsaved-<time>.h5 in the current folder, and says so
+    from conftest import make_scene
+    from gelparticles import result as R
+    from gelparticles.io import read_result
+    from gelparticles.runner import simulate
+
+    monkeypatch.chdir(tmp_path)
+    real = R.Result.save
+    calls = []
+
+    def failing(self, path):
+        calls.append(path)
+        if len(calls) == 1:
+            raise OSError(28, "No space left on device")
+        return real(self, path)
+    monkeypatch.setattr(R.Result, "save", failing)
+    res = simulate(make_scene(lattice__resolution=3), out=tmp_path / "target.h5")
+    assert "No space left on device" in res.save_error and "gelparticles-unsaved-" in res.saved_to
+    assert read_result(res.saved_to).status == "completed"

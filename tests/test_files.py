@@ -118,8 +118,12 @@ def test_sigint_leaves_a_valid_file(tmp_path):
     stdout, stderr = p.communicate(timeout=120)
     stderr = "".join(head) + stderr
     assert "Traceback" not in stderr
+    # an interrupted run says so by its exit status, and its truncated record gets no verdict
+    assert p.returncode == 130
+    assert "no verdict: interrupted at s = " in stdout and "verdict: " not in stdout.replace("no verdict: ", "")
     rf = read_result(out)
     assert rf.status == "interrupted"
+    assert rf.summary["reliability"] == "unvalidated"
     assert len(rf.observables["ground_force"]["time"]) > 0
     assert not list(tmp_path.glob(".*partial*"))
 

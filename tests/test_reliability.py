@@ -34,3 +34,59 @@ def test_constraint_note_names_its_energy_cost():
     r, note = reliability(make_scene(lattice__resolution=12, impact__velocity_ratio=1.5, ground__contact="constraint"),
                           "double", 0.15)
     assert r == "indicative" and "constraint" in note and "energy" in note
+
+
+# settings are compared by resolved value: "auto" written out is the same setting, and any key off
+# the studied set makes the run unvalidated with the key named
+@pytest.mark.parametrize("over, key", [
+    (dict(ball__poissons_ratio=0.3), "ball.poissons_ratio"),
+    (dict(analysis__prominence=0.01), "analysis.prominence"),
+    (dict(run__dt=1e-5), "run.dt"),
+    (dict(run__safety=0.5), "run.safety"),
+    (dict(run__precision="float64"), "run.precision"),
+])
+def test_any_key_off_the_studied_set_is_unvalidated(over, key):
+    r, note = reliability(make_scene(lattice__resolution=12, impact__velocity_ratio=0.26, **over), "single", 0.0)
+    assert r == "unvalidated" and key in note
+
+
+def test_an_auto_value_written_out_is_the_same_setting():
+    base = make_scene(lattice__resolution=12, impact__velocity_ratio=0.26)
+    written = make_scene(lattice__resolution=12, impact__velocity_ratio=0.26,
+                         material__stabilization=float(base.stabilization),
+                         ball__poissons_ratio=float(base.poissons_ratio),
+                         ground__stiffness=float(base.ground_stiffness))
+    assert reliability(written, "single", 0.0) == reliability(base, "single", 0.0)
+    assert reliability(base, "single", 0.0)[0] == "converged"
+
+
+def test_free_keys_keep_the_label():
+    # orientation, seed and the analysis window were studied (docs/convergence.md) or do not touch F(t)
+    sc = make_scene(lattice__resolution=12, impact__velocity_ratio=0.26, lattice__seed=3,
+                    analysis__smoothing=0.5, run__bond_loop="gather")
+    assert reliability(sc, "single", 0.0)[0] == "converged"
+
+
+@pytest.mark.parametrize("status, reason", [("stopped_by_guard", "stopped by the nonfinite guard at s = 0.01"),
+                                            ("interrupted", "interrupted at s = 1.2"),
+                                            ("ended_in_contact", "ended in contact at s = 2")])
+def test_an_incomplete_run_is_unvalidated(status, reason):
+    sc = make_scene(lattice__resolution=12, impact__velocity_ratio=0.26)     # converged if it completed
+    r, note = reliability(sc, "single", 0.0, status, reason)
+    assert r == "unvalidated" and note.startswith("no verdict") and reason in note
+
+
+@pytest.mark.parametrize("v, res, expected", [
+    (0.3, 12, "converged"), (0.3001, 12, "indicative"),          # CONVERGED_VELOCITY_ND
+    (2.0, 12, "indicative"), (2.001, 12, "unvalidated"),         # STUDIED_VELOCITY_ND
+    (0.26, 11, "unvalidated"), (0.26, 12, "converged"),          # RELIABLE_RESOLUTION
+])
+def test_each_threshold_boundary(v, res, expected):
+    assert reliability(make_scene(lattice__resolution=res, impact__velocity_ratio=v), "single", 0.0)[0] == expected
+
+
+def test_late_hill_threshold_boundary():
+    sc = make_scene(lattice__resolution=12, impact__velocity_ratio=1.5)
+    lo = reliability(sc, "double", 0.0499)[1]
+    hi = reliability(sc, "double", 0.05)[1]
+    assert "below the 5 %" in lo and "seen at resolutions 12 and 24 alike" in hi

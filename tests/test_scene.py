@@ -102,3 +102,17 @@ def test_scene_key_reference_is_the_schemas():
     assert block == scene_key_reference()
     for key in ("ball.radius", "ground.adhesion", "run.bond_loop", "lattice.points"):
         assert f"`{key}`" in block
+
+
+@pytest.mark.parametrize("over, key", [
+    (["run.dt=1e-5", "run.safety=0.5"], "run.safety"),
+    (["run.dt=1e-5", 'run.step_bound="measured"'], "run.step_bound"),
+    (["run.adaptive=false", 'run.step_bound="measured"'], "run.step_bound"),
+    (['run.step_bound="banded"'], "run.step_bound"),
+])
+def test_keys_a_fixed_step_would_drop_are_refused(over, key):
+    from gelparticles.scene import Scene, SceneError
+    base = {"ball": {"gel": "A10B4"}, "impact": {"velocity_ratio": 0.5}}
+    with pytest.raises(SceneError) as e:
+        Scene.from_dict(base).with_overrides(over)
+    assert key in str(e.value) and "\n" not in str(e.value)

@@ -248,14 +248,12 @@ def test_lattice_rotation():
     assert r.summary()["peak_force_nd"] == pytest.approx(base.summary()["peak_force_nd"], rel=0.15)
 
 
-def test_banded_step_bound_takes_fewer_steps_in_the_pancake():
-    # the opt-in banded bound (docs/speed.md) scales each depth band's rest frequency by its own
-    # stiffening: in the pancake the most stretched particles lie below the outer layer, whose rest
-    # frequency is ~0.4-0.5 of the whole ball's, so fewer steps at the same Verlet accuracy
-    base = dict(impact__velocity_ratio=1.5, lattice__resolution=8)
-    g = simulate(make_scene(**base)).summary()
-    b = simulate(make_scene(run__step_bound="banded", **base)).summary()
-    assert b["status"] == g["status"] == "completed"
-    assert b["steps"] < 0.9 * g["steps"]
-    assert b["energy_error"] < 1e-2
-    assert b["peak_force_nd"] == pytest.approx(g["peak_force_nd"], rel=0.03)
+def test_energy_error_counts_the_weight_in_its_reference():
+    # with gravity the total energy holds m g z: the reference of energy_error is the energy the
+    # run starts with (kinetic + m g z above the ground), so energy_error is the integration's drift
+    # alone, of the order of the run without gravity (velocity Verlet: O(dt^2), ~1e-4 here)
+    from gelparticles.runner import simulate
+    sc = make_scene(lattice__resolution=4, impact__velocity_ratio=0.3, gravity=9.8)
+    s = simulate(sc).summary()
+    assert s["status"] == "completed"
+    assert s["energy_error"] < 1e-3
