@@ -19,7 +19,7 @@ import numpy as np
 
 from . import __version__, analysis, jsonout, sweep
 from .bench import profile_case, resolution_for, run_isolated, time_to_answer
-from .build import WAVE_SPEED_WARN, build
+from .build import WAVE_SPEED_WARN, build, check_size
 from .convergence import convergence_study, plot_work_precision
 from .figures import make_figures
 from .io import ResultFileError, read_result
@@ -186,6 +186,11 @@ def writable_path(path, what: str) -> str:
     if p.is_dir():
         raise CLIError(f"{what} {path}: is a folder; give a file name")
     parent = p.parent if str(p.parent) else Path(".")
+    for up in [parent, *parent.parents]:
+        if up.exists():
+            if not up.is_dir():
+                raise CLIError(f"{what} {path}: {up} is a file, not a folder")
+            break
     try:
         parent.mkdir(parents=True, exist_ok=True)
     except OSError as err:
@@ -241,9 +246,17 @@ def cmd_run(args) -> int:
         print(f"gelparticles run: warning: V/c_d = {r['velocity_over_wave_speed']:.3g} > {WAVE_SPEED_WARN}: "
               "the impact compresses the gel's volume (shock), which nearly incompressible gels do not "
               "show; raise ball.poissons_ratio", file=sys.stderr)
+    est = check_size(scene)          # refused here, before anything is built, if too large
+
+    def say_estimate():
+        if not args.json:
+            print(f"{scene.name}: estimate before building: about {est['particles']:,} particles, "
+                  f"{est['bonds']:,} bonds, {est['memory_mb']:.0f} MB", file=sys.stderr, flush=True)
     if args.dry_run:
+        say_estimate()
         sim = build(scene)
         d = sim.describe()
+        d["estimate"] = est
         if args.json:
             print(jsonout.dumps(d))
         else:
@@ -260,6 +273,7 @@ def cmd_run(args) -> int:
     out = _run_file(scene, args)
     if args.plot:
         writable_path(args.plot, "--plot")
+    say_estimate()
 
     def started(sim):
         print(f"{scene.name}: {sim.model.count} particles, dt {sim.dt0:.3g} s; running "
@@ -391,6 +405,15 @@ def cmd_sweep(args) -> int:
         Scene.from_toml_text(text, (args.set or []) + sweep.point_overrides(
             {"velocity_nd": vels[0], "resolution": r, "nu": n, "gel": g}), origin=origin)
     out_dir = Path(args.out or Path("out") / f"sweep_{scene.name}")
+    if out_dir.exists() and not out_dir.is_dir():
+        raise CLIError(f"--out {out_dir}: is a file, not a folder")
+    try:
+        swept = [k for k, v in (("resolution", args.resolution), ("nu", args.nu), ("gel", args.gel)) if v]
+        sweep.claim_folder(out_dir, text, args.set or [], swept, overwrite=args.overwrite)
+    except sweep.SweepFolderError as err:
+        raise CLIError(str(err)) from None
+    except OSError as err:
+        raise CLIError(f"--out {out_dir}: cannot write there ({err.strerror or err})") from None
     workers = args.workers or (os.cpu_count() or 1)
     progress = not args.json and sys.stderr.isatty()
     if not args.json:
@@ -730,6 +753,8 @@ def build_parser() -> argparse.ArgumentParser:
     w.add_argument("--workers", type=_workers, help="parallel processes (default: CPU count)")
     w.add_argument("--scheduler", metavar="ADDRESS", help="run on a Dask cluster (optional extra 'dask')")
     w.add_argument("--out", metavar="DIR", help="output folder (default out/sweep_<scene name>)")
+    w.add_argument("--overwrite", action="store_true",
+                   help="let this sweep replace the runs of a folder that holds another scene's or other --set values' sweep")
     w.add_argument("--find-critical", action="store_true", help="bisect the single/double-peak boundary")
     w.add_argument("--refine", type=int, default=4, help="bisection rounds for --find-critical (default 4)")
     w.add_argument("--plot", metavar="FILE.png", help="F_m against V/Vc by class, with Hertz and affine (Fig. 3 style)")

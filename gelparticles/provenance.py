@@ -13,21 +13,34 @@ from pathlib import Path
 from ._version import __version__
 
 
+def _installed_commit() -> str:
+    """The commit recorded when the package was built (setup.py writes gelparticles/_commit.py);
+    'unknown' for a build from a tree without git or a copy without the record."""
+    try:
+        from ._commit import COMMIT
+        return COMMIT or "unknown"
+    except ImportError:
+        return "unknown"
+
+
 @functools.lru_cache(maxsize=1)
 def source_commit() -> str:
-    """The git commit of the source tree the package runs from ('<sha>', '<sha>-dirty' when the tree
-    has uncommitted changes, '' when the package is not run from a git checkout)."""
+    """The git commit of the code the package runs: of the source tree when it runs from a git
+    checkout ('<sha>', '<sha>-dirty' when the tree has uncommitted changes), else the commit
+    recorded at install time, or 'unknown' (a build from a source tarball without git)."""
     here = Path(__file__).resolve().parent.parent
+    if not (here / ".git").exists():
+        return _installed_commit()
     try:
         sha = subprocess.run(["git", "-C", str(here), "rev-parse", "HEAD"], capture_output=True,
                              text=True, timeout=10)
         if sha.returncode != 0:
-            return ""
+            return _installed_commit()
         dirty = subprocess.run(["git", "-C", str(here), "status", "--porcelain", "--untracked-files=no",
                                 "--", "gelparticles", "kernels"], capture_output=True, text=True, timeout=10)
         return sha.stdout.strip() + ("-dirty" if dirty.stdout.strip() else "")
     except (OSError, subprocess.SubprocessError):
-        return ""
+        return _installed_commit()
 
 
 def provenance(scene) -> dict:

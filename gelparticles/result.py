@@ -297,7 +297,9 @@ class Result:
             "bonds": int(self.params["bonds"]),
             "steps": int(len(self.t)),
             "dt": float(self.dt.min()) if len(self.dt) else float("nan"),
-            "dt_initial": float(self.params["dt"]),
+            # the step the run began with (the adaptive rule's first value, which the build's
+            # estimate params["dt"] only approximates)
+            "dt_initial": float(self.dt[0]) if len(self.dt) else float(self.params["dt"]),
             "resolution": int(self.scene.lattice.resolution),
             "points": self.scene.lattice.points,
             "poissons_ratio": float(self.scene.poissons_ratio),
@@ -338,8 +340,10 @@ class Result:
             out.append(f"ball.radius = {R:g} m is outside {RADIUS_RANGE_M[0] * 1e3:g} mm-{RADIUS_RANGE_M[1]:g} m "
                        "(the radius is in metres)")
         if self.status == "ended_in_contact":
-            out.append("the run ended while the ball was still on the ground (status ended_in_contact): "
-                       "lengthen run.duration or leave it unset")
+            run = self.scene.run
+            fix = ("lengthen run.duration or leave it unset" if run.duration else
+                   f"raise run.max_duration_nd (now {run.max_duration_nd:g} tau_c)")
+            out.append(f"the run ended while the ball was still on the ground (status ended_in_contact): {fix}")
         return out
 
     # ---- files ------------------------------------------------------------------------------

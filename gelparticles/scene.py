@@ -183,12 +183,17 @@ class Run(_Section):
     observe_every: int = Field(4, ge=1, description="record energies, alpha, R_m every k steps")
     save_every: int = Field(0, ge=0, description="save positions every k steps (0 = never)")
     energy_tolerance: float = Field(0.05, gt=0, description="guard: relative growth of total energy")
+    max_particles: int = Field(5_000_000, ge=1, description="size guard: a scene whose estimated particle count "
+                                                             "(4/3 pi resolution^3) exceeds it is refused before "
+                                                             "anything is built; raise it to run larger balls")
 
 
 class Scene(_Section):
     """A validated scene. Build with ``Scene.from_toml(path)``, ``Scene.from_dict(d)`` or keywords."""
 
-    name: str = Field("scene", description="the scene's name (result file out/<name>.h5)")
+    name: str = Field("scene", pattern=r"^[A-Za-z0-9][A-Za-z0-9._+-]{0,127}$",
+                      description="the scene's name (result file out/<name>.h5): letters, digits and . _ + -, "
+                                  "starting with a letter or digit (a file name, never a path)")
     description: str = Field("", description="free text")
     gravity: float = Field(0.0, ge=0, description="g [m/s^2], pointing down (0 = off)")
     ball: Ball = Field(default_factory=Ball)

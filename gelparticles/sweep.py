@@ -103,6 +103,52 @@ def _row(point: dict, summary: dict) -> dict:
     return row
 
 
+#: the file in a sweep's folder that says which scene and overrides its runs belong to
+FOLDER_FILE = "sweep.json"
+
+
+class SweepFolderError(ValueError):
+    """The output folder holds a sweep of another scene or other overrides."""
+
+
+def folder_identity(scene_text: str, overrides=(), swept=()) -> dict:
+    """What a sweep folder's runs share: the resolved scene with the --set overrides, less the
+    keys each run's file name carries (the speed always; resolution, nu and gel where ``swept``
+    names them) and the analysis keys (a change of those is re-analysed, not re-run)."""
+    d = _physics(json.loads(json.dumps(Scene.from_toml_text(scene_text, list(overrides)).to_dict())))
+    d.get("impact", {}).clear()
+    if "resolution" in swept:
+        d.get("lattice", {}).pop("resolution", None)
+    ball = d.get("ball", {})
+    if "nu" in swept:
+        ball.pop("poissons_ratio", None)
+    if "gel" in swept:
+        for k in ("gel", "youngs_modulus", "density"):
+            ball.pop(k, None)
+    return d
+
+
+def claim_folder(out_dir: Path, scene_text: str, overrides=(), swept=(), overwrite: bool = False):
+    """Make ``out_dir`` this sweep's folder. A folder whose sweep.json names another scene or other
+    overrides is refused (SweepFolderError, one line) unless ``overwrite``; a folder without one
+    (made before it was written) is taken as it is."""
+    out_dir = Path(out_dir)
+    ident = folder_identity(scene_text, overrides, swept)
+    f = out_dir / FOLDER_FILE
+    if f.exists() and not overwrite:
+        try:
+            have = json.loads(f.read_text()).get("scene")
+        except (OSError, ValueError):
+            have = None
+        if have != ident:
+            raise SweepFolderError(f"{out_dir}: holds a sweep of another scene or other --set values; give "
+                                   "another --out, or --overwrite to replace its runs")
+    out_dir.mkdir(parents=True, exist_ok=True)
+    tmp = out_dir / f".{FOLDER_FILE}.partial-{os.getpid()}"
+    tmp.write_text(json.dumps({"scene": ident, "overrides": list(overrides)}, indent=1, sort_keys=True))
+    os.replace(tmp, f)
+
+
 def execute(scene_text: str, points: list[dict], out_dir: Path, scene_name: str, overrides=(),
             workers: int | None = None, scheduler: str | None = None, progress: bool = False,
             on_row=None) -> list[dict]:

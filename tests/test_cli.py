@@ -177,3 +177,30 @@ def test_a_result_that_cannot_be_saved_is_kept(tmp_path, monkeypatch):
     res = simulate(make_scene(lattice__resolution=3), out=tmp_path / "target.h5")
     assert "No space left on device" in res.save_error and "gelparticles-unsaved-" in res.saved_to
     assert read_result(res.saved_to).status == "completed"
+
+
+def test_size_guard_refuses_before_building(monkeypatch):
+    # resolution 200 is about 33.5 million particles: refused from the estimate, before a lattice
+    # is built (build_lattice would take minutes and tens of GB), in one line naming the key
+    from conftest import make_scene
+    from gelparticles import build as B
+    from gelparticles.scene import SceneError
+
+    def never(*a, **k):
+        raise AssertionError("the lattice was built")
+    monkeypatch.setattr(B, "build_lattice", never)
+    with pytest.raises(SceneError) as e:
+        B.build(make_scene(lattice__resolution=200))
+    assert "run.max_particles" in str(e.value) and "\n" not in str(e.value)
+    p = run("run", "scenes/fig2a_A10B30_2.0ms.toml", "--set", "lattice.resolution=200", "--dry-run")
+    assert p.returncode == 2 and "run.max_particles" in p.stderr and "Traceback" not in p.stderr
+
+
+def test_size_estimate_matches_the_built_ball():
+    # the estimate (4/3 pi res^3 particles, 2/3 pi horizon^3 bonds each) against a real build
+    from conftest import make_scene
+    from gelparticles.build import build, estimate_size
+    sc = make_scene(lattice__resolution=8)
+    est, sim = estimate_size(sc), build(sc)
+    assert est["particles"] == pytest.approx(sim.model.count, rel=0.05)
+    assert est["bonds"] == pytest.approx(sim.model.lattice.bond_count, rel=0.25)

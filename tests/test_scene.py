@@ -116,3 +116,19 @@ def test_keys_a_fixed_step_would_drop_are_refused(over, key):
     with pytest.raises(SceneError) as e:
         Scene.from_dict(base).with_overrides(over)
     assert key in str(e.value) and "\n" not in str(e.value)
+
+
+@pytest.mark.parametrize("name", ["../../escape", "/abs", "a/b", "", ".hidden"])
+def test_scene_name_is_a_file_name_never_a_path(name):
+    from gelparticles.scene import Scene, SceneError
+    with pytest.raises(SceneError) as e:
+        Scene.from_dict({"name": name, "ball": {"gel": "A10B4"}, "impact": {"velocity_ratio": 0.5}})
+    assert "name" in str(e.value) and "\n" not in str(e.value)
+
+
+def test_provenance_names_a_commit_or_says_unknown():
+    # from a checkout: the git commit; from an installed copy: the commit setup.py recorded at
+    # build time, or 'unknown' (a tree without git): never empty
+    from gelparticles.provenance import source_commit
+    c = source_commit()
+    assert c == "unknown" or len(c.split("-")[0]) == 40

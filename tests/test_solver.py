@@ -257,3 +257,13 @@ def test_energy_error_counts_the_weight_in_its_reference():
     s = simulate(sc).summary()
     assert s["status"] == "completed"
     assert s["energy_error"] < 1e-3
+
+
+def test_summary_steps_are_the_run_s_own():
+    # dt_initial is the step the run began with, so the smallest step is never above it, and the
+    # cap's warning names the key that ended the run
+    r = simulate(make_scene(lattice__resolution=3, run__max_duration_nd=0.1))
+    s = r.summary()
+    assert s["dt"] <= s["dt_initial"] == r.dt[0]
+    if s["status"] == "ended_in_contact":
+        assert any("run.max_duration_nd" in w for w in s["warnings"])

@@ -114,3 +114,27 @@ def test_find_critical_brackets_the_classification(tmp_path, monkeypatch):
     w = sweep.find_critical(SCENE, [0.5, 0.8, 1.1, 1.5], tmp_path, "tiny", workers=2, width=0.04)
     lo, hi = w["bracket_nd"]
     assert hi - lo <= 0.04 and lo <= 0.7 < hi
+
+
+def test_a_sweep_never_overwrites_another_sweep(tmp_path):
+    # the runs of a folder belong to one scene and one set of --set values (sweep.json); a sweep of
+    # other values into it is refused in one line, the first sweep's files untouched; --overwrite
+    # lets it replace them
+    import subprocess
+    from conftest import CLI
+    out = tmp_path / "sw"
+    base = [*CLI, "sweep", "scenes/fig2a_A10B30_2.0ms.toml", "--velocity-ratio", "0.3", "--workers", "1",
+            "--out", str(out), "--json"]
+    p = subprocess.run([*base, "--set", "lattice.resolution=3"], capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    files = sorted(out.glob("*.h5"))
+    stamp = {f: f.stat().st_mtime_ns for f in files}
+    p2 = subprocess.run([*base, "--set", "lattice.resolution=4"], capture_output=True, text=True)
+    assert p2.returncode == 2 and "Traceback" not in p2.stderr and "--overwrite" in p2.stderr
+    assert {f: f.stat().st_mtime_ns for f in files} == stamp
+    # the same values resume (nothing re-run)
+    p3 = subprocess.run([*base, "--set", "lattice.resolution=3"], capture_output=True, text=True)
+    assert p3.returncode == 0 and all(r["reused"] for r in json.loads(p3.stdout)["runs"])
+    p4 = subprocess.run([*base, "--set", "lattice.resolution=4", "--overwrite"], capture_output=True, text=True)
+    assert p4.returncode == 0, p4.stderr
+    assert json.loads(p4.stdout)["runs"][0]["resolution"] == 4
