@@ -94,7 +94,8 @@ def triangles(Q: np.ndarray) -> np.ndarray:
 
 
 def run(velocity_ratio: float, cells: int, nu: float = 0.499, R: float = 0.025, E: float = 1.24e4,
-        rho: float = 1060.0, duration_nd: float = 4.0, penalty: float = 50.0, safety: float = 0.2):
+        rho: float = 1060.0, duration_nd: float = 4.0, penalty: float = 50.0, safety: float = 0.2,
+        stop_at_tangle: bool = False):
     X, Q = ogrid(R, cells)
     T = triangles(Q)
     nn = len(X)
@@ -195,6 +196,8 @@ def run(velocity_ratio: float, cells: int, nu: float = 0.499, R: float = 0.025, 
     E0 = 0.5 * np.sum(m * (v * v).sum(1)) + U0
     nsteps = int(math.ceil(duration_nd * tau / dt))
     ts, Fs, Es, Jmin = [], [], [], 1.0
+    s_tangle = None
+    s_inverted = None
     t0 = time.perf_counter()
     for k in range(nsteps):
         v += 0.5 * dt * f / m[:, None]
@@ -210,6 +213,14 @@ def run(velocity_ratio: float, cells: int, nu: float = 0.499, R: float = 0.025, 
             Es.append(0.5 * np.sum(m * (v * v).sum(1)) + U)
             Jmin = min(Jmin, float(Jn.min()))
             if not np.isfinite(Es[-1]):
+                s_tangle = (k + 1) * dt / tau
+                break
+            inverted = bool(Jn.min() <= 0.0 or np.any(geometry(x[T])[0] <= 0.0))
+            if inverted and s_inverted is None:
+                # the mesh has tangled: a node's volume or an element's area is no longer positive
+                s_inverted = (k + 1) * dt / tau
+            if inverted and stop_at_tangle:
+                s_tangle = s_inverted
                 break
         if k > 100 and Fn == 0.0 and np.sum(m * v[:, 1]) > 0 and x[:, 1].min() > 0.05 * R:
             break
@@ -218,7 +229,8 @@ def run(velocity_ratio: float, cells: int, nu: float = 0.499, R: float = 0.025, 
             "energy_error": float(np.max(np.abs(np.asarray(Es) - E0)) / E0),
             "restitution": float(np.sum(m * v[:, 1]) / (m.sum() * V)), "nodes": nn, "elements": len(T),
             "dt_nd": dt / tau, "steps": len(ts), "wall_s": wall, "h_min_over_R": h / R, "min_J_node": Jmin,
-            "velocity_ratio": velocity_ratio, "nu": nu, "cells": cells}
+            "velocity_ratio": velocity_ratio, "nu": nu, "cells": cells, "penalty": penalty, "safety": safety,
+            "s_tangle": s_tangle, "s_inverted": s_inverted}
 
 
 def main(argv=None):
@@ -227,9 +239,14 @@ def main(argv=None):
     p.add_argument("--cells", type=int, default=16, help="cells along the core's short edge")
     p.add_argument("--nu", type=float, default=0.499)
     p.add_argument("--duration", type=float, default=4.0, help="simulated time [tau_c]")
+    p.add_argument("--penalty", type=float, default=50.0, help="floor penalty pressure per penetration [E / h]")
+    p.add_argument("--safety", type=float, default=0.2, help="step as a fraction of Verlet's limit")
+    p.add_argument("--stop-at-tangle", action="store_true",
+                   help="end the run when a node's volume or an element's area turns non-positive (s_tangle)")
     p.add_argument("--out", required=True)
     a = p.parse_args(argv)
-    out = run(a.velocity_ratio, a.cells, a.nu, duration_nd=a.duration)
+    out = run(a.velocity_ratio, a.cells, a.nu, duration_nd=a.duration, penalty=a.penalty, safety=a.safety,
+              stop_at_tangle=a.stop_at_tangle)
     from scipy.ndimage import uniform_filter1d
 
     su = np.linspace(out["s"][0], out["s"][-1], 20000)
@@ -239,6 +256,13 @@ def main(argv=None):
     i = int(np.argmax(fs))
     meta = {k: v for k, v in out.items() if k not in ("s", "f")}
     meta.update({"peak_force_nd": float(fs[i]), "peak_time_nd": float(su[i])})
+    # the first peak of the smoothed F(t) (the first local maximum above half of the largest), and
+    # whether its window lies wholly before the mesh tangled
+    from scipy.signal import find_peaks
+    pk, _ = find_peaks(fs, prominence=0.05 * fs.max())
+    first = int(pk[0]) if len(pk) else i
+    meta.update({"first_peak_force_nd": float(fs[first]), "first_peak_time_nd": float(su[first]),
+                 "first_peak_valid": bool(out["s_inverted"] is None or su[first] + 0.165 < out["s_inverted"])})
     np.savez(a.out, s_raw=out["s"], f_raw=out["f"], s=su, f=fs, summary=json.dumps(meta))
     print(json.dumps(meta))
 

@@ -330,6 +330,54 @@ def callgrind():
               f"{100 * step['force_share']:.0f} % of them.")
 
 
+def fe_first_peak():
+    """The linear FE at the first peak in the pancake (studies/fe_first_peak.py)."""
+    d = load("fe_first_peak.json")
+    if not d:
+        return
+    print("| V/Vc | cells | step (safety) | penalty [E/h] | F_m/Fc | at s | s_inverted | min nodal J | energy error | wall [s] |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
+    for r in d["rows"]:
+        ok = r["energy_error"] == r["energy_error"] and r["first_peak_force_nd"] < 1e3
+        fm = f"{r['first_peak_force_nd']:.4g}" if ok else "— (non-finite)"
+        at = f"{r['first_peak_time_nd']:.2f}" if ok else ""
+        mj = f"{r['min_J_node']:.2f}" if r["min_J_node"] > 0 else "< 0"
+        ee = f"{r['energy_error']:.1e}" if ok and r["energy_error"] < 1e3 else "—"
+        print(f"| {r['velocity_ratio']:g} | {r['cells']} | {r['safety']:g} | {r['penalty']:g} | {fm} | {at} | "
+              f"{f(r['s_inverted'], '{:.2f}')} | {mj} | {ee} | {r['wall_s']:.0f} |")
+
+
+def pancake_round():
+    """The contact candidates against the continuum at the first peak (studies/pancake_round.py)."""
+    d = load("pancake_round.json")
+    if not d:
+        return
+    fe = d.get("fe_reference_v0.8")
+    if fe:
+        print(f"FE reference at V/Vc = 0.8: 32 cells, first peak {fe['first_peak_force_nd']:.4g} Fc, "
+              f"energy error {fe['energy_error']:.1e}; at 1.0: 3.575 Fc (`docs/data/fe_first_peak.json`).\n")
+    print("| V/Vc | ground | resolution | F_m/Fc | F_m error | L2 to FE | ripple rms | peaks | energy error | energy taken | impulse - (1 + e) | steps | wall [s] |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    for r in d["rows"]:
+        print(f"| {r['velocity_nd']:g} | {r['ground']} | {r['resolution']} | {r['first_peak_force_nd']:.4g} | "
+              f"{f(r.get('first_peak_error'), '{:+.1%}')} | {f(r.get('l2_to_fe'), '{:.3f}')} | "
+              f"{f(r.get('ripple_rms'), '{:.3f}')} | {r['n_peaks']} | {r['energy_error']:.1e} | "
+              f"{r['energy_dissipated_fraction']:.3f} | {r['impulse_nd'] - 1 - r['restitution']:+.1e} | {r['steps']} | "
+              f"{r['wall_s']:.3g} |")
+
+
+def layer_stiffness():
+    """The outer layer's stiffness spectrum (studies/layer_stiffness.py)."""
+    d = load("layer_stiffness.json")
+    if not d:
+        return
+    print("| resolution | layer particles | mean diagonal k [E h] | lambda_max [E h] | lambda_min [E h] | condition | Jacobi sweeps to 1e-3 | CG iterations to 1e-3 |")
+    print("|---|---|---|---|---|---|---|---|")
+    for r in d["rows"]:
+        print(f"| {r['resolution']} | {r['layer_particles']} | {r['k_mean_Eh']:.3g} | {r['lambda_max_Eh']:.3g} | "
+              f"{r['lambda_min_Eh']:.3g} | {r['condition']:.0f} | {r['jacobi_sweeps_to_1e-3']} | {r['cg_iterations_to_1e-3']} |")
+
+
 if __name__ == "__main__":
     for title, fn in (("convergence", lambda: (convergence("convergence_v0.3.json"), convergence("convergence_v1.5.json"),
                                                convergence("convergence_horizon_material_v0.3.json"))),
@@ -337,6 +385,8 @@ if __name__ == "__main__":
                       ("critical", lambda: [critical(n) for n in sorted(os.listdir(D)) if n.startswith("critical_")]),
                       ("late_hill", late_hill), ("figures", figures), ("asymmetry", asymmetry),
                       ("continuum", continuum), ("contact_layer", contact_layer), ("variants", variants),
-                      ("peaks", peaks), ("peaks_constraint", peaks_constraint), ("tta", tta), ("callgrind", callgrind)):
+                      ("peaks", peaks), ("peaks_constraint", peaks_constraint), ("tta", tta), ("callgrind", callgrind),
+                      ("fe_first_peak", fe_first_peak), ("pancake_round", pancake_round),
+                      ("layer_stiffness", layer_stiffness)):
         print(f"\n<!-- {title} -->")
         fn()

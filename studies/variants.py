@@ -357,10 +357,109 @@ def hold_contact(height: float = 0.5):
     return ["ground.contact=constraint"]
 
 
+def surface_patch(penalty: float = 50.0):
+    """The ground acting on a reconstructed surface rather than on particle centres: each outer
+    particle carries a disc of the ball's surface, area A = 4 pi R^2 / (outer particles), radius
+    sqrt(A / pi), at h/2 beyond its centre along the current normal n = F^-T N / |F^-T N| (N the
+    reference outward normal, F the particle's deformation gradient), so a tilted particle at the
+    contact edge touches as soon as the lower rim of its patch does. The floor presses each
+    patch point with p = K g (g its depth below z = 0, K = ``penalty`` E / h) integrated over the
+    disc (3 radial x 8 angular points), the force acting on the particle's centre; interior
+    particles meet the same pressure on an untilted disc. The step's floor is K A / m."""
+    import warp as wp
+
+    import gelparticles.terms as T
+
+    @wp.kernel
+    def patch_ground(x: wp.array(dtype=wp.vec3), X: wp.array(dtype=wp.vec3), F: wp.array(dtype=wp.mat33),
+                     outer: wp.array(dtype=wp.int32), K: float, area: float, half_h: float, slot: int,
+                     f: wp.array(dtype=wp.vec3), fn: wp.array(dtype=float), e_c: wp.array(dtype=float),
+                     ground_force: wp.array(dtype=float)):
+        i = wp.tid()
+        n = wp.vec3(0.0, 0.0, -1.0)
+        if outer[i] == 1:
+            N = wp.normalize(X[i])
+            n = wp.normalize(wp.transpose(wp.inverse(F[i])) * N)
+        c = x[i] + half_h * n
+        rho = wp.sqrt(area / 3.14159265)
+        # the disc's steepest direction: t2 in the disc plane, t2_z = -sin(tilt) <= 0
+        ez = wp.vec3(0.0, 0.0, 1.0)
+        t2 = ez - wp.dot(ez, n) * n
+        s = wp.length(t2)
+        tz = float(0.0)
+        if s > 1e-6:
+            tz = -s                 # z of the unit vector down the slope of the disc
+        fz = float(0.0)
+        u = float(0.0)
+        # 3-point Gauss-Legendre in r on [0, rho] (weight r dr), 8 points in angle
+        for a in range(3):
+            xa = float(0.0)
+            wa = float(0.0)
+            if a == 0:
+                xa = -0.7745966692
+                wa = 0.5555555556
+            elif a == 1:
+                xa = 0.0
+                wa = 0.8888888889
+            else:
+                xa = 0.7745966692
+                wa = 0.5555555556
+            r = 0.5 * rho * (xa + 1.0)
+            w_r = 0.5 * rho * wa * r
+            for b in range(8):
+                phi = 6.28318530718 * (float(b) + 0.5) / 8.0
+                z = c[2] + r * wp.cos(phi) * tz
+                if z < 0.0:
+                    w = w_r * 6.28318530718 / 8.0 * (area / (3.14159265 * rho * rho))
+                    fz = fz + w * K * (-z)
+                    u = u + w * 0.5 * K * z * z
+        if fz > 0.0:
+            f[i] = f[i] + wp.vec3(0.0, 0.0, fz)
+            wp.atomic_add(ground_force, slot, fz)
+        fn[i] = fz
+        e_c[i] = u
+
+    class PatchGround(T.GroundContactTerm):
+        def __init__(self, model, *a, **k):
+            super().__init__(model, *a, **k)
+            lat = model.lattice
+            self.outer = wp.array(lat.surface.astype(np.int32), dtype=wp.int32, device=model.device)
+            R = float(np.linalg.norm(lat.positions, axis=1).max()) + 0.5 * model.spacing
+            self.area = 4 * math.pi * R * R / int(lat.surface.sum())
+            self.K = penalty * model.youngs_modulus / model.spacing
+            shared["self"] = self
+
+        @property
+        def nominal_stiffness(self):
+            return self.K * self.area
+
+        @property
+        def working_stiffness(self):
+            return self.K * self.area
+
+        def apply(self, model, state, slot=0):
+            el = shared["elastic"]
+            wp.launch(patch_ground, model.count, device=model.device,
+                      inputs=[state.x, model.X, el.F, self.outer, float(self.K), float(self.area),
+                              float(0.5 * model.spacing), int(slot)],
+                      outputs=[state.f, self.fn, self.energy, self.ground_force])
+
+    shared = {}
+    neo_init = T.NeoHookeanTerm.__init__
+
+    def neo(self, model, *a, **k):
+        neo_init(self, model, *a, **k)
+        shared["elastic"] = self
+
+    T.NeoHookeanTerm.__init__ = neo
+    T.GroundContactTerm = PatchGround
+    return []
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     p.add_argument("variant", choices=["thin-skin", "mass-shift", "spread-contact", "bulk-viscosity",
-                                      "constraint-height", "hold-contact"])
+                                      "constraint-height", "hold-contact", "surface-patch"])
     p.add_argument("scene")
     p.add_argument("out")
     p.add_argument("--skin", type=float, default=0.5)
@@ -371,13 +470,15 @@ def main(argv=None):
     p.add_argument("--height", type=float, default=0.5, help="constraint-height: plane of the centres, in h")
     p.add_argument("--also-bulk-viscosity", type=float, default=0.0,
                    help="add the bulk viscosity of bulk-viscosity with this coefficient to any variant")
+    p.add_argument("--penalty", type=float, default=50.0, help="surface-patch: floor pressure per depth [E / h]")
     p.add_argument("--set", action="append", default=[])
     a = p.parse_args(argv)
     extra = {"thin-skin": lambda: thin_skin(a.skin), "mass-shift": lambda: mass_shift(a.mass_fraction),
              "spread-contact": lambda: spread_contact(a.spread),
              "bulk-viscosity": lambda: bulk_viscosity(a.coefficient, a.compression_only),
              "constraint-height": lambda: constraint_height(a.height),
-             "hold-contact": lambda: hold_contact(a.height)}[a.variant]()
+             "hold-contact": lambda: hold_contact(a.height),
+             "surface-patch": lambda: surface_patch(a.penalty)}[a.variant]()
     if a.also_bulk_viscosity > 0 and a.variant != "bulk-viscosity":
         extra += bulk_viscosity(a.also_bulk_viscosity, a.compression_only)
     import curve

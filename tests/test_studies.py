@@ -220,3 +220,31 @@ def test_landing_study_follows_particles_to_the_floor():
     d = json.loads(p.stdout)
     first = [q["first_contact_nd"] for q in d["particles"][:5] if q["first_contact_nd"] is not None]
     assert len(first) >= 3 and first == sorted(first)
+
+
+def test_surface_patch_contact_keeps_momentum(tmp_path):
+    # the reconstructed-surface contact acts between each particle and the ground only, so the
+    # impulse law J = M (V_in + V_out) holds to the recorded force's accuracy (1e-3). Its force
+    # leaves out the patch normal's dependence on the neighbours, so it is not conservative: the
+    # energy is only bounded (at resolution 6, V/Vc = 0.5 it ends within 5 %)
+    out = tmp_path / "p.npz"
+    p = subprocess.run([sys.executable, "-P", str(STUDIES / "variants.py"), "surface-patch",
+                        str(SCENES / "fig2c_A10B4_3.0ms.toml"), str(out), "--set", "lattice.resolution=5",
+                        "--set", "impact.velocity_ratio=0.5"], capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    import numpy as np
+    s = json.loads(str(np.load(out)["summary"]))
+    assert s["status"] == "completed" and s["n_peaks"] >= 1
+    assert s["impulse_nd"] == pytest.approx(1.0 + s["restitution"], abs=1e-3)
+    assert s["energy_error"] < 0.1
+
+
+def test_layer_spectrum_is_stiff_and_ill_conditioned(tmp_path):
+    # the outer layer with the interior held is positive definite (lambda_min > 0), its mean
+    # diagonal lies between its extreme eigenvalues, and its condition number is far above the
+    # few sweeps per step a massless layer could afford (docs/contact.md: ~700-1000 at 6-12)
+    sys.path.insert(0, str(STUDIES))
+    import layer_stiffness
+    r = layer_stiffness.spectrum(4)
+    assert 0 < r["lambda_min_Eh"] < r["k_mean_Eh"] < r["lambda_max_Eh"]
+    assert r["condition"] > 100
