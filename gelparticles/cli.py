@@ -702,7 +702,8 @@ def build_parser() -> argparse.ArgumentParser:
                     "of the ground reaction F(t), with the Hertz and affine reduced models of \"Double-peaked "
                     "impact force of very soft gel balls\".",
         epilog="Start with `gelparticles scenes` and `gelparticles run fig2c`. Every command takes --help; the "
-               "documentation is in docs/ (scene keys: docs/scene-keys.md).")
+               "documentation is the docs/ folder of the source tree (not installed with the package; "
+               "scene keys: docs/scene-keys.md, also printed by `python -m gelparticles.scene`).")
     p.add_argument("--version", action="version", version=f"gelparticles {__version__}")
     sub = p.add_subparsers(dest="command", required=True)
 

@@ -245,7 +245,11 @@ class Result:
 
     def impulse(self) -> float:
         """int F dt [N s] (trapezoid over the steps: exactly the impulse the kicks applied)."""
-        return float(np.sum(0.5 * (self.force[1:] + self.force[:-1]) * np.diff(self.t))) if len(self.t) > 1 else 0.0
+        if len(self.t) < 2:
+            return 0.0
+        if not np.all(np.isfinite(self.force)):     # a run the non-finite guard stopped
+            return float("nan")
+        return float(np.sum(0.5 * (self.force[1:] + self.force[:-1]) * np.diff(self.t)))
 
     def contact_time_nd(self) -> float:
         if len(self.force) == 0 or self.force.max() <= 0:

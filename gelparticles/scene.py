@@ -271,7 +271,11 @@ class Scene(_Section):
 
     @classmethod
     def from_toml(cls, path: str | Path, overrides: list[str] | None = None) -> "Scene":
-        path = Path(path)
+        """A scene file, or a shipped scene by the start of its name (``Scene.from_toml("fig2c")``),
+        as the command line takes it."""
+        from .shipped import resolve         # shipped.py imports this module
+
+        path = resolve(str(path)) if not Path(path).exists() else Path(path)
         return cls.from_toml_text(read_scene_text(path), overrides, origin=str(path))
 
     @classmethod

@@ -132,3 +132,10 @@ def test_provenance_names_a_commit_or_says_unknown():
     from gelparticles.provenance import source_commit
     c = source_commit()
     assert c == "unknown" or len(c.split("-")[0]) == 40
+
+
+def test_from_toml_takes_a_shipped_name_as_the_cli_does():
+    from gelparticles.scene import Scene, SceneError
+    assert Scene.from_toml("fig2c").name == "fig2c_A10B4_3.0ms"
+    with pytest.raises(SceneError):
+        Scene.from_toml("no_such_scene_anywhere")
