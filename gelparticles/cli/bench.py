@@ -1,0 +1,77 @@
+"""`gelparticles bench`: speed. Its parser (``add_parser``) and its handler."""
+from __future__ import annotations
+
+
+from .. import jsonout
+from ..bench import profile_case, resolution_for, run_isolated, time_to_answer
+from .common import CLIError, _workers
+
+
+def cmd_bench(args) -> int:
+    if args.workers is not None and args.workers < 1:
+        raise CLIError(f"--workers {args.workers}: must be >= 1")
+    if args.time_to_answer:
+        out = time_to_answer(args.workers, converged=not args.skip_converged)
+        if args.json:
+            print(jsonout.dumps(out))
+            return 0
+        conv = out["converged_force_wall_s"]
+        print(f"(a) one converged run, V/Vc = 1.5, resolution {out['resolution']}: "
+              + (f"{conv:.1f} s" if conv is not None else "skipped"))
+        cv = out["critical_velocity_nd"]
+        print(f"(b) V*/Vc by bisection at resolution {out['critical_velocity_resolution']} ({out['critical_velocity_runs']} "
+              f"runs, {out['workers']} workers): {out['critical_velocity_wall_s']:.1f} s -> "
+              + (f"{cv:.3f} +- {out['critical_velocity_uncertainty_nd']:.3f}" if cv else "not bracketed"))
+        return 0
+    if args.profile:
+        res = resolution_for(args.particles or 30000)
+        p = profile_case(res, repeats=args.repeats, bond_loop=args.bond_loop)
+        if args.json:
+            print(jsonout.dumps(p))
+            return 0
+        print(f"{p['particles']} particles, {p['bonds']} bonds, bond loop {p['bond_loop']}: step {p['step_ms']:.3f} ms")
+        print(f"{'piece':36s} {'ms/call':>9} {'calls/step':>10} {'ms/step':>9} {'share':>6}")
+        for r in p["pieces"]:
+            print(f"{r['piece']:36s} {r['ms_per_call']:9.3f} {r['calls_per_step']:10.3g} {r['ms_per_step']:9.3f} "
+                  f"{100 * r['share']:5.1f}%")
+        print(f"{'outside the pieces (launches, Python)':36s} {'':>9} {'':>10} {'':>9} {100 * p['outside_share']:5.1f}%")
+        return 0
+    sizes = [args.particles] if args.particles else [4000, 30000, 250000]
+    cases = []
+    for n in sizes:
+        res = resolution_for(n)
+        steps = max(3, int(4e6 / max(n, 1)) // 10) if n > 0 else 10
+        c = run_isolated(res, repeats=args.repeats, steps=min(steps, 50), precision=args.precision, device=args.device,
+                         bond_loop=args.bond_loop)
+        cases.append(c)
+        if not args.json:
+            print(f"{c['particles']:>8} particles {c['bonds']:>9} bonds: force {c['force_particle_steps_per_s']:.3g} "
+                  f"particle-steps/s ({c['force_bond_visits_per_s']:.3g} bond-visits/s), step "
+                  f"{c['step_particle_steps_per_s']:.3g} particle-steps/s, peak {c['peak_memory_mb']:.0f} MB", flush=True)
+    out = {"cases": cases}
+    if args.vs_lammps:
+        from .lammps_bench import compare
+
+        out["lammps"] = compare(cases, quiet=args.json)
+    if args.json:
+        print(jsonout.dumps(out))
+    return 0
+
+
+def add_parser(sub):
+    bn = sub.add_parser("bench", help="particle-steps and bond-visits per second, peak memory")
+    bn.add_argument("--particles", type=int, help="one size (default: about 4000, 30000 and 250000)")
+    bn.add_argument("--repeats", type=int, default=5, help="timed repeats (min and median reported)")
+    bn.add_argument("--precision", choices=["float32", "float64"], default="float32", help="kernel precision")
+    bn.add_argument("--device", default="cpu", help="warp device: cpu or cuda[:N]")
+    bn.add_argument("--vs-lammps", action="store_true", help="compare with LAMMPS peri/lps on the same lattice")
+    bn.add_argument("--bond-loop", choices=["auto", "pairs", "gather"], default="auto",
+                    help="bond loop of the neo-hookean force (run.bond_loop)")
+    bn.add_argument("--profile", action="store_true",
+                    help="time each piece of a step (about --particles, default 30000) and the share outside them")
+    bn.add_argument("--time-to-answer", action="store_true",
+                    help="wall time of (a) one converged run at V/Vc = 1.5 and (b) the V*/Vc bisection")
+    bn.add_argument("--skip-converged", action="store_true", help="with --time-to-answer: time (b) only")
+    bn.add_argument("--workers", type=_workers, help="with --time-to-answer: processes (default: every core)")
+    bn.add_argument("--json", action="store_true", help="print one JSON object on stdout")
+    bn.set_defaults(func=cmd_bench)

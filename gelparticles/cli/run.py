@@ -1,0 +1,143 @@
+"""`gelparticles run`: one impact: verdict, summary, H5MD file. Its parser (``add_parser``) and its handler."""
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+from .. import jsonout
+from ..build import WAVE_SPEED_WARN, build, check_size
+from ..io import ResultFileError, read_result
+from ..result import SUMMARY_KEYS
+from ..runner import simulate
+from ..scene import Scene
+from .common import CLIError, _load_scene, _units_flag, _with_unit, scene_hash, writable_path
+
+
+def _run_file(scene: Scene, args) -> str:
+    """The result file of ``run``: --out, else out/<name>.h5 (no overrides) or out/<name>-<hash>.h5.
+    A file that holds a run of another scene is not overwritten without --overwrite."""
+    if args.out:
+        out = Path(args.out)
+    elif args.set:
+        out = Path("out") / f"{scene.name}-{scene_hash(scene)}.h5"
+    else:
+        out = Path("out") / f"{scene.name}.h5"
+    writable_path(out, "--out")
+    if out.exists() and not args.overwrite and not _same_scene(out, scene):
+        raise CLIError(f"{out}: holds a run of another scene; give another --out, or --overwrite")
+    return str(out)
+
+
+def _same_scene(path: Path, scene: Scene) -> bool:
+    """True if the result file at ``path`` was made from the same scene text with the same values
+    (keys a newer schema added with their defaults do not count as a difference)."""
+    try:
+        rf = read_result(path)
+        stored = json.loads(rf.scene_json) if rf.scene_json else None
+    except (ResultFileError, ValueError):
+        return False
+    if stored is None or rf.scene_text != scene.source_text:
+        return False
+    now = scene.to_dict()
+
+    def agree(a, b):
+        if isinstance(a, dict) and isinstance(b, dict):
+            return all(agree(a[k], b[k]) for k in a.keys() & b.keys())
+        return a == b
+    return agree(stored, now)
+
+
+def cmd_run(args) -> int:
+    scene = _load_scene(args.scene, args.set)
+    r = scene.resolved()
+    if r["velocity_over_wave_speed"] > WAVE_SPEED_WARN:
+        print(f"gelparticles run: warning: V/c_d = {r['velocity_over_wave_speed']:.3g} > {WAVE_SPEED_WARN}: "
+              "the impact compresses the gel's volume (shock), which nearly incompressible gels do not "
+              "show; raise ball.poissons_ratio", file=sys.stderr)
+    est = check_size(scene)          # refused here, before anything is built, if too large
+
+    def say_estimate():
+        if not args.json:
+            print(f"{scene.name}: estimate before building: about {est['particles']:,} particles, "
+                  f"{est['bonds']:,} bonds, {est['memory_mb']:.0f} MB", file=sys.stderr, flush=True)
+    if args.dry_run:
+        say_estimate()
+        sim = build(scene)
+        d = sim.describe()
+        d["estimate"] = est
+        if args.json:
+            print(jsonout.dumps(d))
+        else:
+            for k, v in d.items():
+                if k == "resolved":
+                    for kk, vv in v.items():
+                        print(f"  {kk:26s} {_with_unit(kk, vv)}")
+                elif k == "estimated_steps":
+                    print(f"{k:28s} {v} (at the first step; the adaptive step shrinks as the ball stiffens)")
+                else:
+                    print(f"{k:28s} {_with_unit(k, v)}")
+        return 0
+
+    out = _run_file(scene, args)
+    if args.plot:
+        writable_path(args.plot, "--plot")
+    say_estimate()
+
+    def started(sim):
+        print(f"{scene.name}: {sim.model.count} particles, dt {sim.dt0:.3g} s; running "
+              "(Ctrl-C stops and keeps what was computed)", file=sys.stderr, flush=True)
+
+    res = simulate(scene, progress=not args.json and sys.stderr.isatty(), out=out,
+                   on_start=None if args.json else started)
+    summary = res.summary()
+    summary["file"] = res.saved_to or out
+    if res.save_error:
+        print(f"gelparticles run: warning: {res.save_error}", file=sys.stderr)
+    if args.plot:
+        res.plot(args.plot, units=args.units)
+        summary["plot"] = args.plot
+    if args.json:
+        print(jsonout.dumps(summary))
+    else:
+        print(f"{scene.name}: {summary['status']}" + (f" ({res.status_message})" if res.status_message else ""))
+        # the verdict is the peak count: `classification`'s shoulder is not resolution-independent
+        # (docs/reproducing.md), so it stays a label of the summary, not part of the verdict
+        if res.status == "completed":
+            print(f"  verdict: {summary['n_peaks']} peak"
+                  f"{'s' if summary['n_peaks'] != 1 else ''}, late hill {100 * summary['late_hill_prominence']:.1f} % "
+                  f"of max F; {summary['reliability']}: {summary['reliability_note']}")
+        else:
+            # an incomplete record is not an impact: no peak count is offered as a verdict
+            print(f"  no verdict: {res.stop_reason()}")
+        for k in SUMMARY_KEYS[1:]:
+            if k in ("reliability_note", "warnings"):     # in the verdict line and on stderr
+                continue
+            v = summary.get(k)
+            if isinstance(v, float):
+                v = f"{v:.5g}"
+            elif isinstance(v, list):
+                v = "[" + ", ".join(f"{x:.4g}" if isinstance(x, float) else str(x) for x in v) + "]"
+            print(f"  {k:26s} {v}")
+        print(f"  result file                {out}")
+        if args.plot:
+            print(f"  plot                       {args.plot}")
+    for w in summary["warnings"]:
+        print(f"gelparticles run: warning: {w}", file=sys.stderr)
+    if res.status == "interrupted":
+        return 130          # as a shell reports SIGINT (sweep does the same)
+    return 0 if res.status in ("completed", "ended_in_contact") else 1
+
+
+def add_parser(sub):
+    r = sub.add_parser("run", help="run a scene: F(t) of the bonded-particle ball")
+    r.add_argument("scene", help="scene TOML file, or the start of a shipped scene's name (gelparticles scenes)")
+    r.add_argument("--out", metavar="FILE.h5", help="result file (default out/<scene name>.h5; with --set "
+                                                    "out/<scene name>-<8 hex of the scene>.h5)")
+    r.add_argument("--overwrite", action="store_true", help="write over a result file of another scene")
+    r.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a scene value (TOML value)")
+    r.add_argument("--json", action="store_true", help="print the summary as one JSON object")
+    r.add_argument("--plot", metavar="FILE.png", help="F(t) with the Hertz and affine predictions")
+    _units_flag(r)
+    r.add_argument("--dry-run", action="store_true", help="build only: parameters, counts, time step, terms")
+    r.set_defaults(func=cmd_run)

@@ -1,0 +1,111 @@
+"""`gelparticles sweep`: one run per impact speed; the V*/Vc bisection. Its parser (``add_parser``) and its handler."""
+from __future__ import annotations
+
+import os
+import sys
+from pathlib import Path
+
+from .. import jsonout, sweep
+from ..paper import EXPERIMENT_CROSSOVER_ND, EXPERIMENT_SECOND_PEAK_ND
+from ..plotting import plot_sweep
+from ..reduced import critical_state
+from ..scene import Scene
+from .common import CLIError, _list, _scene_text, _speed_flags, _speeds, _workers, writable_path
+
+
+SWEEP_HEADER = (f"{'V/Vc':>8} {'class':>8} {'peaks':>5} {'F_m/Fc':>8} {'t_c':>6} {'alpha_min':>9} "
+                f"{'reliability':>11} {'status':>10} {'wall[s]':>7}")
+
+
+def _sweep_line(r) -> str:
+    """One printed sweep row (as each run finishes, or read back from summary.h5)."""
+    def num(k, width, spec):
+        v = r.get(k)
+        return f"{float(v):{width}{spec}}" if isinstance(v, (int, float)) else f"{'-':>{width}}"
+    reused = str(r.get("reused")) in ("True", "1", "true")
+    n = r.get("n_peaks")
+    return (f"{num('velocity_nd', 8, '.4g')} {str(r.get('classification')):>8} {int(n) if n is not None else '-':>5} "
+            f"{num('peak_force_nd', 8, '.4g')} {num('contact_time_nd', 6, '.3g')} {num('alpha_min', 9, '.3g')} "
+            f"{str(r.get('reliability')):>11} {str(r.get('status')):>10} "
+            f"{'0' if reused else num('wall_time_s', 7, '.3g'):>7}" + ("  (reused)" if reused else ""))
+
+
+def cmd_sweep(args) -> int:
+    text, origin = _scene_text(args.scene)
+    scene = Scene.from_toml_text(text, args.set or [], origin=origin)
+    vels = _speeds(args, scene) or [scene.velocity_nd]
+    res = _list(args.resolution, int, "--resolution")
+    nus = _list(args.nu, float, "--nu")
+    gels = _list(args.gel, str, "--gel")
+    # validate every swept value before running anything
+    for r, n, g in [(r, n, g) for r in res for n in nus for g in gels]:
+        Scene.from_toml_text(text, (args.set or []) + sweep.point_overrides(
+            {"velocity_nd": vels[0], "resolution": r, "nu": n, "gel": g}), origin=origin)
+    out_dir = Path(args.out or Path("out") / f"sweep_{scene.name}")
+    if out_dir.exists() and not out_dir.is_dir():
+        raise CLIError(f"--out {out_dir}: is a file, not a folder")
+    try:
+        swept = [k for k, v in (("resolution", args.resolution), ("nu", args.nu), ("gel", args.gel)) if v]
+        sweep.claim_folder(out_dir, text, args.set or [], swept, overwrite=args.overwrite)
+    except sweep.SweepFolderError as err:
+        raise CLIError(str(err)) from None
+    except OSError as err:
+        raise CLIError(f"--out {out_dir}: cannot write there ({err.strerror or err})") from None
+    workers = args.workers or (os.cpu_count() or 1)
+    progress = not args.json and sys.stderr.isatty()
+    if not args.json:
+        print(SWEEP_HEADER, flush=True)
+    on_row = None if args.json else (lambda r: print(_sweep_line(r), flush=True))
+    if args.find_critical:
+        if len(res) > 1 or len(nus) > 1 or len(gels) > 1:
+            raise CLIError("--find-critical sweeps velocity only: give one --resolution/--nu/--gel")
+        crit = sweep.find_critical(text, vels, out_dir, scene.name, args.set or [], workers, args.scheduler,
+                                   refine=args.refine, progress=progress,
+                                   base_point={"resolution": res[0], "nu": nus[0], "gel": gels[0]}, on_row=on_row)
+        rows = crit["runs"]
+        out = dict(crit)
+    else:
+        rows = sweep.execute(text, sweep.grid(vels, res, nus, gels), out_dir, scene.name, args.set or [],
+                             workers, args.scheduler, progress, on_row)
+        out = {"runs": rows}
+    sweep.write_summary(rows, out_dir)
+    if args.plot:
+        writable_path(args.plot, "--plot")
+        plot_sweep(rows, args.plot, f"{scene.name}: F_m against V/Vc")
+    c = critical_state()
+    out.update({"out": str(out_dir), "affine_critical_velocity_nd": c.velocity_nd,
+                "experimental_crossover_nd": list(EXPERIMENT_CROSSOVER_ND),
+                "experimental_second_peak_nd": EXPERIMENT_SECOND_PEAK_ND})
+    if args.json:
+        print(jsonout.dumps(out))
+        return 0
+    if args.find_critical:
+        cv = out["critical_velocity_nd"]
+        print("critical V*/Vc (simulation): " + (f"{cv:.4g} +- {out['critical_velocity_uncertainty_nd']:.2g}"
+                                                if cv else "not bracketed"))
+        lo, hi = EXPERIMENT_CROSSOVER_ND
+        print(f"  affine model: {c.velocity_nd:.3f}; experiment: shoulder {lo}-{hi}, second peak "
+              f"{EXPERIMENT_SECOND_PEAK_ND}; "
+              f"first shoulder in the simulation: {out['shoulder_velocity_nd']}")
+    print(f"summary: {out_dir / 'summary.csv'}, {out_dir / 'summary.h5'}" + (f"; plot {args.plot}" if args.plot else ""))
+    return 0
+
+
+def add_parser(sub):
+    w = sub.add_parser("sweep", help="one run per impact speed (and resolution/nu/gel); --find-critical")
+    w.add_argument("scene", help="scene TOML file, or the start of a shipped scene's name")
+    _speed_flags(w)
+    w.add_argument("--resolution", help="comma list of lattice resolutions to sweep")
+    w.add_argument("--nu", help="comma list of Poisson ratios to sweep")
+    w.add_argument("--gel", help="comma list of Table I gels to sweep")
+    w.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a scene value (TOML value)")
+    w.add_argument("--workers", type=_workers, help="parallel processes (default: CPU count)")
+    w.add_argument("--scheduler", metavar="ADDRESS", help="run on a Dask cluster (optional extra 'dask')")
+    w.add_argument("--out", metavar="DIR", help="output folder (default out/sweep_<scene name>)")
+    w.add_argument("--overwrite", action="store_true",
+                   help="let this sweep replace the runs of a folder that holds another scene's or other --set values' sweep")
+    w.add_argument("--find-critical", action="store_true", help="bisect the single/double-peak boundary")
+    w.add_argument("--refine", type=int, default=4, help="bisection rounds for --find-critical (default 4)")
+    w.add_argument("--plot", metavar="FILE.png", help="F_m against V/Vc by class, with Hertz and affine (Fig. 3 style)")
+    w.add_argument("--json", action="store_true", help="print one JSON object on stdout")
+    w.set_defaults(func=cmd_sweep)
