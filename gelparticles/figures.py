@@ -17,7 +17,8 @@ import numpy as np
 
 from . import sweep
 from .paper import EXPERIMENT_CROSSOVER_ND, FIG2_SCENES
-from .plotting import axes_scale, plt, save_figure, side_view, snapshot_frames
+from .plotting import (E_ND, F_ND, FM_ND, T_ND, V_ND, axes_scale, outside_legend, plt, save_figure, side_view,
+                       snapshot_frames)
 from .reduced import affine_impact, critical_state, hertz_impact, hertz_peak_force_printed
 from .result import Result
 from .scene import Scene
@@ -48,32 +49,38 @@ def plot_fig2(rows, path, units: str = "nd"):
         kt, kf, xl, yl = axes_scale(res, units)
         ax.plot(kt * res.s, kf * res.force_nd, lw=0.5, color="0.6", label="raw")
         s, f = res.smoothed_nd()
-        ax.plot(kt * s, kf * f, lw=2, label="smoothed (2.4 ms)")
+        on = s >= 0.0                        # drawn from first contact (docs/commands.md)
+        ax.plot(kt * s[on], kf * f[on], lw=2, label="smoothed (2.4 ms)")
         a = affine_impact(res.scene.velocity_nd)
         ax.plot(kt * a.s, kf * a.force_nd, "k--", label="affine")
-        ax.set_title(f"{res.scene.ball.gel}, V = {res.scene.velocity:g} m/s, V/Vc = {res.scene.velocity_nd:.2f}",
+        ax.set_title(f"{res.scene.ball.gel}, $V$ = {res.scene.velocity:g} m/s, $V/V_c$ = {res.scene.velocity_nd:.2f}",
                      fontsize=9)
         ax.set_xlabel(xl)
         ax.set_ylabel(yl)
         if k == 0:
-            ax.legend(fontsize=7)
+            ax.legend(fontsize=7, loc="lower center", bbox_to_anchor=(0.5, 1.12), ncol=3, borderaxespad=0)
         if res.trajectory is not None:
+            short = {"initial contact": "contact", "maximal deformation": "max. deform.", "take-off": "take-off"}
             for j, (lab, i) in enumerate(snapshot_frames(res)):
                 axs = fig.add_subplot(gs[1, 3 * k + j])
-                sc = side_view(axs, res.trajectory["position"][i], res.scene.ball.radius, lab, res.trajectory["J"][i])
+                sc = side_view(axs, res.trajectory["position"][i], res.scene.ball.radius, short.get(lab, lab),
+                               res.trajectory["J"][i])
                 snap_axes.append(axs)
                 axs.set_xticks([])
                 axs.set_yticks([])
-                axs.set_xlabel("")
+                axs.set_xlabel("$x/R$", fontsize=7)
+                axs.set_ylabel("$z/R$", fontsize=7)
     if sc is not None:
         fig.colorbar(sc, ax=snap_axes, label="J (volume ratio)", shrink=0.8, pad=0.01)
     fig.suptitle("Fig. 2 conditions (bonded-particle simulation; resolution "
-                 f"{rows[0].get('resolution')}; side views coloured by J). A6B6 at 6.0 m/s is V/Vc = 2.50 with "
-                 "Table I's Vc (caption: 2.56)", fontsize=10)
+                 f"{rows[0].get('resolution')}; side views coloured by $J$). A6B6 at 6.0 m/s is $V/V_c$ = 2.50 with "
+                 "Table I's $V_c$ (caption: 2.56)", fontsize=10, y=1.02)
     save_figure(fig, path, dpi=100, tight=False)
 
 
 def plot_fig3(rows, path):
+    """F_m/Fc against V/Vc (first and second peaks) with Hertz, the printed Eq. 4, the affine model,
+    both V* markers and the experiment's band; the title states the resolution."""
     v = np.array([r["velocity_nd"] for r in rows])
     first = np.array([r["peak_forces_nd"][0] if r["peak_forces_nd"] else np.nan for r in rows])
     second = np.array([r["peak_forces_nd"][1] if r["n_peaks"] >= 2 else np.nan for r in rows])
@@ -86,19 +93,22 @@ def plot_fig3(rows, path):
     va = np.geomspace(0.02, 5, 80)
     ax.loglog(va, [affine_impact(x, n=1001).peak_force_nd for x in va], "k--", label="affine")
     c = critical_state()
-    ax.annotate("V*/Vc (affine)", xy=(c.velocity_nd, 0.5), xytext=(c.velocity_nd, 0.08),
+    ax.annotate("$V^*/V_c$ (affine)", xy=(c.velocity_nd, 0.5), xytext=(c.velocity_nd, 0.08),
                 arrowprops={"arrowstyle": "->"}, ha="center", fontsize=8)
     # the simulated boundary on this sweep's grid: between the fastest run below the first
     # double-peaked run and that run (geometric midpoint; `sweep --find-critical` refines it)
     dbl = [i for i, r in enumerate(rows) if r.get("classification") == "double"]
     if dbl and dbl[0] > 0:
         vs = float(np.sqrt(v[dbl[0] - 1] * v[dbl[0]]))
-        ax.annotate("V*/Vc (simulation, sweep grid)", xy=(vs, 0.3 * np.nanmax(first)), xytext=(vs, 2.0 * np.nanmax(first)),
+        ax.annotate("$V^*/V_c$ (simulation, sweep grid)", xy=(vs, 0.3 * np.nanmax(first)), xytext=(vs, 2.0 * np.nanmax(first)),
                     arrowprops={"arrowstyle": "->", "color": "C0"}, ha="center", fontsize=8, color="C0")
     ax.axvspan(*EXPERIMENT_CROSSOVER_ND, color="0.85", label="experimental crossover")
-    ax.set_xlabel("V / Vc")
-    ax.set_ylabel("F_m / (E R^2)")
-    ax.legend(fontsize=7)
+    ax.set_xlabel(V_ND)
+    ax.set_ylabel(FM_ND)
+    res = sorted({r.get("resolution") for r in rows if r.get("resolution") is not None})
+    ax.set_title("Fig. 3: peak force against impact speed (simulation at resolution "
+                 f"{', '.join(str(x) for x in res) or '?'})", fontsize=9)
+    outside_legend(ax)
     save_figure(fig, path)
 
 
@@ -108,15 +118,19 @@ def plot_fig5(files, path):
         res = Result.load(fpath)
         a = affine_impact(res.scene.velocity_nd)
         so = res.t_obs / res.scene.scales.time
-        axes[0, k].plot(so, res.alpha, label="simulation alpha = z_cm/R")
+        axes[0, k].plot(so, res.alpha, label=r"simulation $\alpha = z_{cm}/R$")
         axes[0, k].plot(a.s, a.alpha, "k--", label="affine")
-        axes[0, k].set_title(f"V/Vc = {res.scene.velocity_nd:.3g}", fontsize=9)
+        axes[0, k].set_title(f"$V/V_c$ = {res.scene.velocity_nd:.3g}", fontsize=9)
+        axes[0, k].set_xlabel(T_ND)
+        axes[0, k].set_ylabel(r"$\alpha = z_{cm}/R$")
         s, f = res.smoothed_nd()
-        axes[1, k].plot(s, f, label="simulation F/Fc (smoothed)")
-        axes[1, k].plot(a.s, a.force_nd, "k--", label="affine (4 pi/3) alpha''")
-        axes[1, k].set_xlabel("s = t / tau_c")
-    axes[0, 0].legend(fontsize=7)
-    axes[1, 0].legend(fontsize=7)
+        on = s >= 0.0
+        axes[1, k].plot(s[on], f[on], label="simulation (smoothed)")
+        axes[1, k].plot(a.s, a.force_nd, "k--", label=r"affine $(4\pi/3)\,\alpha''$")
+        axes[1, k].set_xlabel(T_ND)
+        axes[1, k].set_ylabel(F_ND)
+    outside_legend(axes[0, -1])
+    outside_legend(axes[1, -1])
     save_figure(fig, path, dpi=110)
 
 
@@ -126,17 +140,17 @@ def plot_energy(fpath, path):
     so = res.t_obs / res.scene.scales.time
     a = affine_impact(res.scene.velocity_nd)
     fig, ax = plt.subplots(figsize=(7, 4))
-    ax.plot(so, res.k_vertical / E0, label="K_alpha (simulation: sum m v_z^2/2)")
-    ax.plot(so, res.k_lateral / E0, label="K_beta (simulation: sum m (v_x^2+v_y^2)/2)")
+    ax.plot(so, res.k_vertical / E0, label=r"$K_\alpha$ (simulation: $\sum m v_z^2/2$)")
+    ax.plot(so, res.k_lateral / E0, label=r"$K_\beta$ (simulation: $\sum m (v_x^2+v_y^2)/2$)")
     ax.plot(so, res.elastic / E0, label="elastic (simulation)")
     e0 = res.scene.velocity_nd**2 / 2
-    ax.plot(a.s, a.k_alpha / e0, "C0--", label="K_alpha (affine)")
-    ax.plot(a.s, a.k_beta / e0, "C1--", label="K_beta (affine)")
+    ax.plot(a.s, a.k_alpha / e0, "C0--", label=r"$K_\alpha$ (affine)")
+    ax.plot(a.s, a.k_beta / e0, "C1--", label=r"$K_\beta$ (affine)")
     ax.plot(a.s, a.potential / e0, "C2--", label="potential (affine)")
-    ax.set_xlabel("t / tau_c")
-    ax.set_ylabel("energy / (M V^2/2)")
-    ax.set_title(f"energy exchange, V/Vc = {res.scene.velocity_nd:.3g}", fontsize=9)
-    ax.legend(fontsize=7)
+    ax.set_xlabel(T_ND)
+    ax.set_ylabel(E_ND)
+    ax.set_title(f"energy exchange, $V/V_c$ = {res.scene.velocity_nd:.3g}", fontsize=9)
+    outside_legend(ax)
     save_figure(fig, path)
 
 

@@ -7,15 +7,39 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from .analysis import smooth  # noqa: E402
 from .reduced import affine_impact, hertz_impact  # noqa: E402
 
 
+#: axis labels (mathtext), one spelling across every plot
+T_ND = r"$t/\tau_c$"
+F_ND = r"$F/(E R^2)$"
+FM_ND = r"$F_m/(E R^2)$"
+V_ND = r"$V/V_c$"
+E_ND = r"energy $/\,(M V^2/2)$"
+#: one marker and colour per shape class, in every plot that shows classes
+CLASS_STYLE = {"single": ("o", "C0"), "shoulder": ("s", "C2"), "double": ("^", "C3"), "none": ("x", "0.5")}
+
+
+def outside_legend(ax, below: bool = False, **kw):
+    """A legend outside the data: right of the axes, or below it (``below``, for rows of panels)."""
+    kw.setdefault("fontsize", 7)
+    if below:
+        return ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.2), ncol=2, borderaxespad=0, **kw)
+    return ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0, **kw)
+
+
+#: the last figure save_figure wrote (tests inspect its axes and legends)
+last_figure = None
+
+
 def save_figure(fig, path, dpi: int = 120, tight: bool = True):
-    """Lay out, write and close a figure (every plot of the package ends here)."""
+    """Lay out, write and close a figure (every plot of the package ends here); the bounding box
+    takes in the legends outside the axes."""
+    global last_figure
     if tight:
         fig.tight_layout()
-    fig.savefig(path, dpi=dpi, bbox_inches=None if tight else "tight")
+    fig.savefig(path, dpi=dpi, bbox_inches="tight")
+    last_figure = fig
     plt.close(fig)
 
 
@@ -26,12 +50,12 @@ def plot_models(velocities, path):
     for ax, v in zip(axes[0], velocities):
         h = hertz_impact(v)
         a = affine_impact(v)
-        ax.plot(h.s, h.force_nd, label="Hertz (Eq. 1, nu=1/2)" + ("" if h.valid else " [outside small strain]"))
+        ax.plot(h.s, h.force_nd, label=r"Hertz (Eq. 1, $\nu = 1/2$)" + ("" if h.valid else " [outside small strain]"))
         ax.plot(a.s, a.force_nd, label="affine (Eqs. 9-11)")
-        ax.set_title(f"V/Vc = {v:g}")
-        ax.set_xlabel("t / tau_c")
-        ax.set_ylabel("F / (E R^2)")
-        ax.legend(fontsize=7)
+        ax.set_title(f"$V/V_c$ = {v:g}")
+        ax.set_xlabel(T_ND)
+        ax.set_ylabel(F_ND)
+        outside_legend(ax, below=True)
     save_figure(fig, path)
     return path
 
@@ -44,8 +68,8 @@ def axes_scale(res, units: str = "nd"):
     """(time factor, force factor, time label, force label) that turn s = t/tau_c and F/Fc into the
     plot's units."""
     if units == "si":
-        return (res.scene.scales.time * 1e3, res.scene.scales.force, "t [ms] (from first contact)", "F [N]")
-    return 1.0, 1.0, "t / tau_c (from first contact)", "F / (E R^2)"
+        return (res.scene.scales.time * 1e3, res.scene.scales.force, "$t$ [ms] (from first contact)", "$F$ [N]")
+    return 1.0, 1.0, T_ND + " (from first contact)", F_ND
 
 
 def plot_result(res, path=None, ax=None, units: str = "nd"):
@@ -54,18 +78,14 @@ def plot_result(res, path=None, ax=None, units: str = "nd"):
     if own:
         fig, ax = plt.subplots(figsize=(7, 4))
     v = res.scene.velocity_nd
-    # display only: F = 0 before first contact, shown over half a window, so the moving average is
-    # drawn rising from zero (the peak rule smooths the record itself, with F = 0 outside it)
     w = res.scene.smoothing_nd
-    s_raw, f_raw = res.s, res.force_nd
-    if len(s_raw) > 1:
-        ds = float(np.median(np.diff(s_raw)))
-        pre = np.arange(-0.5 * w, s_raw[0], ds) if ds > 0 else np.zeros(0)
-        s_raw, f_raw = np.concatenate([pre, s_raw]), np.concatenate([np.zeros(len(pre)), f_raw])
     kt, kf, xl, yl = axes_scale(res, units)
-    ax.plot(kt * s_raw, kf * f_raw, lw=0.6, color="0.6", label="simulation, raw")
-    s, f = smooth(s_raw, f_raw, w)
-    ax.plot(kt * s, kf * f, lw=2, color="C0", label=f"simulation, smoothed ({w:.2g} tau_c)")
+    ax.plot(kt * res.s, kf * res.force_nd, lw=0.6, color="0.6", label="simulation, raw")
+    # the smoothed record (the peak rule's curve) drawn from first contact, s = 0: before it there
+    # is no record, and a moving average drawn there would look like data
+    s, f = res.smoothed_nd()
+    on = s >= 0.0
+    ax.plot(kt * s[on], kf * f[on], lw=2, color="C0", label=rf"simulation, smoothed ({w:.2g} $\tau_c$)")
     h = hertz_impact(v)
     a = affine_impact(v)
     ax.plot(kt * h.s, kf * h.force_nd, "k:", label="Hertz" + ("" if h.valid else " (outside small strain)"))
@@ -75,15 +95,16 @@ def plot_result(res, path=None, ax=None, units: str = "nd"):
     ax.set_xlabel(xl)
     ax.set_ylabel(yl)
     d = res.summary()
-    ax.set_title(f"{res.scene.name}: V/Vc = {v:.3g}, resolution {res.scene.lattice.resolution}, "
-                 f"nu = {res.scene.poissons_ratio:.4g}\n{d['n_peaks']} peak{'s' if d['n_peaks'] != 1 else ''}, "
-                 f"{d['reliability']} (shape: {d['classification']})", fontsize=9)
-    ax.legend(fontsize=7)
+    verdict = (f"{d['n_peaks']} peak{'s' if d['n_peaks'] != 1 else ''}, {d['reliability']} (shape: {d['classification']})"
+               if res.status == "completed" else f"no verdict: {res.stop_reason()}")
+    ax.set_title(f"{res.scene.name}: $V/V_c$ = {v:.3g}, resolution {res.scene.lattice.resolution}, "
+                 f"$\\nu$ = {res.scene.poissons_ratio:.4g}\n{verdict}", fontsize=9)
+    outside_legend(ax, below=not own)
     if own:
-        fig.tight_layout()
         if path:
-            fig.savefig(path, dpi=120)
-        plt.close(fig)
+            save_figure(fig, path)
+        else:
+            plt.close(fig)
     return path
 
 
@@ -100,7 +121,8 @@ def side_view(ax, pos, R, title="", J=None):
     ax.set_xlim(-ext, ext)
     ax.set_ylim(-0.1, max(2.2, float(sel[:, 2].max() / R) + 0.1))
     ax.set_title(title, fontsize=8)
-    ax.set_xlabel("x / R")
+    ax.set_xlabel("$x/R$")
+    ax.set_ylabel("$z/R$")
     return sc
 
 
@@ -121,46 +143,51 @@ def plot_file(res, path, snapshots=False, times=None, units: str = "nd"):
     """F(t) with Hertz/affine, energies and alpha(t), R_m(t); with ``snapshots`` also side views
     (coloured by J, with a colour bar)."""
     nrow = 2 if snapshots else 1
-    fig = plt.figure(figsize=(13, 3.8 * nrow))
+    fig = plt.figure(figsize=(13, 4.6 * nrow))
+    if snapshots:   # room under the top row for its legends, above the side views' titles
+        fig.subplots_adjust(hspace=0.75, wspace=0.3)
     ax1 = fig.add_subplot(nrow, 3, 1)
     plot_result(res, ax=ax1, units=units)
     ax2 = fig.add_subplot(nrow, 3, 2)
     E0 = 0.5 * res.scene.scales.mass * res.scene.velocity**2
+    kt, _, xl, _ = axes_scale(res, units)
+    ke, el = (1.0, "energy [J]") if units == "si" else (1.0 / E0, E_ND)
     s_obs = res.t_obs / res.scene.scales.time
     from .result import DISSIPATED_COLUMN   # result imports this module: read it at call time
-    curves = [(res.k_vertical, "K_alpha = sum m v_z^2/2"), (res.k_lateral, "K_beta = sum m (v_x^2+v_y^2)/2"),
+    curves = [(res.k_vertical, r"$K_\alpha = \sum m v_z^2/2$"), (res.k_lateral, r"$K_\beta = \sum m (v_x^2+v_y^2)/2$"),
               (res.elastic, "elastic")]
     if DISSIPATED_COLUMN in res.energies:                # the constraint ground: what its landings took
         curves.append((res.energy(DISSIPATED_COLUMN), "taken by the ground (constraint)"))
     else:
         curves.append((res.contact, "ground barrier"))
     for y, lab in curves + [(res.total_energy, "total")]:
-        ax2.plot(s_obs, y / E0, label=lab)
-    ax2.set_xlabel("t / tau_c")
-    ax2.set_ylabel("energy / (M V^2 / 2)")
-    ax2.legend(fontsize=7)
+        ax2.plot(kt * s_obs, ke * y, label=lab)
+    ax2.set_xlabel(xl)
+    ax2.set_ylabel(el)
+    outside_legend(ax2, below=True)
     ax3 = fig.add_subplot(nrow, 3, 3)
-    ax3.plot(s_obs, res.alpha, label="alpha = z_cm / R")
-    ax3.plot(s_obs, res.spreading_radius / res.scene.ball.radius, label="R_m / R")
+    ax3.plot(kt * s_obs, res.alpha, label=r"$\alpha = z_{cm}/R$")
+    ax3.plot(kt * s_obs, res.spreading_radius / res.scene.ball.radius, label="$R_m/R$")
     a = affine_impact(res.scene.velocity_nd)
-    ax3.plot(a.s, a.alpha, "k--", label="affine alpha")
-    ax3.plot(a.s, a.alpha ** -0.5, "k:", label="affine beta")
-    ax3.set_xlabel("t / tau_c")
-    ax3.legend(fontsize=7)
+    ax3.plot(kt * a.s, a.alpha, "k--", label=r"affine $\alpha$")
+    ax3.plot(kt * a.s, a.alpha ** -0.5, "k:", label=r"affine $\beta$")
+    ax3.set_xlabel(xl)
+    ax3.set_ylabel(r"$\alpha$, $R_m/R$ (lengths / R)")
+    outside_legend(ax3, below=True)
     if snapshots:
         tr = res.trajectory
         if tr is None or not len(tr["time"]):
             plt.close(fig)
             raise ValueError("no trajectory in the file: run the scene with --set run.save_every=K")
         if times:
-            frames = [(f"t = {t:g} tau_c", int(np.argmin(np.abs(tr["time"] / res.scene.scales.time - t)))) for t in times]
+            frames = [(f"$t/\\tau_c$ = {t:g}", int(np.argmin(np.abs(tr["time"] / res.scene.scales.time - t)))) for t in times]
         else:
             frames = snapshot_frames(res)
         sc = None
         for k, (lab, i) in enumerate(frames[:3]):
             ax = fig.add_subplot(nrow, 3, 4 + k)
             sc = side_view(ax, tr["position"][i], res.scene.ball.radius,
-                           f"{lab}: t = {tr['time'][i] / res.scene.scales.time:.2f} tau_c", tr.get("J", [None] * (i + 1))[i])
+                           f"{lab}: $t/\\tau_c$ = {tr['time'][i] / res.scene.scales.time:.2f}", tr.get("J", [None] * (i + 1))[i])
         if sc is not None and tr.get("J") is not None:
             fig.colorbar(sc, ax=fig.axes[-len(frames[:3]):], label="J (volume ratio)", shrink=0.8)
     save_figure(fig, path, dpi=110, tight=not snapshots)
@@ -174,29 +201,41 @@ def plot_compare(a, b, path):
         s0 = res.touch_time_nd
         ax.plot(res.s - s0, res.force_nd, lw=0.5, color=c, alpha=0.4)
         s, f = res.smoothed_nd()
+        on = s >= 0.0
         d = res.summary()
-        ax.plot(s - s0, f, lw=2, color=c, label=f"{name}: V/Vc {d['velocity_nd']:.3g}, resolution {d['resolution']}, "
-                                              f"{d['n_peaks']} peak{'s' if d['n_peaks'] != 1 else ''}")
-    ax.set_xlabel("t / tau_c (0: the undeformed sphere touches)")
-    ax.set_ylabel("F / (E R^2)")
-    ax.legend(fontsize=7)
+        ax.plot(s[on] - s0, f[on], lw=2, color=c, label=f"{name}: $V/V_c$ {d['velocity_nd']:.3g}, resolution {d['resolution']}, "
+                                                      f"{d['n_peaks']} peak{'s' if d['n_peaks'] != 1 else ''}")
+    ax.set_xlabel(T_ND + " (0: the undeformed sphere touches)")
+    ax.set_ylabel(F_ND)
+    outside_legend(ax)
     save_figure(fig, path)
 
 
-def plot_sweep(rows, path, title=""):
-    """F_m/Fc against V/Vc (log-log) of sweep rows, marked by class, with the Hertz and affine models."""
+def plot_sweep(rows, path, title="", critical=None):
+    """F_m/Fc against V/Vc (log-log) of sweep rows, marked by class (CLASS_STYLE), with the Hertz and
+    affine models; the resolution(s) and reliability in the title, and V*/Vc (``critical``: a value,
+    or a (value, uncertainty) pair) as a vertical line with its band."""
     fig, ax = plt.subplots(figsize=(6, 4.5))
     v = np.array([r["velocity_nd"] for r in rows], dtype=float)
     fm = np.array([r["peak_force_nd"] if r["peak_force_nd"] is not None else np.nan for r in rows], dtype=float)
     grid = np.geomspace(max(min(v.min(), 0.05), 1e-3), max(v.max(), 0.1), 60) if len(v) else np.geomspace(0.05, 3, 60)
     ax.loglog(grid, [hertz_impact(x).peak_force_nd for x in grid], "k:", label="Hertz (Eq. 1 at Eq. 3)")
     ax.loglog(grid, [affine_impact(x).peak_force_nd for x in grid], "k--", label="affine")
-    for cls, marker in (("single", "o"), ("shoulder", "s"), ("double", "^")):
-        sel = np.array([r["classification"] == cls for r in rows], dtype=bool)
+    for cls, (marker, color) in CLASS_STYLE.items():
+        sel = np.array([r.get("classification") == cls for r in rows], dtype=bool)
         if sel.any():
-            ax.loglog(v[sel], fm[sel], marker, ls="none", label=f"simulation: {cls}")
-    ax.set_xlabel("V / Vc")
-    ax.set_ylabel("F_m / (E R^2)")
-    ax.set_title(title or "largest smoothed peak against impact speed", fontsize=9)
-    ax.legend(fontsize=7)
+            ax.loglog(v[sel], fm[sel], marker, color=color, ls="none", label=f"simulation: {cls}")
+    if critical is not None:
+        vc, u = critical if isinstance(critical, (tuple, list)) else (critical, 0.0)
+        if vc:
+            ax.axvline(vc, color="C3", lw=1, label=f"$V^*/V_c$ = {vc:.3g}" + (f" $\\pm$ {u:.2g}" if u else ""))
+            if u:
+                ax.axvspan(vc - u, vc + u, color="C3", alpha=0.15)
+    ax.set_xlabel(V_ND)
+    ax.set_ylabel(FM_ND)
+    res = sorted({r.get("resolution") for r in rows if r.get("resolution") is not None})
+    rel = sorted({r.get("reliability") for r in rows if r.get("reliability")})
+    sub = (f"resolution {', '.join(str(x) for x in res)}" if res else "") + (f"; {', '.join(rel)}" if rel else "")
+    ax.set_title((title or "largest smoothed peak against impact speed") + (f"\n{sub}" if sub else ""), fontsize=9)
+    outside_legend(ax)
     save_figure(fig, path)

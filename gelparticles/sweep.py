@@ -85,6 +85,8 @@ def run_job(scene_text: str, overrides: list[str], path: str) -> dict:
         summary["reused"] = True
     else:
         res = simulate(scene, out=path)
+        if res.status == "interrupted":      # Ctrl-C ends the sweep, not only this run (its file is kept)
+            raise KeyboardInterrupt
         summary = res.summary()
         summary["reused"] = False
     summary["file"] = str(path)

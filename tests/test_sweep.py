@@ -138,3 +138,28 @@ def test_a_sweep_never_overwrites_another_sweep(tmp_path):
     p4 = subprocess.run([*base, "--set", "lattice.resolution=4", "--overwrite"], capture_output=True, text=True)
     assert p4.returncode == 0, p4.stderr
     assert json.loads(p4.stdout)["runs"][0]["resolution"] == 4
+
+
+def test_an_interrupted_sweep_keeps_its_rows_and_exits_130(tmp_path):
+    # rows go to stdout as the runs finish (flushed), so a redirected sweep keeps them; SIGINT ends
+    # the sweep with a last line saying so, the finished runs in the summary, and exit status 130
+    import signal
+    import subprocess
+    import time
+    from conftest import CLI
+    out = tmp_path / "sw"
+    cmd = [*CLI, "sweep", "scenes/fig2a_A10B30_2.0ms.toml", "--velocity-ratio", "0.3,0.5,0.7,0.9,1.1,1.3",
+           "--workers", "1", "--set", "lattice.resolution=6", "--out", str(out)]
+    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    lines = []
+    while len(lines) < 2:                   # the header, then the first finished run
+        line = p.stdout.readline()
+        assert line, "the sweep ended early: " + p.stderr.read()
+        lines.append(line)
+    time.sleep(0.5)
+    p.send_signal(signal.SIGINT)
+    rest, err = p.communicate(timeout=120)
+    assert p.returncode == 130 and "Traceback" not in err
+    last = rest.strip().splitlines()[-1]
+    assert last.startswith("interrupted: ") and "resumes" in last
+    assert (out / "summary.csv").exists()

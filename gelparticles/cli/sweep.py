@@ -55,23 +55,44 @@ def cmd_sweep(args) -> int:
     progress = not args.json and sys.stderr.isatty()
     if not args.json:
         print(SWEEP_HEADER, flush=True)
-    on_row = None if args.json else (lambda r: print(_sweep_line(r), flush=True))
-    if args.find_critical:
-        if len(res) > 1 or len(nus) > 1 or len(gels) > 1:
-            raise CLIError("--find-critical sweeps velocity only: give one --resolution/--nu/--gel")
-        crit = sweep.find_critical(text, vels, out_dir, scene.name, args.set or [], workers, args.scheduler,
-                                   refine=args.refine, progress=progress,
-                                   base_point={"resolution": res[0], "nu": nus[0], "gel": gels[0]}, on_row=on_row)
-        rows = crit["runs"]
-        out = dict(crit)
-    else:
-        rows = sweep.execute(text, sweep.grid(vels, res, nus, gels), out_dir, scene.name, args.set or [],
-                             workers, args.scheduler, progress, on_row)
-        out = {"runs": rows}
-    sweep.write_summary(rows, out_dir)
     if args.plot:
         writable_path(args.plot, "--plot")
-        plot_sweep(rows, args.plot, f"{scene.name}: F_m against V/Vc")
+    if args.find_critical and (len(res) > 1 or len(nus) > 1 or len(gels) > 1):
+        raise CLIError("--find-critical sweeps velocity only: give one --resolution/--nu/--gel")
+    done = []
+
+    def on_row(r):
+        # every finished run, as it finishes: a line on stdout (flushed), kept for an interruption
+        done.append(r)
+        if not args.json:
+            print(_sweep_line(r), flush=True)
+    try:
+        if args.find_critical:
+            crit = sweep.find_critical(text, vels, out_dir, scene.name, args.set or [], workers, args.scheduler,
+                                       refine=args.refine, progress=progress,
+                                       base_point={"resolution": res[0], "nu": nus[0], "gel": gels[0]},
+                                       on_row=on_row)
+            rows = crit["runs"]
+            out = dict(crit)
+        else:
+            rows = sweep.execute(text, sweep.grid(vels, res, nus, gels), out_dir, scene.name, args.set or [],
+                                 workers, args.scheduler, progress, on_row)
+            out = {"runs": rows}
+    except KeyboardInterrupt:
+        # nothing finished is lost: its files are in the folder, its rows in the summary and on stdout
+        if done:
+            sweep.write_summary(done, out_dir)
+        if args.json:
+            print(jsonout.dumps({"runs": done, "interrupted": True, "out": str(out_dir)}), flush=True)
+        else:
+            print(f"interrupted: {len(done)} run{'s' if len(done) != 1 else ''} finished (rows above"
+                  + (f", summary in {out_dir}" if done else "") + "); the same command resumes", flush=True)
+        return 130
+    sweep.write_summary(rows, out_dir)
+    if args.plot:
+        cv = out.get("critical_velocity_nd")
+        plot_sweep(rows, args.plot, f"{scene.name}: $F_m$ against $V/V_c$",
+                   critical=(cv, out.get("critical_velocity_uncertainty_nd") or 0.0) if cv else None)
     c = critical_state()
     out.update({"out": str(out_dir), "affine_critical_velocity_nd": c.velocity_nd,
                 "experimental_crossover_nd": list(EXPERIMENT_CROSSOVER_ND),

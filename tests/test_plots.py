@@ -1,0 +1,109 @@
+"""Plots that go into a draft: every panel labelled (mathtext), no legend over data, --units si on
+every panel, the smoothed curve from first contact, the resolution and V* where a sweep is drawn.
+The figure objects are inspected (gelparticles.plotting.last_figure), not the pixels."""
+import numpy as np
+import pytest
+
+from conftest import make_scene
+from gelparticles import plotting
+from gelparticles.runner import simulate
+
+
+@pytest.fixture(scope="module")
+def runs(tmp_path_factory):
+    d = tmp_path_factory.mktemp("plots")
+    a = simulate(make_scene(lattice__resolution=3, impact__velocity_ratio=0.5, run__save_every=20), out=d / "a.h5")
+    b = simulate(make_scene(lattice__resolution=3, impact__velocity_ratio=1.5), out=d / "b.h5")
+    return d, a, b
+
+
+def panels(fig):
+    return [ax for ax in fig.axes if ax.get_label() != "<colorbar>"]
+
+
+def check(fig):
+    """Every data panel has both axis labels; no legend box covers a plotted point."""
+    fig.canvas.draw()
+    for ax in panels(fig):
+        assert ax.get_xlabel().strip() and ax.get_ylabel().strip(), ax.get_title()
+    for ax in fig.axes:
+        leg = ax.get_legend()
+        if leg is None:
+            continue
+        box = leg.get_window_extent()
+        for other in panels(fig):
+            if other is not ax:     # never over another panel
+                assert not box.overlaps(other.get_window_extent()), f"legend over the panel {other.get_title()!r}"
+            for coll in other.collections:      # scatter points (side views)
+                off = coll.get_offsets()
+                if len(off):
+                    q = other.transData.transform(np.asarray(off))
+                    assert not np.any((q[:, 0] > box.x0) & (q[:, 0] < box.x1) & (q[:, 1] > box.y0) & (q[:, 1] < box.y1))
+            for line in other.get_lines():
+                xy = line.get_xydata()
+                xy = xy[np.all(np.isfinite(xy), axis=1)]
+                if not len(xy):
+                    continue
+                p = other.transData.transform(xy)
+                inside = (p[:, 0] > box.x0) & (p[:, 0] < box.x1) & (p[:, 1] > box.y0) & (p[:, 1] < box.y1)
+                # points outside the axes are clipped (not drawn): only drawn points count
+                ab = other.get_window_extent()
+                drawn = (p[:, 0] >= ab.x0) & (p[:, 0] <= ab.x1) & (p[:, 1] >= ab.y0) & (p[:, 1] <= ab.y1)
+                assert not np.any(inside & drawn), f"legend over data in {other.get_title()!r}"
+
+
+def test_result_plot(runs, tmp_path):
+    _, a, _ = runs
+    a.plot(tmp_path / "r.png")
+    fig = plotting.last_figure
+    check(fig)
+    ax = panels(fig)[0]
+    assert "$" in ax.get_xlabel() and "$" in ax.get_ylabel()
+    smoothed = [ln for ln in ax.get_lines() if "smoothed" in ln.get_label()][0]
+    assert smoothed.get_xdata().min() >= 0.0          # from first contact, never before it
+
+
+@pytest.mark.parametrize("units", ["nd", "si"])
+def test_file_plot_every_panel_and_units(runs, tmp_path, units):
+    _, a, _ = runs
+    plotting.plot_file(a, tmp_path / "f.png", snapshots=True, units=units)
+    fig = plotting.last_figure
+    check(fig)
+    time_axes = [ax for ax in panels(fig)[:3]]
+    for ax in time_axes:
+        assert ("ms" in ax.get_xlabel()) == (units == "si")
+
+
+def test_compare_models_and_sweep_plots(runs, tmp_path):
+    d, a, b = runs
+    from gelparticles.result import Result
+    plotting.plot_compare(Result.load(d / "a.h5"), Result.load(d / "b.h5"), tmp_path / "c.png")
+    check(plotting.last_figure)
+    plotting.plot_models([0.3, 1.5], tmp_path / "m.png")
+    check(plotting.last_figure)
+    rows = [r.summary() for r in (a, b)]
+    plotting.plot_sweep(rows, tmp_path / "s.png", "sweep", critical=(1.1, 0.02))
+    fig = plotting.last_figure
+    check(fig)
+    ax = panels(fig)[0]
+    assert "resolution 3" in ax.get_title()
+    assert any("V^*" in ln.get_label() for ln in ax.get_lines())
+    # one colour per class, the same in every plot
+    for ln in ax.get_lines():
+        for cls, (marker, color) in plotting.CLASS_STYLE.items():
+            if ln.get_label() == f"simulation: {cls}":
+                assert ln.get_marker() == marker
+
+
+def test_paper_figures(runs, tmp_path):
+    d, a, b = runs
+    from gelparticles import figures
+    rows = [dict(r.summary(), file=str(d / n)) for r, n in ((a, "a.h5"), (b, "b.h5"))]
+    figures.plot_fig3(rows, tmp_path / "f3.png")
+    fig = plotting.last_figure
+    check(fig)
+    assert "resolution 3" in panels(fig)[0].get_title()
+    figures.plot_fig5([d / "a.h5", d / "b.h5"], tmp_path / "f5.png")
+    check(plotting.last_figure)
+    figures.plot_energy(d / "a.h5", tmp_path / "e.png")
+    check(plotting.last_figure)
