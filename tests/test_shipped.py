@@ -63,3 +63,18 @@ def test_plot_into_a_new_folder(tmp_path):
     p = cli("run", "hertz", "--set", "lattice.resolution=3", "--plot", str(png), cwd=tmp_path)
     assert p.returncode == 0, p.stderr
     assert png.stat().st_size > 1000
+
+
+def test_fig2_descriptions_quote_the_recorded_peak_counts():
+    # each Fig. 2 scene says what it gives at its defaults: the count recorded by
+    # studies/shipped_scenes.py (docs/data/shipped_scenes.json), which a change of the defaults
+    # must re-record
+    import re
+    from pathlib import Path
+    from gelparticles.scene import Scene
+    rec = json.loads((Path(__file__).resolve().parent.parent / "docs" / "data" / "shipped_scenes.json").read_text())
+    for row in rec["rows"]:
+        sc = Scene.from_toml(row["scene"])
+        n = int(re.search(r"(\d+) peaks?", sc.description).group(1))
+        assert n == row["n_peaks"], (row["scene"], sc.description)
+        assert sc.lattice.resolution == row["resolution"]

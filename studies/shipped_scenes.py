@@ -1,0 +1,35 @@
+"""The shipped Fig. 2 scenes as shipped: what each gives at its defaults (the figures their
+descriptions quote).
+
+    python studies/shipped_scenes.py --json docs/data/shipped_scenes.json
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+KEYS = ("velocity_nd", "status", "n_peaks", "peak_forces_nd", "classification", "late_hill_prominence",
+        "reliability", "energy_error", "steps", "wall_time_s", "resolution")
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    p.add_argument("--json", required=True)
+    a = p.parse_args(argv)
+    from gelparticles.paper import FIG2_SCENES
+    from gelparticles.runner import simulate
+    from gelparticles.scene import Scene
+
+    rows = []
+    for name in FIG2_SCENES:
+        s = simulate(Scene.from_toml(name)).summary()
+        rows.append({"scene": name, **{k: s[k] for k in KEYS}})
+        print(json.dumps(rows[-1]), flush=True)
+    Path(a.json).write_text(json.dumps({"command": "python studies/shipped_scenes.py " + " ".join(argv or sys.argv[1:]),
+                                        "rows": rows}, indent=1))
+
+
+if __name__ == "__main__":
+    main()
