@@ -102,6 +102,7 @@ def _row(point: dict, summary: dict) -> dict:
         row[k] = summary.get(k)
     row["file"] = summary.get("file")
     row["reused"] = bool(summary.get("reused", False))
+    row["provenance"] = summary.get("provenance")        # which code and point set made the run
     return row
 
 

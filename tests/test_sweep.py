@@ -163,3 +163,15 @@ def test_an_interrupted_sweep_keeps_its_rows_and_exits_130(tmp_path):
     last = rest.strip().splitlines()[-1]
     assert last.startswith("interrupted: ") and "resumes" in last
     assert (out / "summary.csv").exists()
+
+
+def test_sweep_rows_carry_their_provenance(tmp_path):
+    from gelparticles import sweep
+    from gelparticles.provenance import provenance
+    from gelparticles.scene import Scene
+    text = open("scenes/fig2a_A10B30_2.0ms.toml").read()
+    rows = sweep.execute(text, [{"velocity_nd": 0.3}], tmp_path, "p", ["lattice.resolution=3"], workers=1)
+    sweep.write_summary(rows, tmp_path)
+    want = provenance(Scene.from_toml_text(text, ["lattice.resolution=3"]))
+    assert rows[0]["provenance"] == want
+    assert sweep.read_summary(tmp_path / "summary.h5")[0]["provenance"] == want
