@@ -41,13 +41,26 @@ bad_workers = st.sampled_from(["0", "-1", "x", "2.5"])
 heavy = st.tuples(st.sampled_from([["sweep", SCENE, "--velocity-ratio", "0.5"], ["convergence", SCENE, "--resolution", "2"],
                                    ["stability"], ["figures", "--resolution", "2"]]),
                   bad_workers.map(lambda w: ["--workers", w]))
-ARGV = st.one_of(models, run, files, heavy).map(lambda parts: [x for part in parts for x in part])
+# output paths that cannot be written: a file as a parent, a folder where a file goes, a folder
+# nobody may write in, an empty name (the fixture makes "afile" a file and "afolder" a folder)
+BAD_OUT = ["afile/x.h5", "afile/p.png", "afolder", "/proc/x.h5", "/proc/p.png", "afile/sub/x.csv"]
+outputs = st.one_of(
+    st.tuples(st.just(["run", SCENE, "--set", "lattice.resolution=2"]),
+              st.sampled_from(["--out", "--plot"]).flatmap(lambda f: st.sampled_from(BAD_OUT).map(lambda p: [f, p]))),
+    st.tuples(st.just(["models", "--velocity-ratio", "0.3"]), st.sampled_from(BAD_OUT).map(lambda p: ["--plot", p])),
+    st.tuples(st.just(["sweep", SCENE, "--velocity-ratio", "0.5", "--set", "lattice.resolution=2"]),
+              st.sampled_from(BAD_OUT).map(lambda p: ["--out", p])),
+    st.tuples(st.sampled_from([["export", "--csv"], ["export", "--xdmf"], ["plot"]]),
+              st.sampled_from(BAD_OUT).map(lambda p: ["no_such.h5", "--out", p])))
+ARGV = st.one_of(models, run, files, heavy, outputs).map(lambda parts: [x for part in parts for x in part])
 
 
 @settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
 @given(argv=ARGV)
 def test_no_traceback_whatever_the_arguments(capsys, tmp_path, monkeypatch, argv):
     monkeypatch.chdir(tmp_path)
+    Path("afile").write_text("a file, not a folder")
+    Path("afolder").mkdir(exist_ok=True)
     try:
         rc = cli.main(argv)
     except SystemExit as e:       # argparse's own usage errors

@@ -163,3 +163,14 @@ def _workers(text: str) -> int:
     if n < 1:
         raise argparse.ArgumentTypeError(f"{n}: must be >= 1")
     return n
+
+
+def writable_folder(path, what: str) -> Path:
+    """Check, before any work, that files can be written in the folder ``path`` (made if missing):
+    a CLIError naming it and the reason if not."""
+    p = Path(path)
+    if p.exists() and not p.is_dir():
+        raise CLIError(f"{what} {path}: is a file, not a folder")
+    writable_path(p / f".gelparticles-folder-probe-{os.getpid()}", what)
+    return p
+

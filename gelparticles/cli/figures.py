@@ -9,7 +9,7 @@ from .. import jsonout
 from ..figures import make_figures
 from ..scene import Scene
 from ..shipped import scene_dir
-from .common import CLIError, _parse_velocities, _speed_flags, _speeds, _units_flag, _workers
+from .common import CLIError, _parse_velocities, _speed_flags, _speeds, _units_flag, _workers, writable_folder
 
 
 def cmd_figures(args) -> int:
@@ -18,6 +18,7 @@ def cmd_figures(args) -> int:
         raise CLIError(f"--scenes {args.scenes!r}: the shipped Fig. 2 scenes are not there")
     extra = list(args.set or [])
     base = Scene.from_toml(scenes / "fig2c_A10B4_3.0ms.toml", extra)   # a bad --set fails here, in one line
+    writable_folder(args.out, "--out")
     vels = _speeds(args, base) or _parse_velocities(FIG3_VELOCITIES)
     rep = make_figures(scenes, Path(args.out), args.resolution, vels, args.workers or (os.cpu_count() or 1),
                        progress=not args.json and sys.stderr.isatty(), extra=extra, units=args.units)

@@ -41,8 +41,7 @@ def cmd_export(args) -> int:
         raise CLIError("export: choose one format, --xdmf or --csv")
     if args.csv:
         res = Result.load(args.file)
-        path = Path(args.out or Path(args.file).with_suffix(".csv"))
-        path.parent.mkdir(parents=True, exist_ok=True)
+        path = Path(writable_path(args.out or Path(args.file).with_suffix(".csv"), "--out"))
         s_sm, f_sm = res.smoothed_nd()
         f_on_steps = np.interp(res.s, s_sm, f_sm)
         with open(path, "w", newline="") as fh:
@@ -53,6 +52,8 @@ def cmd_export(args) -> int:
         print(jsonout.dumps({"csv": str(path), "columns": list(CSV_COLUMNS), "rows": int(len(res.t))}) if args.json
               else f"CSV written to {path} ({len(res.t)} rows: {', '.join(CSV_COLUMNS)})")
         return 0
+    if args.out:
+        writable_path(args.out, "--out")
     try:
         path = write_xdmf(args.file, args.out)
     except ValueError as err:

@@ -10,7 +10,7 @@ from ..paper import EXPERIMENT_CROSSOVER_ND, EXPERIMENT_SECOND_PEAK_ND
 from ..plotting import plot_sweep
 from ..reduced import critical_state
 from ..scene import Scene
-from .common import CLIError, _list, _scene_text, _speed_flags, _speeds, _workers, writable_path
+from .common import CLIError, _list, _scene_text, _speed_flags, _speeds, _workers, writable_folder, writable_path
 
 
 SWEEP_HEADER = (f"{'V/Vc':>8} {'class':>8} {'peaks':>5} {'F_m/Fc':>8} {'t_c':>6} {'alpha_min':>9} "
@@ -41,9 +41,7 @@ def cmd_sweep(args) -> int:
     for r, n, g in [(r, n, g) for r in res for n in nus for g in gels]:
         Scene.from_toml_text(text, (args.set or []) + sweep.point_overrides(
             {"velocity_nd": vels[0], "resolution": r, "nu": n, "gel": g}), origin=origin)
-    out_dir = Path(args.out or Path("out") / f"sweep_{scene.name}")
-    if out_dir.exists() and not out_dir.is_dir():
-        raise CLIError(f"--out {out_dir}: is a file, not a folder")
+    out_dir = writable_folder(args.out or Path("out") / f"sweep_{scene.name}", "--out")
     try:
         swept = [k for k, v in (("resolution", args.resolution), ("nu", args.nu), ("gel", args.gel)) if v]
         sweep.claim_folder(out_dir, text, args.set or [], swept, overwrite=args.overwrite)
