@@ -204,6 +204,8 @@ class Scene(_Section):
     analysis: Analysis = Field(default_factory=Analysis)
     run: Run = Field(default_factory=Run)
     source_text: str = Field("", exclude=True, repr=False)
+    override_notes: list[str] = Field(default_factory=list, exclude=True, repr=False)
+    """What the --set overrides replaced (a gel for an explicit E and density, ...): the CLI says so."""
 
     @model_validator(mode="after")
     def _exclusive(self):
@@ -284,8 +286,11 @@ class Scene(_Section):
             data = tomllib.loads(text)
         except tomllib.TOMLDecodeError as err:
             raise SceneError(f"{origin}: not valid TOML: {err}") from None
-        data = apply_overrides(data, overrides or [])
-        return cls.from_dict(data, source_text=text)
+        notes: list[str] = []
+        data = apply_overrides(data, overrides or [], notes)
+        scene = cls.from_dict(data, source_text=text)
+        scene.override_notes = notes
+        return scene
 
     def with_overrides(self, overrides: list[str]) -> "Scene":
         data = apply_overrides(self.model_dump(exclude_none=True, exclude_unset=True), overrides)
@@ -461,8 +466,10 @@ def parse_override(item: str) -> tuple[list[str], Any]:
     return key.split("."), value
 
 
-def apply_overrides(data: dict, overrides: list[str]) -> dict:
-    """Return a copy of ``data`` with each ``key.path=value`` applied."""
+def apply_overrides(data: dict, overrides: list[str], notes: list | None = None) -> dict:
+    """Return a copy of ``data`` with each ``key.path=value`` applied. An override of one of a pair
+    of exclusive keys (``ball.gel`` against ``ball.youngs_modulus`` and ``ball.density``, ...)
+    replaces the other; ``notes`` (a list) receives one line for each key so replaced."""
     data = copy.deepcopy(data)
     for item in overrides:
         path, value = parse_override(item)
@@ -481,8 +488,10 @@ def apply_overrides(data: dict, overrides: list[str]) -> dict:
                  ("analysis", "smoothing"): [("analysis", "smoothing_s")],
                  ("analysis", "smoothing_s"): [("analysis", "smoothing")]}
         for sec, k in _EXCL.get(tuple(path), []):
-            if isinstance(data.get(sec), dict):
-                data[sec].pop(k, None)
+            if isinstance(data.get(sec), dict) and k in data[sec]:
+                old = data[sec].pop(k)
+                if notes is not None:
+                    notes.append(f"--set {'.'.join(path)} replaces the scene's {sec}.{k} = {_format_value(old)}")
     return data
 
 

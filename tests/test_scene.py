@@ -139,3 +139,14 @@ def test_from_toml_takes_a_shipped_name_as_the_cli_does():
     assert Scene.from_toml("fig2c").name == "fig2c_A10B4_3.0ms"
     with pytest.raises(SceneError):
         Scene.from_toml("no_such_scene_anywhere")
+
+
+def test_an_override_that_replaces_a_key_says_so(tmp_path):
+    # --set ball.gel on a scene that gives E and density replaces both: never silently
+    from gelparticles.scene import Scene
+    p = tmp_path / "e.toml"
+    p.write_text('name = "e"\n[ball]\nyoungs_modulus = 1e4\ndensity = 1000.0\n[impact]\nvelocity_ratio = 0.5\n')
+    sc = Scene.from_toml(p, ['ball.gel="A6B6"'])
+    assert sc.ball.gel == "A6B6" and sc.ball.youngs_modulus is None
+    assert len(sc.override_notes) == 2 and all("ball.gel replaces" in n for n in sc.override_notes)
+    assert Scene.from_toml(p).override_notes == []

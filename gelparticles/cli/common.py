@@ -6,6 +6,7 @@ import hashlib
 import json
 import math
 import os
+import sys
 import re
 from pathlib import Path
 
@@ -72,7 +73,10 @@ def _speeds(args, scene: Scene | None) -> list[float] | None:
 
 
 def _load_scene(path, overrides) -> Scene:
-    return Scene.from_toml(resolve(path), overrides or [])
+    scene = Scene.from_toml(resolve(path), overrides or [])
+    for note in scene.override_notes:      # an override that replaced a key of the scene: never silent
+        print(f"gelparticles: note: {note}", file=sys.stderr)
+    return scene
 
 
 def _scene_text(arg) -> tuple[str, str]:
