@@ -14,6 +14,7 @@ def run(*args):
     return subprocess.run([*CLI, *args], capture_output=True, text=True)
 
 
+@pytest.mark.slow
 def test_models_json_contract():
     p = run("models", "--velocity-ratio", "0.3,1.5", "--json")
     assert p.returncode == 0, p.stderr
@@ -29,6 +30,7 @@ def test_models_json_contract():
     assert out["critical"]["velocity_nd"] == pytest.approx(critical_state().velocity_nd)
 
 
+@pytest.mark.slow
 def test_models_table_and_plot(tmp_path):
     png = tmp_path / "m.png"
     p = run("models", "scenes/fig2c_A10B4_3.0ms.toml", "--plot", str(png))
@@ -42,6 +44,7 @@ def test_models_table_and_plot(tmp_path):
     (("models", "no_such.toml"), "no_such.toml"),
     (("info", "no_such.h5"), "no such file"),
 ])
+@pytest.mark.slow
 def test_bad_input_one_line_exit_2(args, needle):
     p = run(*args)
     assert p.returncode == 2
@@ -49,6 +52,7 @@ def test_bad_input_one_line_exit_2(args, needle):
     assert "Traceback" not in p.stderr and len(p.stderr.strip().splitlines()) == 1
 
 
+@pytest.mark.slow
 def test_figures_command_with_overrides(tmp_path):
     # the figures command end to end at the smallest size: four Fig. 2 runs and a two-point sweep,
     # --set applied to every run (recorded in figures.json); a bad --set is one line, exit 2
@@ -64,6 +68,7 @@ def test_figures_command_with_overrides(tmp_path):
     assert bad.returncode == 2 and len(bad.stderr.strip().splitlines()) == 1 and "analysis.prominence" in bad.stderr
 
 
+@pytest.mark.slow
 def test_run_json_contract(tmp_path):
     p = run("run", "scenes/fig2a_A10B30_2.0ms.toml", "--set", "lattice.resolution=3", "--out", str(tmp_path / "a.h5"), "--json")
     assert p.returncode == 0, p.stderr
@@ -78,6 +83,7 @@ def test_run_json_contract(tmp_path):
     assert d["late_hill_time_nd"] is None or d["late_hill_time_nd"] > 1.5
 
 
+@pytest.mark.slow
 def test_verdict_line_is_the_peak_count_not_the_shape_label(tmp_path):
     # the verdict reports the 5 % rule's peak count; `shoulder` is not resolution-independent
     # (docs/reproducing.md), so the classification is printed as a summary key only
@@ -106,12 +112,14 @@ def test_every_option_has_help_text():
 
 @pytest.mark.parametrize("args", [("models", "--velocity-ratio", "inf"), ("models", "--velocity-ratio", "nan"),
                                   ("models", "--velocity-ratio", "1:2:100000")])
+@pytest.mark.slow
 def test_non_finite_or_huge_speed_lists_are_one_line(args):
     # found by tests/test_cli_errors.py: inf reached the Hertz integrator as an initial speed
     p = run(*args)
     assert p.returncode == 2 and "--velocity-ratio" in p.stderr and "Traceback" not in p.stderr
 
 
+@pytest.mark.slow
 def test_a_guard_stopped_run_gives_no_verdict(tmp_path):
     # run.dt = 1 s is far above the stable step: the non-finite guard stops the run
     p = run("run", "scenes/hertz_low_speed.toml", "--set", "lattice.resolution=4", "--set", "run.dt=1",
@@ -133,6 +141,7 @@ def test_a_guard_stopped_run_gives_no_verdict(tmp_path):
     ("--plot", "{f}/p.png"),
     ("--plot", "{d}"),
 ])
+@pytest.mark.slow
 def test_output_paths_are_checked_before_the_run(tmp_path, flag, target):
     f = tmp_path / "fig.png"
     f.write_text("not a folder")
@@ -146,6 +155,7 @@ def test_output_paths_are_checked_before_the_run(tmp_path, flag, target):
     assert "particles, dt" not in p.stderr        # refused before building or running anything
 
 
+@pytest.mark.slow
 def test_compare_plot_path_is_checked(tmp_path):
     from gelparticles.runner import simulate
     from conftest import make_scene
@@ -179,6 +189,7 @@ def test_a_result_that_cannot_be_saved_is_kept(tmp_path, monkeypatch):
     assert read_result(res.saved_to).status == "completed"
 
 
+@pytest.mark.slow
 def test_size_guard_refuses_before_building(monkeypatch):
     # resolution 200 is about 33.5 million particles: refused from the estimate, before a lattice
     # is built (build_lattice would take minutes and tens of GB), in one line naming the key

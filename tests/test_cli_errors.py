@@ -3,6 +3,7 @@ exit status 0, 1 or 2 and one-line messages, never a traceback. In-process (cli.
 unexpected exception fails the test instead of being printed by a child process."""
 from pathlib import Path
 
+import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
@@ -55,6 +56,7 @@ outputs = st.one_of(
 ARGV = st.one_of(models, run, files, heavy, outputs).map(lambda parts: [x for part in parts for x in part])
 
 
+@pytest.mark.slow
 @settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
 @given(argv=ARGV)
 def test_no_traceback_whatever_the_arguments(capsys, tmp_path, monkeypatch, argv):

@@ -1,4 +1,5 @@
 """compare and export --csv read what the run wrote."""
+import pytest
 import csv
 import json
 import subprocess
@@ -15,6 +16,7 @@ def cli(*args, cwd):
                           cwd=cwd)
 
 
+@pytest.mark.slow
 def test_compare_and_csv(tmp_path):
     for name, res in (("a", 3), ("b", 4)):
         assert cli("run", "hertz", "--set", f"lattice.resolution={res}", "--out", f"{name}.h5", "--json",
@@ -36,6 +38,7 @@ def test_compare_and_csv(tmp_path):
     np.testing.assert_allclose([float(x["time_nd"]) for x in rows], r.s, rtol=1e-8, atol=1e-12)
 
 
+@pytest.mark.slow
 def test_sweep_prints_rows_and_plots(tmp_path):
     p = cli("sweep", "hertz", "--velocity-ratio", "0.05,0.1", "--set", "lattice.resolution=3", "--workers", "1",
             "--out", "sw", "--plot", "sw/fm.png", cwd=tmp_path)

@@ -59,6 +59,7 @@ def test_guarded_run_roundtrip(tmp_path):
     assert back.summary()["guard"] == r.guard
 
 
+@pytest.mark.slow
 def test_xdmf_sidecar_names_existing_datasets(tmp_path):
     r = simulate(make_scene(lattice__resolution=3, run__save_every=30))
     p = r.save(tmp_path / "traj.h5")
@@ -83,6 +84,7 @@ def test_xdmf_sidecar_names_existing_datasets(tmp_path):
     assert pr.returncode == 0 and x.exists()
 
 
+@pytest.mark.slow
 def test_plot_command_draws_file(tmp_path):
     r = simulate(make_scene(lattice__resolution=3, run__save_every=30))
     p = r.save(tmp_path / "r.h5")
@@ -97,6 +99,7 @@ def test_plot_command_draws_file(tmp_path):
     assert pr.returncode == 2 and "run.save_every" in pr.stderr and "Traceback" not in pr.stderr
 
 
+@pytest.mark.slow
 def test_sigint_leaves_a_valid_file(tmp_path):
     from gelparticles.lattice import build_lattice
 
@@ -128,6 +131,7 @@ def test_sigint_leaves_a_valid_file(tmp_path):
     assert not list(tmp_path.glob(".*partial*"))
 
 
+@pytest.mark.slow
 def test_two_runs_same_folder_do_not_clobber(tmp_path):
     cmd = lambda name: [*CLI, "run", "scenes/fig2a_A10B30_2.0ms.toml",  # noqa: E731
                         "--set", "lattice.resolution=3", "--set", f'name="{name}"', "--out", str(tmp_path / f"{name}.h5"), "--json"]

@@ -138,6 +138,7 @@ def free_ball(sim, u0=None, v0=None, duration_nd=4.0):
     return rec, sim.state.x.numpy() - np.array([0, 0, 50 * sim.scene.ball.radius]), m.lattice.positions
 
 
+@pytest.mark.slow
 def test_hourglass_mode_stays_bounded_with_stabilisation():
     amps = {}
     for G in (0.0, 0.1):
@@ -156,6 +157,7 @@ def test_hourglass_mode_stays_bounded_with_stabilisation():
     assert amps[0.1] < 0.1
 
 
+@pytest.mark.slow
 def test_lamb_fundamental_spheroidal_mode():
     # free ball in the l = 2 shape (v = a (x, y, -2z)): elastic energy oscillates at 2 omega, with
     # omega R / c_s from Lamb's frequency equation (tests/lamb.py)
@@ -184,6 +186,7 @@ def test_lamb_fundamental_spheroidal_mode():
     assert xi == pytest.approx(xi_lamb, rel=0.05)
 
 
+@pytest.mark.slow
 def test_lamb_reference_values():
     # Lamb (1882): l = 2 fundamental omega R/c_s = 2.640 at nu = 1/4, -> 2.666 incompressible
     assert spheroidal_frequency(2, 0.25) == pytest.approx(2.6399, abs=2e-4)

@@ -32,6 +32,7 @@ def test_radius_outside_the_plausible_range_warns():
     assert any("ball.radius = 2.5 m" in x for x in r.summary()["warnings"])
 
 
+@pytest.mark.slow
 def test_run_ended_in_contact_is_not_completed(tmp_path):
     out = tmp_path / "cut.h5"
     p = cli("run", SCENE, "--set", "lattice.resolution=3", "--set", "run.duration=0.001", "--out", str(out), "--json")
@@ -51,6 +52,7 @@ def test_run_ended_in_contact_is_not_completed(tmp_path):
     (("models", "--velocity", "3.0m/s"), "needs the gel"),
     (("models", SCENE, "--velocity", "3m/s", "--velocity-ratio", "1"), "not both"),
 ])
+@pytest.mark.slow
 def test_units_and_counts_fail_loudly(args, needle):
     p = cli(*args)
     assert p.returncode == 2
@@ -59,6 +61,7 @@ def test_units_and_counts_fail_loudly(args, needle):
     assert len([ln for ln in p.stderr.strip().splitlines() if "error" in ln]) == 1
 
 
+@pytest.mark.slow
 def test_velocity_in_metres_per_second_is_converted():
     p = cli("models", SCENE, "--velocity", "3.0m/s", "--json")
     assert p.returncode == 0, p.stderr

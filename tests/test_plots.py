@@ -74,6 +74,7 @@ def test_file_plot_every_panel_and_units(runs, tmp_path, units):
         assert ("ms" in ax.get_xlabel()) == (units == "si")
 
 
+@pytest.mark.slow
 def test_compare_models_and_sweep_plots(runs, tmp_path):
     d, a, b = runs
     from gelparticles.result import Result
@@ -95,6 +96,7 @@ def test_compare_models_and_sweep_plots(runs, tmp_path):
                 assert ln.get_marker() == marker
 
 
+@pytest.mark.slow
 def test_paper_figures(runs, tmp_path):
     d, a, b = runs
     from gelparticles import figures

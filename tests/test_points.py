@@ -14,6 +14,7 @@ from gelparticles.analysis import relative_l2
 R = 0.025
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("res", [3, 6, 9])
 def test_shell_volumes_masses_and_bonds(res):
     lat = build_lattice(R, res, 2.0, points="shells")
@@ -126,6 +127,7 @@ def _strain_operator(lat):
     return np.stack([S[:, a, b] for a, b in iu], axis=1).reshape(6 * n, 3 * n)
 
 
+@pytest.mark.slow
 def test_zero_energy_modes():
     # Without the bond-level term the correspondence energy is sum_i V_i W(F_i): a displacement that
     # leaves every sym(dF_i) zero costs nothing. Only the six rigid motions may do so. On the cubic
@@ -144,6 +146,7 @@ def test_zero_energy_modes():
     assert lowest["shells"] > lowest["cubic"]
 
 
+@pytest.mark.slow
 def test_orientation_and_seed_independence():
     # Shells have no lattice planes: turning the ball or drawing other shell rotations changes the
     # smoothed F(t) only by the discretisation noise. Resolution 8, V/Vc = 0.5 (CI size): measured

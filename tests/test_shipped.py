@@ -27,6 +27,7 @@ def test_shipped_scenes_listed_and_resolved_by_prefix():
         resolve("nothing_like_it")
 
 
+@pytest.mark.slow
 def test_scenes_command_and_run_by_name_outside_the_tree(tmp_path):
     p = cli("scenes", "--json", cwd=tmp_path)
     assert p.returncode == 0, p.stderr
@@ -40,6 +41,7 @@ def test_scenes_command_and_run_by_name_outside_the_tree(tmp_path):
     assert json.loads(p2.stdout)["file"] != f
 
 
+@pytest.mark.slow
 def test_another_scenes_file_is_not_overwritten(tmp_path):
     out = str(tmp_path / "r.h5")
     assert cli("run", "hertz", "--set", "lattice.resolution=3", "--out", out, "--json", cwd=tmp_path).returncode == 0
@@ -51,6 +53,7 @@ def test_another_scenes_file_is_not_overwritten(tmp_path):
                cwd=tmp_path).returncode == 0
 
 
+@pytest.mark.slow
 def test_result_file_given_as_scene_is_one_line(tmp_path):
     out = tmp_path / "r.h5"
     assert cli("run", "hertz", "--set", "lattice.resolution=3", "--out", str(out), cwd=tmp_path).returncode == 0
@@ -58,6 +61,7 @@ def test_result_file_given_as_scene_is_one_line(tmp_path):
     assert p.returncode == 2 and "not a text (TOML) file" in p.stderr and "Traceback" not in p.stderr
 
 
+@pytest.mark.slow
 def test_plot_into_a_new_folder(tmp_path):
     png = tmp_path / "new" / "deeper" / "f.png"
     p = cli("run", "hertz", "--set", "lattice.resolution=3", "--plot", str(png), cwd=tmp_path)

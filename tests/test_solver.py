@@ -55,6 +55,7 @@ def test_observables_consistent(impact_05):
     assert r.k_lateral.max() > 0.05 * r.k_vertical[0]
 
 
+@pytest.mark.slow
 def test_hertz_at_low_speed():
     # V/Vc = 0.05 at resolution 10 (CI size; README records 8-16): peak force and contact time within
     # 15 % of Hertz, Eq. (1) at Y_m of Eq. (3) and Eq. (5). The contact time of both is taken with the
@@ -96,6 +97,7 @@ def test_only_the_terms_a_scene_needs():
     assert sim.describe()["active_terms"] == ["spring", "ground"]
 
 
+@pytest.mark.slow
 def test_spring_material_runs_and_conserves_energy():
     r = simulate(make_scene(lattice__resolution=5, material__model="spring", impact__velocity_ratio=0.3))
     E0 = 0.5 * r.scene.scales.mass * r.scene.velocity**2
@@ -103,6 +105,7 @@ def test_spring_material_runs_and_conserves_energy():
     assert np.max(np.abs(r.total_energy - E0)) / E0 < 0.01
 
 
+@pytest.mark.slow
 def test_friction_and_damping_dissipate():
     base = dict(lattice__resolution=5, impact__velocity_ratio=0.8)
     e_free = simulate(make_scene(**base)).summary()["restitution"]
@@ -136,6 +139,7 @@ def test_nearly_incompressible_pancake_is_stable():
     assert s["energy_error"] < 0.02
 
 
+@pytest.mark.slow
 def test_ground_stiffness_auto_is_the_rigid_floor_limit():
     # A rigid floor: F(t) must not depend on the ground stiffness once the ground is no softer
     # than the gel itself. 'auto' = rho c_d^2 / E (the P-wave modulus, 167 E at nu = 0.499);
@@ -212,6 +216,7 @@ def test_constraint_accounts_its_work_in_the_half_kicks_that_apply_it():
     assert 0.5 * m * v.numpy()[0][2] ** 2 + e_c.numpy()[0] == pytest.approx(ke0, rel=1e-12)
 
 
+@pytest.mark.slow
 def test_elastic_landings_on_the_barrier_ripple_inelastic_ones_on_the_constraint_do_not():
     # The ripple of the raw F(t) (0.05 tau_c window minus 0.5 tau_c window, rms over 0.2 < s < 2,
     # V/Vc = 0.8) comes from the elastic landings of particles on the barrier, each a short force
@@ -228,6 +233,7 @@ def test_elastic_landings_on_the_barrier_ripple_inelastic_ones_on_the_constraint
     assert mc == pytest.approx(mb, rel=0.01)
 
 
+@pytest.mark.slow
 def test_lattice_rotation():
     # (the cubic lattice; the shells' orientation independence is in test_points) a cubic lattice turned by 90 degrees about z is the same lattice: the same F(t) up to float32
     # summation order; a generic orientation keeps the conservation laws (impulse = M (V_in + V_out),

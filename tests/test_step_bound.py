@@ -42,6 +42,7 @@ def test_measured_bound_is_a_margin_over_the_largest_eigenvalue_and_below_the_st
     assert checked >= 3
 
 
+@pytest.mark.slow
 def test_run_on_the_measured_bound_conserves_and_takes_fewer_steps():
     # The same scene on both bounds (V/Vc = 1.5, resolution 8, constraint ground): impulse =
     # M (V_in + V_out) (1 % bar, the force summed as the kicks apply it); the energy balance with

@@ -20,6 +20,7 @@ def cli(*args):
     return json.loads(p.stdout)
 
 
+@pytest.mark.slow
 def test_convergence_command_json(tmp_path):
     d = cli("convergence", "scenes/fig2c_A10B4_3.0ms.toml", "--resolution", "3,4,5", "--json",
             "--plot", str(tmp_path / "wp.png"))
@@ -46,6 +47,7 @@ def test_stability_cases_never_fail_silently():
     assert sup["status"] != "ok" or sup["energy_error"] < 0.05
 
 
+@pytest.mark.slow
 def test_bench_command_json():
     d = cli("bench", "--particles", "300", "--repeats", "1", "--json")
     c = d["cases"][0]
@@ -60,6 +62,7 @@ def test_fig2_scenes_run_at_ci_size(path):
     assert r.summary()["peak_force_nd"] > 0
 
 
+@pytest.mark.slow
 def test_single_to_double_peak_transition():
     # paper Fig. 2: one peak at V/Vc = 0.26, two at 1.5 and 2.56 (the second hill late in the
     # contact, after the pancake phase), F between them well below the first peak at 2.56.
@@ -81,6 +84,7 @@ def test_single_to_double_peak_transition():
     assert between < 0.25 * s["peak_forces_nd"][0]
 
 
+@pytest.mark.slow
 def test_low_speed_run_has_one_peak_by_the_default_rule():
     # V/Vc = 0.26 (the paper's single-peak Fig. 2a) with the default 5 % bar and 0.33 tau_c window at
     # resolution 12, the shipped scenes' default: one peak (the continuum's answer too,
@@ -91,6 +95,7 @@ def test_low_speed_run_has_one_peak_by_the_default_rule():
     assert s["classification"] in ("single", "shoulder")
 
 
+@pytest.mark.slow
 def test_first_peak_follows_the_affine_model_in_the_pancake():
     # Fig. 3: above V/Vc ~ 1.3 the first peak follows the affine model (Eqs. 9-11, F = (4 pi/3) Fc
     # alpha''), not Hertz. V/Vc = 1.5 at resolution 10: measured 7.96 against affine 7.88 (+1 %) and
@@ -105,6 +110,7 @@ def test_first_peak_follows_the_affine_model_in_the_pancake():
 STUDIES = Path(__file__).resolve().parent.parent / "studies"
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("variant", ["thin-skin", "mass-shift", "spread-contact"])
 def test_discretisation_variants_keep_mass_and_momentum(tmp_path, variant):
     # studies/variants.py swaps the point set or the masses; the ball must keep its mass M, so the
@@ -127,6 +133,7 @@ def test_discretisation_variants_keep_mass_and_momentum(tmp_path, variant):
     ("constraint-height", ["--height", "0.3"], True),
     ("hold-contact", [], True),
 ])
+@pytest.mark.slow
 def test_contact_and_viscosity_variants_keep_momentum_and_never_gain_energy(tmp_path, variant, extra, accounted):
     # the internal forces of every variant are equal and opposite (the viscous force has the elastic
     # assembly; the constraints act only between a particle and the ground), so the impulse law
@@ -154,6 +161,7 @@ def test_contact_and_viscosity_variants_keep_momentum_and_never_gain_energy(tmp_
         assert e[-1] < 1.0 - 1e-3
 
 
+@pytest.mark.slow
 def test_tracked_step_study_finds_the_bound_above_the_measured_frequency():
     # studies/tracked_step.py ratios: the package's elastic bound omega_0^2 max(1, s1 s2)^2 must not
     # fall below the largest eigenvalue of M^-1 K at the deformed state (ARPACK to 1e-3), or the
@@ -167,6 +175,7 @@ def test_tracked_step_study_finds_the_bound_above_the_measured_frequency():
     assert all(float(r[4]) >= 0.95 for r in rows)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("extra", [[], ["--barrier-on-measured"]], ids=["package", "barrier-on-measured"])
 def test_measured_bound_study_runs_both_bounds(tmp_path, extra):
     # studies/measured_bound.py: one scene on run.step_bound = global and measured; on the constraint
@@ -187,6 +196,7 @@ def test_measured_bound_study_runs_both_bounds(tmp_path, extra):
         assert d["step_reduction"] > 0.1
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("kernel", ["nh_shape_pairs", "nh_stress", "nh_force_pairs", "nh_deformation", "nh_force", "step"])
 def test_callgrind_study_launches_each_kernel(kernel):
     # studies/callgrind_kernels.py counts a kernel by launching it alone N times in a built scene
@@ -199,6 +209,7 @@ def test_callgrind_study_launches_each_kernel(kernel):
     assert info["particles"] > 100 and info["bonds"] > 5 * info["particles"]
 
 
+@pytest.mark.slow
 def test_plot_curves(tmp_path):
     out = tmp_path / "c.npz"
     p = subprocess.run([sys.executable, "-P", str(STUDIES / "curve.py"), str(SCENES / "fig2c_A10B4_3.0ms.toml"), str(out),
@@ -211,6 +222,7 @@ def test_plot_curves(tmp_path):
     assert png.stat().st_size > 10000
 
 
+@pytest.mark.slow
 def test_landing_study_follows_particles_to_the_floor():
     # studies/landing.py: the particle nearest the axis is the first of those followed to carry a
     # ground force, and the ones further out land later (the contact patch grows outward)
@@ -222,6 +234,7 @@ def test_landing_study_follows_particles_to_the_floor():
     assert len(first) >= 3 and first == sorted(first)
 
 
+@pytest.mark.slow
 def test_surface_patch_contact_keeps_momentum(tmp_path):
     # the reconstructed-surface contact acts between each particle and the ground only, so the
     # impulse law J = M (V_in + V_out) holds to the recorded force's accuracy (1e-3). Its force

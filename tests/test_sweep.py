@@ -21,6 +21,7 @@ resolution = 3
 """
 
 
+@pytest.mark.slow
 def test_sweep_summary_and_resume(tmp_path):
     pts = sweep.grid([0.3, 1.2])
     rows = sweep.execute(SCENE, pts, tmp_path, "tiny", workers=2)
@@ -71,6 +72,7 @@ def test_killed_run_is_not_a_result(tmp_path):
     assert not rows[0]["reused"]
 
 
+@pytest.mark.slow
 def test_cli_sweep_kill_and_resume(tmp_path):
     out = tmp_path / "sw"
     cmd = [*CLI, "sweep", "scenes/fig2a_A10B30_2.0ms.toml",
@@ -89,6 +91,7 @@ def test_cli_sweep_kill_and_resume(tmp_path):
     assert reused == {0.2: True, 0.6: False}
 
 
+@pytest.mark.slow
 def test_dask_local_cluster(tmp_path):
     distributed = pytest.importorskip("dask.distributed")
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cl, \
@@ -116,6 +119,7 @@ def test_find_critical_brackets_the_classification(tmp_path, monkeypatch):
     assert hi - lo <= 0.04 and lo <= 0.7 < hi
 
 
+@pytest.mark.slow
 def test_a_sweep_never_overwrites_another_sweep(tmp_path):
     # the runs of a folder belong to one scene and one set of --set values (sweep.json); a sweep of
     # other values into it is refused in one line, the first sweep's files untouched; --overwrite
@@ -140,6 +144,7 @@ def test_a_sweep_never_overwrites_another_sweep(tmp_path):
     assert json.loads(p4.stdout)["runs"][0]["resolution"] == 4
 
 
+@pytest.mark.slow
 def test_an_interrupted_sweep_keeps_its_rows_and_exits_130(tmp_path):
     # rows go to stdout as the runs finish (flushed), so a redirected sweep keeps them; SIGINT ends
     # the sweep with a last line saying so, the finished runs in the summary, and exit status 130
