@@ -1,17 +1,27 @@
 """gelparticles: very soft gel balls hitting a rigid floor, as a bonded-particle lattice.
 
 Reduced models (Hertz, affine) live in ``gelparticles.reduced``; scenes in ``gelparticles.scene``.
+``Result``, ``simulate`` and ``load`` load the solver on first use (PEP 562), so that importing the
+package, or a light part of it such as the command line's parser, stays fast.
 """
 from ._version import __version__
-
-from .result import Result  # noqa: E402
-from .runner import simulate  # noqa: E402
 from .scene import Scene, SceneError  # noqa: E402
 
 
-def load(path) -> Result:
+def load(path):
     """Read a result file written by ``simulate(..., out=...)`` or ``Result.save``."""
+    from .result import Result
     return Result.load(path)
+
+
+def __getattr__(name):
+    if name == "Result":
+        from .result import Result
+        return Result
+    if name == "simulate":
+        from .runner import simulate
+        return simulate
+    raise AttributeError(f"module 'gelparticles' has no attribute {name!r}")
 
 
 __all__ = ["Scene", "SceneError", "Result", "simulate", "load", "__version__"]

@@ -11,7 +11,7 @@ import os
 import sys
 
 from .. import __version__
-from ..io import ResultFileError
+from ..errors import ResultFileError
 from ..scene import SceneError
 from . import bench, compare, convergence, figures, files, models, run, scenes, stability, sweep
 from .common import EXIT_USAGE, CLIError

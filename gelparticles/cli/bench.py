@@ -3,11 +3,11 @@ from __future__ import annotations
 
 
 from .. import jsonout
-from ..bench import profile_case, resolution_for, run_isolated, time_to_answer
 from .common import CLIError, _workers
 
 
 def cmd_bench(args) -> int:
+    from ..bench import profile_case, resolution_for, run_isolated, time_to_answer
     if args.workers is not None and args.workers < 1:
         raise CLIError(f"--workers {args.workers}: must be >= 1")
     if args.time_to_answer:

@@ -1,16 +1,19 @@
 """`gelparticles compare`: two runs on one clock. Its parser (``add_parser``) and its handler."""
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
 
-from .. import analysis, jsonout
-from ..plotting import plot_compare
-from ..result import Result
+from .. import jsonout
 from .common import writable_path
+
+if TYPE_CHECKING:
+    from ..result import Result
 
 
 def compare_results(a: Result, b: Result) -> dict:
     """Two runs on one clock (s = 0 where each undeformed sphere would touch): the relative L2 of B's
     smoothed F against A's, and their peaks side by side."""
+    from .. import analysis
     sa, fa = a.smoothed_nd()
     sb, fb = b.smoothed_nd()
     sa, sb = sa - a.touch_time_nd, sb - b.touch_time_nd
@@ -26,6 +29,8 @@ def compare_results(a: Result, b: Result) -> dict:
 
 
 def cmd_compare(args) -> int:
+    from ..plotting import plot_compare
+    from ..result import Result
     a, b = Result.load(args.a), Result.load(args.b)
     out = {"file_a": args.a, "file_b": args.b, **compare_results(a, b)}
     if args.plot:

@@ -4,12 +4,12 @@ from __future__ import annotations
 import sys
 
 from .. import jsonout
-from ..convergence import convergence_study, plot_work_precision
 from ..scene import Scene
 from .common import CLIError, _list, _scene_text, _speed_flags, _speeds, _workers, writable_path
 
 
 def cmd_convergence(args) -> int:
+    from ..convergence import convergence_study, plot_work_precision
     text, origin = _scene_text(args.scene)
     scene = Scene.from_toml_text(text, args.set or [], origin=origin)
     vels = _speeds(args, scene)

@@ -6,13 +6,13 @@ import sys
 from pathlib import Path
 
 from .. import jsonout
-from ..figures import make_figures
 from ..scene import Scene
 from ..shipped import scene_dir
 from .common import CLIError, _parse_velocities, _speed_flags, _speeds, _units_flag, _workers, writable_folder
 
 
 def cmd_figures(args) -> int:
+    from ..figures import make_figures
     scenes = Path(args.scenes) if args.scenes else scene_dir()
     if not (scenes / "fig2c_A10B4_3.0ms.toml").exists():
         raise CLIError(f"--scenes {args.scenes!r}: the shipped Fig. 2 scenes are not there")

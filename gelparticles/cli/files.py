@@ -6,16 +6,15 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import jsonout, sweep
-from ..io import read_result
-from ..io.xdmf import write_xdmf
-from ..plotting import plot_file, plot_sweep
-from ..result import Result
+from .. import jsonout
 from .common import CLIError, _list, _units_flag, writable_path
 from .sweep import SWEEP_HEADER, _sweep_line
 
 
 def cmd_plot(args) -> int:
+    from .. import sweep
+    from ..plotting import plot_file, plot_sweep
+    from ..result import Result
     if sweep.is_summary(args.file):
         out = writable_path(args.out or str(Path(args.file).with_suffix(".png")), "--out")
         plot_sweep(sweep.read_summary(args.file), out, f"{args.file}: F_m against V/Vc")
@@ -36,6 +35,9 @@ CSV_COLUMNS = ("step", "time_s", "force_N", "time_nd", "force_nd", "force_smooth
 
 
 def cmd_export(args) -> int:
+    from ..io import read_result
+    from ..io.xdmf import write_xdmf
+    from ..result import Result
     read_result(args.file)  # clear error for foreign/truncated files
     if args.xdmf == args.csv:
         raise CLIError("export: choose one format, --xdmf or --csv")
@@ -63,6 +65,8 @@ def cmd_export(args) -> int:
 
 
 def cmd_info(args) -> int:
+    from .. import sweep
+    from ..io import read_result
     if sweep.is_summary(args.file):
         rows = sweep.read_summary(args.file)
         if args.json:

@@ -3,12 +3,12 @@ from __future__ import annotations
 
 
 from .. import jsonout
-from ..plotting import plot_models
-from ..reduced import affine_impact, critical_state, hertz_impact
 from .common import CLIError, _load_scene, _speed_flags, _speeds, writable_path
 
 
 def cmd_models(args) -> int:
+    from ..plotting import plot_models
+    from ..reduced import affine_impact, critical_state, hertz_impact
     scene = _load_scene(args.scene, args.set) if args.scene else None
     vels = _speeds(args, scene)
     if vels is None:

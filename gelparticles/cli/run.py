@@ -6,10 +6,6 @@ import sys
 from pathlib import Path
 
 from .. import jsonout
-from ..build import WAVE_SPEED_WARN, build, check_size
-from ..io import ResultFileError, read_result
-from ..result import SUMMARY_KEYS
-from ..runner import simulate
 from ..scene import Scene
 from .common import CLIError, _load_scene, _units_flag, _with_unit, scene_hash, writable_path
 
@@ -32,6 +28,7 @@ def _run_file(scene: Scene, args) -> str:
 def _same_scene(path: Path, scene: Scene) -> bool:
     """True if the result file at ``path`` was made from the same scene text with the same values
     (keys a newer schema added with their defaults do not count as a difference)."""
+    from ..io import ResultFileError, read_result
     try:
         rf = read_result(path)
         stored = json.loads(rf.scene_json) if rf.scene_json else None
@@ -49,13 +46,17 @@ def _same_scene(path: Path, scene: Scene) -> bool:
 
 
 def cmd_run(args) -> int:
+    from ..sizing import check_size
     scene = _load_scene(args.scene, args.set)
+    est = check_size(scene)          # refused here, before the solver is even loaded, if too large
+    from ..build import WAVE_SPEED_WARN, build
+    from ..result import SUMMARY_KEYS
+    from ..runner import simulate
     r = scene.resolved()
     if r["velocity_over_wave_speed"] > WAVE_SPEED_WARN:
         print(f"gelparticles run: warning: V/c_d = {r['velocity_over_wave_speed']:.3g} > {WAVE_SPEED_WARN}: "
               "the impact compresses the gel's volume (shock), which nearly incompressible gels do not "
               "show; raise ball.poissons_ratio", file=sys.stderr)
-    est = check_size(scene)          # refused here, before anything is built, if too large
 
     def say_estimate():
         if not args.json:

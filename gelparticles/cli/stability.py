@@ -4,11 +4,11 @@ from __future__ import annotations
 import os
 
 from .. import jsonout
-from ..stability import matrix, run_matrix
 from .common import _workers
 
 
 def cmd_stability(args) -> int:
+    from ..stability import matrix, run_matrix
     cases = matrix(full=args.full, step_bound=args.step_bound, contact=args.contact)
     if args.resolution:
         for c in cases:

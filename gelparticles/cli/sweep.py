@@ -5,10 +5,8 @@ import os
 import sys
 from pathlib import Path
 
-from .. import jsonout, sweep
+from .. import jsonout
 from ..paper import EXPERIMENT_CROSSOVER_ND, EXPERIMENT_SECOND_PEAK_ND
-from ..plotting import plot_sweep
-from ..reduced import critical_state
 from ..scene import Scene
 from .common import CLIError, _list, _scene_text, _speed_flags, _speeds, _workers, writable_folder, writable_path
 
@@ -31,6 +29,9 @@ def _sweep_line(r) -> str:
 
 
 def cmd_sweep(args) -> int:
+    from .. import sweep
+    from ..plotting import plot_sweep
+    from ..reduced import critical_state
     text, origin = _scene_text(args.scene)
     scene = Scene.from_toml_text(text, args.set or [], origin=origin)
     vels = _speeds(args, scene) or [scene.velocity_nd]

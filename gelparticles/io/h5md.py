@@ -25,16 +25,14 @@ from pathlib import Path
 from typing import Any
 
 import h5py
+
+from ..errors import ResultFileError  # noqa: F401  (raised here, defined light)
 import numpy as np
 
 from .._version import __version__
 
 FORMAT_VERSION = 2
 STATUSES = ("running", "completed", "ended_in_contact", "interrupted", "stopped_by_guard", "failed")
-
-
-class ResultFileError(Exception):
-    """A file is not a readable gelparticles result; the message is one line."""
 
 
 def _attr_value(v: Any):
