@@ -237,17 +237,22 @@ class Ball:
         return U, g, K.reshape(self.ne, 18, 18), J
 
     # -- floor -------------------------------------------------------------------------------------------
-    def floor(self, x, tangent=False):
-        """Penalty energy [J], its gradient (N, 2) [N], total floor force [N], and edge Hessians (S, 3, 3)."""
-        if self.nodal_contact:
-            return self.floor_nodes(x, tangent)
-        z = np.einsum("gk,ek->eg", self.Ls, x[self.edges, 1])        # (S, 5)
-        gpen = np.maximum(-z, 0.0)
+    def penalty(self, gpen):
+        """The C1 penalty at depths gpen [m]: pressure [Pa], its derivative [Pa/m] and energy per
+        area [J/m^2]; quadratic below delta, linear beyond."""
         k, d = self.kpen, self.delta
         lo = gpen < d
         pres = np.where(lo, k * gpen * gpen / (2 * d), k * (gpen - 0.5 * d))
         stiff = np.where(lo, k * gpen / d, k)
         ener = np.where(lo, k * gpen ** 3 / (6 * d), k * (0.5 * gpen * gpen - 0.5 * d * gpen + d * d / 6))
+        return pres, stiff, ener
+
+    def floor(self, x, tangent=False):
+        """Penalty energy [J], its gradient (N, 2) [N], total floor force [N], and edge Hessians (S, 3, 3)."""
+        if self.nodal_contact:
+            return self.floor_nodes(x, tangent)
+        z = np.einsum("gk,ek->eg", self.Ls, x[self.edges, 1])        # (S, 5)
+        pres, stiff, ener = self.penalty(np.maximum(-z, 0.0))
         U = float(np.sum(ener * self.dA))
         fz = np.einsum("eg,gk,eg->ek", pres, self.Ls, self.dA)       # upward force on the nodes
         g = np.zeros((self.nn, 2))
@@ -259,12 +264,7 @@ class Ball:
     def floor_nodes(self, x, tangent=False):
         """The same C1 penalty acting at the surface nodes, each with its lumped (HRZ) share of the
         surface area."""
-        gpen = np.maximum(-x[self.snodes, 1], 0.0)
-        k, d = self.kpen, self.delta
-        lo = gpen < d
-        pres = np.where(lo, k * gpen * gpen / (2 * d), k * (gpen - 0.5 * d))
-        stiff = np.where(lo, k * gpen / d, k)
-        ener = np.where(lo, k * gpen ** 3 / (6 * d), k * (0.5 * gpen * gpen - 0.5 * d * gpen + d * d / 6))
+        pres, stiff, ener = self.penalty(np.maximum(-x[self.snodes, 1], 0.0))
         U = float(np.sum(ener * self.sarea))
         g = np.zeros((self.nn, 2))
         g[self.snodes, 1] = -pres * self.sarea
