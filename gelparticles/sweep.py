@@ -306,4 +306,10 @@ def find_critical(scene_text: str, velocities, out_dir: Path, scene_name: str, o
     if br:
         out["critical_velocity_nd"] = 0.5 * (br[0] + br[1])
         out["critical_velocity_uncertainty_nd"] = 0.5 * (br[1] - br[0])
+    # every change of the verdict between neighbouring speeds: a peak count that is not monotone in
+    # V has several, and the bisected one (the lowest single -> two) is then not the only answer
+    from .errorbar import crossings
+    out["crossings_nd"] = [list(c) for c in crossings([r["velocity_nd"] for r in rows],
+                                                      [2 if _has_two(r) else 1 for r in rows])]
+    out["monotone_in_velocity"] = len(out["crossings_nd"]) <= 1
     return out

@@ -180,3 +180,17 @@ def test_sweep_rows_carry_their_provenance(tmp_path):
     want = provenance(Scene.from_toml_text(text, ["lattice.resolution=3"]))
     assert rows[0]["provenance"] == want
     assert sweep.read_summary(tmp_path / "summary.h5")[0]["provenance"] == want
+
+
+def test_find_critical_reports_every_crossing(monkeypatch, tmp_path):
+    # a verdict that is not monotone in V (double at 0.4-0.6, single at 0.8, double from 1.2): the
+    # result lists every change and says the count is not monotone; none is dropped silently
+    cls = {0.2: "single", 0.4: "double", 0.6: "double", 0.8: "single", 1.0: "single", 1.2: "double"}
+
+    def fake(text, pts, *a, **k):
+        return [{"velocity_nd": p["velocity_nd"], "classification": cls.get(round(p["velocity_nd"], 6),
+                 "double" if p["velocity_nd"] > 0.3 else "single")} for p in pts]
+    monkeypatch.setattr(sweep, "execute", fake)
+    out = sweep.find_critical("", sorted(cls), tmp_path, "x", refine=0)
+    assert out["crossings_nd"] == [[0.2, 0.4], [0.6, 0.8], [1.0, 1.2]]
+    assert out["monotone_in_velocity"] is False

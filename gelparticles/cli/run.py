@@ -7,7 +7,7 @@ from pathlib import Path
 
 from .. import jsonout
 from ..scene import Scene
-from .common import CLIError, _load_scene, _units_flag, _with_unit, scene_hash, writable_path
+from .common import CLIError, _list, _load_scene, _units_flag, _with_unit, _workers, scene_hash, writable_path
 
 
 def _run_file(scene: Scene, args) -> str:
@@ -45,9 +45,93 @@ def _same_scene(path: Path, scene: Scene) -> bool:
     return agree(stored, now)
 
 
+#: the default ladder of ``run --error-bar`` (provisional: which ladder keeps the continuum inside
+#: every bar is still to be measured, docs/convergence.md)
+DEFAULT_LADDER = "12,16,20"
+#: the quantities ``--error-bar`` fits, with how each is read off a run's summary
+LADDER_QUANTITIES = {
+    "peak_force_nd": lambda s: s["peak_force_nd"],
+    "first_peak_time_nd": lambda s: s["peak_times_nd"][0] if s["peak_times_nd"] else float("nan"),
+    "contact_time_nd": lambda s: s["contact_time_nd"],
+    "restitution": lambda s: s["restitution"],
+    "late_hill_prominence": lambda s: s["late_hill_prominence"],
+}
+
+
+def cmd_error_bar(args, scene) -> int:
+    """``run --error-bar``: the scene at each resolution of the ladder (in parallel, resumable, every
+    file kept in a folder beside the main result), each quantity fitted against h
+    (gelparticles.errorbar)."""
+    from .. import sweep
+    from ..errorbar import fit
+    from ..sizing import check_size
+
+    res = _list(args.resolution or DEFAULT_LADDER, int, "--resolution")
+    if len(res) < 2 or any(r < 2 for r in res):
+        raise CLIError(f"--resolution {args.resolution!r}: an error bar needs at least two resolutions >= 2")
+    for r in res:     # every rung is checked before any runs
+        check_size(scene.with_overrides([f"lattice.resolution={r}"]))
+    main = Path(_run_file(scene, args))
+    folder = main.with_name(main.stem + "_ladder")
+    text = scene.source_text
+    try:
+        sweep.claim_folder(folder, text, args.set or [], ["resolution"], overwrite=args.overwrite)
+    except sweep.SweepFolderError as err:
+        raise CLIError(str(err)) from None
+    points = [{"velocity_nd": scene.velocity_nd, "resolution": r} for r in res]
+    extra = [o for o in (args.set or []) if not o.startswith(("impact.velocity", "lattice.resolution"))]
+    rows = sweep.execute(text, points, folder, scene.name, extra, workers=args.workers or 1)
+    rows.sort(key=lambda r: r["resolution"])
+    h = [scene.ball.radius / r["resolution"] for r in rows]
+    bars = {}
+    for q, get in LADDER_QUANTITIES.items():
+        vals = [get(r) for r in rows]
+        try:
+            bars[q] = fit(h, vals, [r["resolution"] for r in rows])
+        except ValueError as err:
+            bars[q] = {"error": str(err)}
+    counts = {int(r["resolution"]): int(r["n_peaks"]) for r in rows}
+    fm = bars["peak_force_nd"]
+    agree = len(set(counts.values())) == 1
+    finest = rows[-1]
+    if fm.get("uncertainty") is not None and fm["uncertainty"] <= 0.02 * abs(fm["value"]) and agree \
+            and all(r["status"] == "completed" for r in rows):
+        rel, note = "converged", "the F_m bar is within 2 % and every resolution of the ladder gives the same peak count"
+    else:
+        rel = "unvalidated" if finest["reliability"] == "unvalidated" else "indicative"
+        why = []
+        if fm.get("uncertainty") is not None and fm["uncertainty"] > 0.02 * abs(fm["value"]):
+            why.append(f"the F_m bar is {100 * fm['uncertainty'] / abs(fm['value']):.1f} % (> 2 %)")
+        if not agree:
+            why.append("the peak count changes along the ladder")
+        note = "; ".join(why) + (f"; finest run: {finest['reliability_note']}" if finest.get("reliability_note") else "")
+    out = {"scene": scene.name, "velocity_nd": scene.velocity_nd, "error_bar": bars,
+           "n_peaks_by_resolution": counts, "reliability": rel, "reliability_note": note,
+           "runs": rows, "folder": str(folder)}
+    if args.json:
+        print(jsonout.dumps(out))
+        return 0
+    print(f"{scene.name}: error bar from resolutions {', '.join(str(r) for r in res)} ({folder})")
+    if "uncertainty" in fm:
+        order = f", order {fm['observed_order']:.2g}" if fm["observed_order"] is not None else ""
+        print(f"  verdict: F_m {fm['value']:.4g} +- {fm['uncertainty']:.2g} Fc ({fm['trend']}{order}); peaks "
+              + ", ".join(f"{n} at {r}" for r, n in counts.items()) + f"; {rel}: {note}")
+    for q, b in bars.items():
+        if "uncertainty" in b:
+            print(f"  {q:22s} {b['value']:.5g} +- {b['uncertainty']:.2g}  (extrapolated {b['extrapolated']:.5g}, "
+                  f"{b['trend']})")
+        else:
+            print(f"  {q:22s} {b['error']}")
+    return 0
+
+
 def cmd_run(args) -> int:
     from ..sizing import check_size
     scene = _load_scene(args.scene, args.set)
+    if args.error_bar:
+        return cmd_error_bar(args, scene)
+    if args.resolution:
+        raise CLIError("--resolution: only with --error-bar (a single run takes lattice.resolution)")
     est = check_size(scene)          # refused here, before the solver is even loaded, if too large
     from ..build import WAVE_SPEED_WARN, build
     from ..result import SUMMARY_KEYS
@@ -141,4 +225,8 @@ def add_parser(sub):
     r.add_argument("--plot", metavar="FILE.png", help="F(t) with the Hertz and affine predictions")
     _units_flag(r)
     r.add_argument("--dry-run", action="store_true", help="build only: parameters, counts, time step, terms")
+    r.add_argument("--error-bar", action="store_true",
+                   help="run a resolution ladder and fit each quantity against h: value +- discretisation error")
+    r.add_argument("--resolution", help=f"with --error-bar: the ladder, a comma list (default {DEFAULT_LADDER})")
+    r.add_argument("--workers", type=_workers, help="with --error-bar: parallel processes (default 1)")
     r.set_defaults(func=cmd_run)

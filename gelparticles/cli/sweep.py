@@ -103,6 +103,10 @@ def cmd_sweep(args) -> int:
         cv = out["critical_velocity_nd"]
         print("critical V*/Vc (simulation): " + (f"{cv:.4g} +- {out['critical_velocity_uncertainty_nd']:.2g}"
                                                 if cv else "not bracketed"))
+        if not out["monotone_in_velocity"]:
+            print("  the peak count is not monotone in V/Vc: it changes between "
+                  + ", ".join(f"{a:.4g} and {b:.4g}" for a, b in out["crossings_nd"])
+                  + " (the bisected bracket is the lowest change to two peaks)")
         lo, hi = EXPERIMENT_CROSSOVER_ND
         print(f"  affine model: {c.velocity_nd:.3f}; experiment: shoulder {lo}-{hi}, second peak "
               f"{EXPERIMENT_SECOND_PEAK_ND}; "
