@@ -194,3 +194,17 @@ def test_find_critical_reports_every_crossing(monkeypatch, tmp_path):
     out = sweep.find_critical("", sorted(cls), tmp_path, "x", refine=0)
     assert out["crossings_nd"] == [[0.2, 0.4], [0.6, 0.8], [1.0, 1.2]]
     assert out["monotone_in_velocity"] is False
+
+
+@pytest.mark.parametrize("workers", [1, 2, 3])
+def test_the_bracket_is_as_narrow_on_any_number_of_workers(monkeypatch, tmp_path, workers):
+    # bisection to a bracket width (V/Vc): the workers only parallelise each round, the final
+    # bracket is at most the width asked for and holds the true boundary (here 1.113)
+    def fake(text, pts, *a, **k):
+        return [{"velocity_nd": p["velocity_nd"], "classification": "double" if p["velocity_nd"] > 1.113 else "single"}
+                for p in pts]
+    monkeypatch.setattr(sweep, "execute", fake)
+    out = sweep.find_critical("", [0.5, 0.8, 1.1, 1.5], tmp_path, "x", workers=workers, width=0.04)
+    lo, hi = out["bracket_nd"]
+    assert hi - lo <= 0.04 and lo <= 1.113 < hi
+    assert out["critical_velocity_uncertainty_nd"] <= 0.02

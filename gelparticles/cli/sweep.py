@@ -1,6 +1,8 @@
 """`gelparticles sweep`: one run per impact speed; the V*/Vc bisection. Its parser (``add_parser``) and its handler."""
 from __future__ import annotations
 
+import math
+
 import os
 import sys
 from pathlib import Path
@@ -56,6 +58,10 @@ def cmd_sweep(args) -> int:
         print(SWEEP_HEADER, flush=True)
     if args.plot:
         writable_path(args.plot, "--plot")
+    if not (args.bracket > 0 and math.isfinite(args.bracket)):
+        raise CLIError(f"--bracket {args.bracket}: must be a width > 0 (V/Vc)")
+    if args.refine is not None and args.refine < 0:
+        raise CLIError(f"--refine {args.refine}: must be >= 0")
     if args.find_critical and (len(res) > 1 or len(nus) > 1 or len(gels) > 1):
         raise CLIError("--find-critical sweeps velocity only: give one --resolution/--nu/--gel")
     done = []
@@ -68,7 +74,8 @@ def cmd_sweep(args) -> int:
     try:
         if args.find_critical:
             crit = sweep.find_critical(text, vels, out_dir, scene.name, args.set or [], workers, args.scheduler,
-                                       refine=args.refine, progress=progress,
+                                       refine=args.refine if args.refine is not None else 0, progress=progress,
+                                       width=None if args.refine is not None else args.bracket,
                                        base_point={"resolution": res[0], "nu": nus[0], "gel": gels[0]},
                                        on_row=on_row)
             rows = crit["runs"]
@@ -129,7 +136,10 @@ def add_parser(sub):
     w.add_argument("--overwrite", action="store_true",
                    help="let this sweep replace the runs of a folder that holds another scene's or other --set values' sweep")
     w.add_argument("--find-critical", action="store_true", help="bisect the single/double-peak boundary")
-    w.add_argument("--refine", type=int, default=4, help="bisection rounds for --find-critical (default 4)")
+    w.add_argument("--bracket", type=float, default=0.04,
+                   help="--find-critical bisects until the bracket is at most this wide (full width, V/Vc; "
+                        "default 0.04, i.e. +-0.02), whatever the number of workers")
+    w.add_argument("--refine", type=int, help="--find-critical: a fixed number of bisection rounds instead of --bracket")
     w.add_argument("--plot", metavar="FILE.png", help="F_m against V/Vc by class, with Hertz and affine (Fig. 3 style)")
     w.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     w.set_defaults(func=cmd_sweep)
