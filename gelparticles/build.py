@@ -12,7 +12,7 @@ from scipy.spatial.transform import Rotation
 
 from . import kernels_loader
 from .lattice import build_lattice
-from .sizing import BASE_MEMORY_MB, MEMORY_PER_PARTICLE_MB, check_size, estimate_size  # noqa: F401
+from .sizing import check_size
 from .model import STEP_BANDS_H, Model, State, build_model
 from .observables import Observables
 from .reduced import affine_impact, hertz_impact

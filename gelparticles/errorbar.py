@@ -87,9 +87,7 @@ def fit(h, phi, resolutions=None) -> dict:
         sd = float(spread * math.sqrt(np.sum(sol.fun ** 2) / n_dof)) if n_dof > 0 else 0.0
         fs = SAFETY_GOOD if GOOD_ORDER[0] <= p_obs <= GOOD_ORDER[1] else SAFETY_POOR
         u = fs * abs(value - phi0) + sd
-    elif tr == "monotone":
-        u = SAFETY_POOR * spread          # two resolutions: a range, not an order
-    else:
+    else:       # two resolutions (a range, not an order), or increments that oscillate or scatter
         u = SAFETY_POOR * spread
     u = max(u, float(np.max(np.abs(phi - value))))   # never narrower than the inputs' spread
     return {"value": value, "extrapolated": float(phi0), "uncertainty": float(u),

@@ -14,7 +14,7 @@ import tomllib
 from pathlib import Path
 from typing import Any, Literal, Optional
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, ValidationError, model_validator
 
 from .materials import GELS, Scales, lame_parameters, wave_speeds
 
@@ -204,8 +204,12 @@ class Scene(_Section):
     analysis: Analysis = Field(default_factory=Analysis)
     run: Run = Field(default_factory=Run)
     source_text: str = Field("", exclude=True, repr=False)
-    override_notes: list[str] = Field(default_factory=list, exclude=True, repr=False)
-    """What the --set overrides replaced (a gel for an explicit E and density, ...): the CLI says so."""
+    #: what the --set overrides replaced (a gel for an explicit E and density, ...): the CLI says so
+    _override_notes: list[str] = PrivateAttr(default_factory=list)
+
+    @property
+    def override_notes(self) -> list[str]:
+        return list(self._override_notes)
 
     @model_validator(mode="after")
     def _exclusive(self):
@@ -289,7 +293,7 @@ class Scene(_Section):
         notes: list[str] = []
         data = apply_overrides(data, overrides or [], notes)
         scene = cls.from_dict(data, source_text=text)
-        scene.override_notes = notes
+        scene._override_notes = notes
         return scene
 
     def with_overrides(self, overrides: list[str]) -> "Scene":

@@ -370,6 +370,13 @@ def surface_patch(penalty: float = 50.0):
 
     import gelparticles.terms as T
 
+    shared = {}       # the elastic term, whose deformation gradients orient the patches
+    neo_init = T.NeoHookeanTerm.__init__
+
+    def neo(self, model, *a, **k):
+        neo_init(self, model, *a, **k)
+        shared["elastic"] = self
+
     @wp.kernel
     def patch_ground(x: wp.array(dtype=wp.vec3), X: wp.array(dtype=wp.vec3), F: wp.array(dtype=wp.mat33),
                      outer: wp.array(dtype=wp.int32), K: float, area: float, half_h: float, slot: int,
@@ -427,7 +434,6 @@ def surface_patch(penalty: float = 50.0):
             R = float(np.linalg.norm(lat.positions, axis=1).max()) + 0.5 * model.spacing
             self.area = 4 * math.pi * R * R / int(lat.surface.sum())
             self.K = penalty * model.youngs_modulus / model.spacing
-            shared["self"] = self
 
         @property
         def nominal_stiffness(self):
@@ -443,13 +449,6 @@ def surface_patch(penalty: float = 50.0):
                       inputs=[state.x, model.X, el.F, self.outer, float(self.K), float(self.area),
                               float(0.5 * model.spacing), int(slot)],
                       outputs=[state.f, self.fn, self.energy, self.ground_force])
-
-    shared = {}
-    neo_init = T.NeoHookeanTerm.__init__
-
-    def neo(self, model, *a, **k):
-        neo_init(self, model, *a, **k)
-        shared["elastic"] = self
 
     T.NeoHookeanTerm.__init__ = neo
     T.GroundContactTerm = PatchGround

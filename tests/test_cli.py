@@ -210,7 +210,8 @@ def test_size_guard_refuses_before_building(monkeypatch):
 def test_size_estimate_matches_the_built_ball():
     # the estimate (4/3 pi res^3 particles, 2/3 pi horizon^3 bonds each) against a real build
     from conftest import make_scene
-    from gelparticles.build import build, estimate_size
+    from gelparticles.build import build
+    from gelparticles.sizing import estimate_size
     sc = make_scene(lattice__resolution=8)
     est, sim = estimate_size(sc), build(sc)
     assert est["particles"] == pytest.approx(sim.model.count, rel=0.05)
