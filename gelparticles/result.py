@@ -45,20 +45,25 @@ FREE_KEYS = frozenset({
     "impact.velocity", "impact.velocity_ratio", "lattice.resolution", "lattice.seed", "lattice.rotation",
     "analysis.smoothing", "analysis.smoothing_s", "run.duration", "run.max_duration_nd", "run.device",
     "run.bond_loop", "run.observe_every", "run.save_every", "run.energy_tolerance"})
-#: settings studied beside the defaults (docs/reproducing.md, docs/speed.md), each with what the
+#: settings studied beside the defaults (docs/contact.md, docs/speed.md), each with what the
 #: studies found: a run with one of them (and the rest as studied) is at best "indicative"
 STUDIED_VARIANTS = {
-    ("ground.contact", "constraint"): ("ground.contact = constraint: resolutions 12 and 24 give the same 5 % rule "
-                                       "peak count on the grid V/Vc = 0.2-2.0 (not every orientation at 0.8), but "
-                                       "its landings lose energy (energy_dissipated_fraction: 1-12 % in the studies)"),
-    ("run.step_bound", "measured"): ("run.step_bound = measured: the same peak counts and classes as the global bound "
-                                     "on V/Vc = 0.2-2.0 at resolution 12 (constraint ground), F(t) within 0.4 % L2"),
+    ("ground.contact", "barrier"): ("ground.contact = barrier: conservative, but its contact layer rings and "
+                                    "lifts the first peak (+11 % against the continuum at V/Vc = 1.0 and "
+                                    "resolution 12, docs/data/pancake_round.json)"),
+    ("run.step_bound", "global"): ("run.step_bound = global: the same peak counts and classes as the measured "
+                                   "bound on V/Vc = 0.2-2.0 at resolution 12, F(t) within 0.4 % L2"),
 }
+#: the barrier's own keys: compared only where the run uses the barrier
+BARRIER_KEYS = ("ground.stiffness", "ground.ramp", "ground.damping")
 #: resolution from which the studies compare the particle F(t) with the continuum and resolution 24
 RELIABLE_RESOLUTION = 12
-#: V/Vc up to which resolution 12 gives the continuum's single peak (2.3 % L2 from it at 0.26;
-#: one peak at resolutions 12, 16, 24 and on the FE mesh: docs/data/continuum_study.json) -> "converged"
-CONVERGED_VELOCITY_ND = 0.3
+#: V/Vc range in which resolution 12 gives the continuum's F(t) and single peak -> "converged": at
+#: 0.26 F(t) within 2.1 % L2 of the finite-element solution and F_m within 0.3 % of it
+#: (docs/data/variants_v0.26.json, row "constraint"); at 0.05 F_m within 1 % of the Q2/P1 solution
+#: (docs/data/q2p1_study.json against docs/data/figures.json); one peak at resolutions 12 and 24
+#: throughout (docs/data/peaks_res12_sweep.json, peaks_res24_sweep.json)
+CONVERGED_VELOCITY_ND = (0.05, 0.3)
 #: V/Vc up to which the studies ran (peak table 0.2-2.0: docs/data/peaks_res12_sweep.json)
 STUDIED_VELOCITY_ND = 2.0
 #: late-hill depth (fraction of max F) above which both resolutions 12 and 24 show the second hill
@@ -83,14 +88,15 @@ def _settings(scene: Scene) -> dict:
     return out
 
 
-def studied_reference(scene: Scene) -> Scene:
+def studied_reference(scene: Scene, contact: str | None = None) -> Scene:
     """The scene the studies ran for this case: the same gel, size, speed and resolution, every
-    other key at its default."""
+    other key at its default (``contact``: that ground instead of the default one)."""
     b = scene.ball
     ball = {"radius": b.radius} | ({"gel": b.gel} if b.gel else {"youngs_modulus": b.youngs_modulus,
                                                                  "density": b.density})
     return Scene.from_dict({"ball": ball, "impact": {"velocity_ratio": scene.velocity_nd},
-                            "lattice": {"resolution": scene.lattice.resolution}})
+                            "lattice": {"resolution": scene.lattice.resolution}}
+                           | ({"ground": {"contact": contact}} if contact else {}))
 
 
 def reliability(scene: Scene, classification: str, late_hill: float, status: str = "completed",
@@ -101,9 +107,10 @@ def reliability(scene: Scene, classification: str, late_hill: float, status: str
     * ``unvalidated``, first, for a run that did not complete (a guard stopped it, it was
       interrupted, or it ended with the ball on the ground): its record is not a whole impact, and
       the note says where it stopped;
-    * ``converged``: the studied settings at resolution >= 12 and V/Vc <= 0.3, where F(t) is within
-      2.3 % L2 of the continuum and every resolution gives one peak (the continuum study at
-      V/Vc = 0.26, docs/data/continuum_study.json);
+    * ``converged``: the studied settings at resolution >= 12 and 0.05 <= V/Vc <= 0.3
+      (``CONVERGED_VELOCITY_ND``, with the studies that support it), where F(t) is within 2.1 % L2
+      of the continuum and every resolution gives one peak; ``indicative`` below 0.05, where no
+      continuum solution was compared;
     * ``indicative``: the studied settings at resolution >= 12 and V/Vc <= 2.0 (the peak grid,
       docs/data/peaks_res12_sweep.json and peaks_res24_sweep.json): F_m is within a few % of the
       continuum, but the 5 % rule's peak count and shoulder/double split still depend on
@@ -117,8 +124,11 @@ def reliability(scene: Scene, classification: str, late_hill: float, status: str
     if status != "completed":
         return "unvalidated", f"no verdict: the run {stop_reason or status}; its record is not a whole impact"
     mine, ref = _settings(scene), _settings(studied_reference(scene))
-    if scene.ground.contact != "barrier":      # the barrier's own keys mean nothing there (scene.py)
-        for key in ("ground.stiffness", "ground.ramp", "ground.damping"):
+    if scene.ground.contact == "barrier":      # its own keys, against the barrier's defaults
+        barrier = _settings(studied_reference(scene, contact="barrier"))
+        ref.update({key: barrier[key] for key in BARRIER_KEYS})
+    else:                                       # the barrier's keys mean nothing there (scene.py)
+        for key in BARRIER_KEYS:
             mine.pop(key, None)
             ref.pop(key, None)
     changed, variants = [], []
@@ -141,8 +151,13 @@ def reliability(scene: Scene, classification: str, late_hill: float, status: str
         return "unvalidated", f"V/Vc = {v:.3g} above the studied range (<= {STUDIED_VELOCITY_ND})"
     if variants:
         return "indicative", "; ".join(variants)
-    if v <= CONVERGED_VELOCITY_ND:
-        return "converged", f"V/Vc <= {CONVERGED_VELOCITY_ND} at resolution >= {RELIABLE_RESOLUTION}: F(t) within 2.3 % of the continuum"
+    lo, hi = CONVERGED_VELOCITY_ND
+    if v < lo:
+        return "indicative", (f"V/Vc = {v:.3g} below the slowest studied impact ({lo}): one peak, but F_m "
+                              "not compared with a continuum solution there")
+    if v <= hi:
+        return "converged", (f"{lo} <= V/Vc <= {hi} at resolution >= {RELIABLE_RESOLUTION}: F(t) within "
+                             "2.1 % L2 of the continuum")
     if late_hill >= ROBUST_LATE_HILL:
         return "indicative", (f"a late hill of >= {100 * ROBUST_LATE_HILL:.0f} % of max F is seen at resolutions 12 "
                               "and 24 alike; the peak count still depends on the resolution")

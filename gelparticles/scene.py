@@ -137,8 +137,10 @@ class Material(_Section):
 
 class Ground(_Section):
     contact: Literal["barrier", "constraint"] = Field(
-        "barrier", description="normal contact: 'barrier' (smooth log barrier over ground.ramp h) or "
-                               "'constraint' (unilateral constraint z >= h/2, no contact spring)")
+        "constraint", description="normal contact: 'constraint' (unilateral constraint z >= h/2, no contact "
+                                  "spring; the landing particles' normal approach is lost and reported as "
+                                  "energy_dissipated_fraction) or 'barrier' (smooth log barrier over ground.ramp h, "
+                                  "conservative but with a contact layer that rings: docs/contact.md)")
     friction: float = Field(0.0, ge=0, description="Coulomb coefficient (0 = frictionless)")
     stiffness: float | Literal["auto"] = Field(
         "auto", description="barrier stiffness: the contact pressure, in E, that holds a particle centre at "
@@ -166,7 +168,7 @@ class Run(_Section):
     dt: Optional[float] = Field(None, gt=0, description="fixed time step [s] (overrides safety)")
     adaptive: bool = Field(True, description="re-estimate the stable step during the run")
     step_bound: Literal["global", "measured"] = Field(
-        "global", description="stable-step bound of the adaptive step: 'global' (the largest stiffening anywhere "
+        "measured", description="stable-step bound of the adaptive step: 'global' (the largest stiffening anywhere "
                               "times the whole ball's rest frequency) "
                               "or 'measured' (twice the largest frequency^2 of the deformed ball, by power "
                               "iteration every 128 steps, never above 'global'; the barrier's own step "

@@ -16,10 +16,10 @@ from .runner import simulate
 from .scene import Scene
 
 BASE = {"nu": 0.499, "youngs_modulus": 1.0e4, "velocity_nd": 1.5, "resolution": 3, "safety": 0.7,
-        "ground_stiffness": "auto", "adaptive": True, "step_bound": "global", "contact": "barrier"}
+        "ground_stiffness": "auto", "adaptive": True, "step_bound": "measured", "contact": "constraint"}
 
 
-def matrix(full: bool = False, step_bound: str = "global", contact: str = "barrier") -> list[dict]:
+def matrix(full: bool = False, step_bound: str = "measured", contact: str = "constraint") -> list[dict]:
     """One-factor-at-a-time around BASE, plus nu x V/Vc, plus time-step factors with and without
     adaptation (``full``: the whole nu x E x V/Vc product as well). Every case runs with
     run.step_bound = ``step_bound`` and ground.contact = ``contact``; the constraint ground has no
@@ -55,15 +55,18 @@ def _cases(full: bool) -> list[dict]:
 
 def run_case(case: dict) -> dict:
     st = case["ground_stiffness"]
+    contact = case.get("contact", "barrier")
+    ground = {"contact": contact} | ({"stiffness": st if st == "auto" else float(st)} if contact == "barrier" else {})
+    run = {"safety": float(case["safety"]), "adaptive": bool(case["adaptive"])}
+    if case["adaptive"]:      # the step bound bounds the adaptive step only
+        run["step_bound"] = case.get("step_bound", "global")
     scene = Scene.from_dict({
         "name": "stability", "ball": {"radius": 0.025, "youngs_modulus": float(case["youngs_modulus"]),
                                       "density": 1000.0, "poissons_ratio": float(case["nu"])},
         "impact": {"velocity_ratio": float(case["velocity_nd"])},
         "lattice": {"resolution": int(case["resolution"])},
-        "ground": ({"stiffness": st if st == "auto" else float(st)} if case.get("contact", "barrier") == "barrier"
-                   else {"contact": case["contact"]}),
-        "run": {"safety": float(case["safety"]), "adaptive": bool(case["adaptive"]),
-                "step_bound": case.get("step_bound", "global")},
+        "ground": ground,
+        "run": run,
     })
     r = simulate(scene)
     s = r.summary()

@@ -296,7 +296,8 @@ class GroundConstraintTerm(GroundContactTerm):
     normal approach is lost, which vanishes as the surface meets the ground tangentially).
     Same buffers as GroundContactTerm; its energy column, ``ground_dissipated_energy`` [J], is the
     energy the constraint has taken out so far (per particle, accumulated over the half kicks that
-    have applied its force; energy_next (N,) [J] holds the next half kick's part), so the total
+    have applied its force, each with the step it took; v_kick (N,) [m/s] holds the velocity from
+    which the next half kick's part is counted), so the total
     energy sampled at full steps stays conserved and ``energy_error`` measures the integration
     alone."""
 
@@ -308,13 +309,14 @@ class GroundConstraintTerm(GroundContactTerm):
     def __init__(self, model, control: StepControl, chunk: int):
         super().__init__(model, control, 0.0, 0.5, chunk, 0.0)
         self.z0 = 0.5 * model.spacing
-        # (N,) [J]: the constraint's work of the next half kick, accounted at the next step
-        self.energy_next = wp.zeros(model.count, dtype=model.scalar, device=model.device)
+        # (N,) [m/s]: the normal velocity after this step's closing half kick, from which the next
+        # step's opening half kick's work is accounted (with the step it takes)
+        self.v_kick = wp.zeros(model.count, dtype=model.scalar, device=model.device)
 
     def apply(self, model, state, slot=0):
         wp.launch(self.k.ground_constraint, model.count, device=model.device,
                   inputs=[state.x, state.v, model.mass, model.scalar(self.z0), self.control.dt, int(slot)],
-                  outputs=[state.f, self.fn, self.energy, self.energy_next, self.ground_force])
+                  outputs=[state.f, self.fn, self.energy, self.v_kick, self.ground_force])
 
 
 class FrictionTerm(Term):

@@ -103,25 +103,28 @@ def make(scalar, vec3, mat33):
     def ground_constraint(x: wp.array(dtype=vec3), v: wp.array(dtype=vec3), mass: wp.array(dtype=scalar),
                           z0: scalar, dt: wp.array(dtype=scalar), slot: int,
                           f: wp.array(dtype=vec3), fn: wp.array(dtype=scalar), e_c: wp.array(dtype=scalar),
-                          e_next: wp.array(dtype=scalar), ground_force: wp.array(dtype=scalar)):
+                          v_kick: wp.array(dtype=scalar), ground_force: wp.array(dtype=scalar)):
         """Unilateral constraint z_i >= z0 [m] enforced one step ahead: the normal force [N]
         lambda_i = max(0, m [(z0 - z_i)/dt - v_z]/dt - f_z) is the least push that keeps the
         particle from going below z0 at the next drift (v holds the half-step velocity here and f the
         other forces). Added to f, written to fn, summed into ground_force[slot].
 
         e_c[i] accumulates the energy the constraint has taken from particle i [J], minus its work,
-        in the two half kicks that apply lambda: over the kick that ends this step (v_z from v_a,
+        in the two half kicks that apply lambda. Over the kick that ends this step (v_z from v_a,
         the half-step velocity now, to v_b = v_a + dt/2 (f_z + lambda)/m) it is
-        -lambda dt/2 (v_a + v_b)/2, added now; over the next step's first half kick (v_b to
-        v_c = (z0 - z_i)/dt, the velocity it leaves) it is -lambda dt/2 (v_b + v_c)/2, kept in
-        e_next[i] [J] and added at the next call. So at every full step, where the energies are
-        sampled, e_c holds the work of the kicks applied so far. Together -lambda dt (v_a + v_c)/2
-        (>= 0: the particle is stopped on the plane or slowed towards it; a particle stopped from
-        v_z in one step gives m v_z^2 / 2, its approach energy)."""
+        -lambda dt/2 (v_a + v_b)/2, added now. Over the next step's opening half kick, whose step
+        dt' the adaptive control may have changed, it is -lambda dt'/2 (v_b + v_z')/2 with v_z' the
+        velocity that kick leaves: the next call adds it, from fn[i] (lambda, kept until then),
+        v_kick[i] [m/s] (v_b) and the dt and v it finds. So at every full step, where the
+        energies are sampled, e_c holds the work of the kicks applied so far, whatever the steps.
+        With a constant step the two halves sum to -lambda dt (v_a + v_c)/2 with
+        v_c = (z0 - z_i)/dt (>= 0: the particle is stopped on the plane or slowed towards it; a
+        particle stopped from v_z in one step gives m v_z^2 / 2, its approach energy)."""
         i = wp.tid()
         h = dt[0]
-        e_c[i] = e_c[i] + e_next[i]
-        e_next[i] = zero
+        lam_prev = fn[i]
+        if lam_prev > zero:
+            e_c[i] = e_c[i] - lam_prev * h * half * half * (v_kick[i] + v[i][2])
         z = x[i][2]
         lam = mass[i] * ((z0 - z) / h - v[i][2]) / h - f[i][2]
         fz = zero
@@ -133,7 +136,7 @@ def make(scalar, vec3, mat33):
             f[i] = f[i] + vec3(zero, zero, fz)
             wp.atomic_add(ground_force, slot, fz)
             e_c[i] = e_c[i] - lam * h * half * half * (v_a + v_b)
-            e_next[i] = -lam * h * half * half * (v_b + v_c)
+            v_kick[i] = v_b
         fn[i] = fz
 
     return {"ground_contact": ground_contact, "ground_friction": ground_friction,

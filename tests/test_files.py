@@ -42,7 +42,7 @@ def test_api_save_load_roundtrip(tmp_path):
     assert back.scene.resolved() == r.scene.resolved()
     assert back.scene.to_dict() == r.scene.to_dict()
     np.testing.assert_array_equal(back.force, r.force)
-    assert back.energies.keys() == r.energies.keys() == {"elastic_energy", "contact_energy", "gravity_energy",
+    assert back.energies.keys() == r.energies.keys() == {"elastic_energy", "ground_dissipated_energy", "gravity_energy",
                                                          "adhesion_energy"}
     for k in r.energies:
         np.testing.assert_array_equal(back.energies[k], r.energies[k])

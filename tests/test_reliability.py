@@ -14,11 +14,15 @@ from gelparticles.result import reliability
     (dict(lattice__resolution=12, impact__velocity_ratio=3.0), 0.3, "unvalidated"),
     (dict(lattice__resolution=12, impact__velocity_ratio=0.26, lattice__points="cubic"), 0.0, "unvalidated"),
     (dict(lattice__resolution=12, impact__velocity_ratio=0.26, ground__friction=0.5), 0.0, "unvalidated"),
-    (dict(lattice__resolution=12, impact__velocity_ratio=0.8, ground__contact="constraint"), 0.005, "indicative"),
-    (dict(lattice__resolution=8, impact__velocity_ratio=0.8, ground__contact="constraint"), 0.005, "unvalidated"),
-    (dict(lattice__resolution=12, impact__velocity_ratio=2.5, ground__contact="constraint"), 0.3, "unvalidated"),
-    (dict(lattice__resolution=12, impact__velocity_ratio=0.8, ground__contact="constraint", ground__friction=0.5), 0.0,
+    (dict(lattice__resolution=12, impact__velocity_ratio=0.8, ground__contact="barrier"), 0.005, "indicative"),
+    (dict(lattice__resolution=12, impact__velocity_ratio=0.26, ground__contact="barrier"), 0.0, "indicative"),
+    (dict(lattice__resolution=12, impact__velocity_ratio=0.26, run__step_bound="global"), 0.0, "indicative"),
+    (dict(lattice__resolution=8, impact__velocity_ratio=0.8, ground__contact="barrier"), 0.005, "unvalidated"),
+    (dict(lattice__resolution=12, impact__velocity_ratio=2.5, ground__contact="barrier"), 0.3, "unvalidated"),
+    (dict(lattice__resolution=12, impact__velocity_ratio=0.8, ground__contact="barrier", ground__friction=0.5), 0.0,
      "unvalidated"),
+    (dict(lattice__resolution=12, impact__velocity_ratio=0.8, ground__contact="barrier", ground__stiffness=30.0),
+     0.0, "unvalidated"),
 ])
 def test_reliability_rule(over, late_hill, expected):
     r, note = reliability(make_scene(**over), "shoulder", late_hill)
@@ -30,10 +34,19 @@ def test_note_names_the_setting_outside_the_studies():
     assert r == "unvalidated" and "material.stabilization = 2.0" in note
 
 
-def test_constraint_note_names_its_energy_cost():
-    r, note = reliability(make_scene(lattice__resolution=12, impact__velocity_ratio=1.5, ground__contact="constraint"),
+def test_barrier_note_names_its_cost():
+    r, note = reliability(make_scene(lattice__resolution=12, impact__velocity_ratio=1.5, ground__contact="barrier"),
                           "double", 0.15)
-    assert r == "indicative" and "constraint" in note and "energy" in note
+    assert r == "indicative" and "barrier" in note and "first peak" in note
+
+
+def test_the_barrier_written_out_at_its_defaults_is_the_barrier_variant():
+    # its own keys are compared against the barrier's defaults, "auto" resolved
+    base = make_scene(lattice__resolution=12, impact__velocity_ratio=0.26, ground__contact="barrier")
+    written = make_scene(lattice__resolution=12, impact__velocity_ratio=0.26, ground__contact="barrier",
+                         ground__stiffness=float(base.ground_stiffness), ground__ramp=0.5)
+    assert reliability(written, "single", 0.0) == reliability(base, "single", 0.0)
+    assert reliability(base, "single", 0.0)[0] == "indicative"
 
 
 # settings are compared by resolved value: "auto" written out is the same setting, and any key off
@@ -55,7 +68,7 @@ def test_an_auto_value_written_out_is_the_same_setting():
     written = make_scene(lattice__resolution=12, impact__velocity_ratio=0.26,
                          material__stabilization=float(base.stabilization),
                          ball__poissons_ratio=float(base.poissons_ratio),
-                         ground__stiffness=float(base.ground_stiffness))
+                         ground__contact="constraint", run__step_bound="measured")
     assert reliability(written, "single", 0.0) == reliability(base, "single", 0.0)
     assert reliability(base, "single", 0.0)[0] == "converged"
 
@@ -78,6 +91,7 @@ def test_an_incomplete_run_is_unvalidated(status, reason):
 
 @pytest.mark.parametrize("v, res, expected", [
     (0.3, 12, "converged"), (0.3001, 12, "indicative"),          # CONVERGED_VELOCITY_ND
+    (0.05, 12, "converged"), (0.0499, 12, "indicative"),
     (2.0, 12, "indicative"), (2.001, 12, "unvalidated"),         # STUDIED_VELOCITY_ND
     (0.26, 11, "unvalidated"), (0.26, 12, "converged"),          # RELIABLE_RESOLUTION
 ])

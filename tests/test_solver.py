@@ -183,13 +183,15 @@ def test_constraint_contact_balances_momentum_and_only_dissipates():
     assert r.vz_cm[-1] > 0
 
 
-def test_constraint_accounts_its_work_in_the_half_kicks_that_apply_it():
+@pytest.mark.parametrize("step_ratio", [1.0, 0.6, 1.7])
+def test_constraint_accounts_its_work_in_the_half_kicks_that_apply_it(step_ratio):
     # One free particle (no other force) that would pass the plane z0 at the next drift: the
     # constraint's lambda acts in this step's closing half kick (v_a -> v_b) and the next step's
-    # opening one (v_b -> v_c = (z0 - z)/dt). At the full step in between, where energies are
-    # sampled, kinetic energy + the accounted loss must equal the energy before, exactly
-    # (1/2 m (v_b^2 - v_a^2) = lambda dt/4 (v_a + v_b)); after the opening half kick, the same with
-    # v_c. float64: round-off only.
+    # opening one, whose step dt' = step_ratio dt the adaptive control may have changed. At each
+    # full step, where energies are sampled, kinetic energy + the accounted loss must equal the
+    # energy before, exactly: a half kick of lambda over dt/2 from v to v' does the work
+    # lambda dt/2 (v + v')/2 = 1/2 m (v'^2 - v^2) (no other force). float64: round-off only.
+    # With dt' = dt the opening kick leaves v_c = (z0 - z)/dt and the particle lands on the plane.
     k = kernels_loader.get(wp.float64)
     m, h, z0, v_a = 2.0, 1e-3, 0.01, -1.5
     x = wp.array([[0.0, 0.0, z0 + 0.4 * h * abs(v_a)]], dtype=k.vec3)
@@ -198,22 +200,31 @@ def test_constraint_accounts_its_work_in_the_half_kicks_that_apply_it():
     mass = wp.array([m], dtype=wp.float64)
     inv = wp.array([1.0 / m], dtype=wp.float64)
     dt = wp.array([h], dtype=wp.float64)
-    fn, e_c, e_next, gf = (wp.zeros(1, dtype=wp.float64) for _ in range(4))
-    wp.launch(k.ground_constraint, 1, inputs=[x, v, mass, z0, dt, 0], outputs=[f, fn, e_c, e_next, gf])
+    fn, e_c, v_kick, gf = (wp.zeros(1, dtype=wp.float64) for _ in range(4))
+    wp.launch(k.ground_constraint, 1, inputs=[x, v, mass, z0, dt, 0], outputs=[f, fn, e_c, v_kick, gf])
     assert fn.numpy()[0] > 0
     wp.launch(k.kick, 1, inputs=[f, inv, dt], outputs=[v])               # closes the step: v_b
     ke0 = 0.5 * m * v_a**2
     v_b = v.numpy()[0][2]
     assert 0.5 * m * v_b**2 + e_c.numpy()[0] == pytest.approx(ke0, rel=1e-12)
-    wp.launch(k.kick_drift, 1, inputs=[f, inv, dt], outputs=[v, x])      # opens the next: v_c
-    assert x.numpy()[0][2] == pytest.approx(z0, rel=1e-12)                # on the plane
+    dt.assign(np.array([step_ratio * h]))                                 # the step changes here
+    wp.launch(k.kick_drift, 1, inputs=[f, inv, dt], outputs=[v, x])      # opens the next
+    if step_ratio == 1.0:
+        assert x.numpy()[0][2] == pytest.approx(z0, rel=1e-12)            # on the plane
     f.zero_()
-    wp.launch(k.ground_constraint, 1, inputs=[x, v, mass, z0, dt, 0], outputs=[f, fn, e_c, e_next, gf])
-    # this call adds the first lambda's second half and the first half of the new lambda, which
-    # stops the particle on the plane
-    assert fn.numpy()[0] > 0
+    wp.launch(k.ground_constraint, 1, inputs=[x, v, mass, z0, dt, 0], outputs=[f, fn, e_c, v_kick, gf])
+    # this call adds the first lambda's opening-kick half (over dt') and the closing half of the new
+    # lambda, which stops the particle on the plane (or slows it towards it)
     wp.launch(k.kick, 1, inputs=[f, inv, dt], outputs=[v])
     assert 0.5 * m * v.numpy()[0][2] ** 2 + e_c.numpy()[0] == pytest.approx(ke0, rel=1e-12)
+    # and the next pair of half kicks, at yet another step, closes the account as well
+    dt.assign(np.array([h]))
+    wp.launch(k.kick_drift, 1, inputs=[f, inv, dt], outputs=[v, x])
+    f.zero_()
+    wp.launch(k.ground_constraint, 1, inputs=[x, v, mass, z0, dt, 0], outputs=[f, fn, e_c, v_kick, gf])
+    wp.launch(k.kick, 1, inputs=[f, inv, dt], outputs=[v])
+    assert 0.5 * m * v.numpy()[0][2] ** 2 + e_c.numpy()[0] == pytest.approx(ke0, rel=1e-12)
+    assert x.numpy()[0][2] >= z0 - 1e-12                                  # never below the plane
 
 
 @pytest.mark.slow
@@ -254,15 +265,20 @@ def test_lattice_rotation():
     assert r.summary()["peak_force_nd"] == pytest.approx(base.summary()["peak_force_nd"], rel=0.15)
 
 
-def test_energy_error_counts_the_weight_in_its_reference():
+@pytest.mark.parametrize("contact", ["barrier", "constraint"])
+def test_energy_error_counts_the_weight_in_its_reference(contact):
     # with gravity the total energy holds m g z: the reference of energy_error is the energy the
     # run starts with (kinetic + m g z above the ground), so energy_error is the integration's drift
-    # alone, of the order of the run without gravity (velocity Verlet: O(dt^2), ~1e-4 here)
+    # alone, of the order of the run without gravity (velocity Verlet: O(dt^2)). Counted against
+    # the kinetic energy alone it was 0.5 here. On the barrier the drift is ~2e-4; the constraint
+    # stops a landing particle in one step, which at resolution 4 (a few particles per landing
+    # ring) leaves ~1e-3 with or without gravity.
     from gelparticles.runner import simulate
-    sc = make_scene(lattice__resolution=4, impact__velocity_ratio=0.3, gravity=9.8)
-    s = simulate(sc).summary()
-    assert s["status"] == "completed"
-    assert s["energy_error"] < 1e-3
+    runs = {g: simulate(make_scene(lattice__resolution=4, impact__velocity_ratio=0.3, gravity=g,
+                                   ground__contact=contact)).summary() for g in (0.0, 9.8)}
+    assert all(s["status"] == "completed" for s in runs.values())
+    assert abs(runs[9.8]["energy_error"] - runs[0.0]["energy_error"]) < 5e-4
+    assert runs[9.8]["energy_error"] < (1e-3 if contact == "barrier" else 2e-3)
 
 
 def test_summary_steps_are_the_run_s_own():

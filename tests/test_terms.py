@@ -13,10 +13,10 @@ def test_declared_columns_and_energies():
     sim = build(make_scene(lattice__resolution=3, gravity=9.8, ground__adhesion=0.01))
     names = sim.observables.names
     # each energy-carrying term adds its column; the total energy sums the kinetic and those
-    for col in ("elastic_energy", "contact_energy", "gravity_energy", "adhesion_energy", "min_J"):
+    for col in ("elastic_energy", "ground_dissipated_energy", "gravity_energy", "adhesion_energy", "min_J"):
         assert col in names
     assert set(sim.observables.energy_columns) == {"kinetic_energy_vertical", "kinetic_energy_lateral",
-                                                   "elastic_energy", "contact_energy", "gravity_energy",
+                                                   "elastic_energy", "ground_dissipated_energy", "gravity_energy",
                                                    "adhesion_energy"}
     assert sim.describe()["active_terms"] == ["neo-hookean", "gravity", "ground", "adhesion"]
     # a scene without adhesion builds neither the term nor its column

@@ -33,11 +33,11 @@ def add_parser(sub):
     sb = sub.add_parser("stability", help="stability matrix on stiff and extreme cases (coarsest resolution)")
     sb.add_argument("--resolution", type=int, help="override the resolution of every case (default 3)")
     sb.add_argument("--full", action="store_true", help="add the whole nu x E x V/Vc product")
-    sb.add_argument("--step-bound", choices=["global", "measured"], default="global",
-                    help="run.step_bound of every case (default global)")
-    sb.add_argument("--contact", choices=["barrier", "constraint"], default="barrier",
-                    help="ground.contact of every case (default barrier; constraint leaves out the "
-                         "ground-stiffness rows)")
+    sb.add_argument("--step-bound", choices=["global", "measured"], default="measured",
+                    help="run.step_bound of every adaptive case (default measured, the scene default)")
+    sb.add_argument("--contact", choices=["barrier", "constraint"], default="constraint",
+                    help="ground.contact of every case (default constraint, the scene default, which "
+                         "leaves out the ground-stiffness rows)")
     sb.add_argument("--workers", type=_workers, help="parallel processes (default: CPU count)")
     sb.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     sb.set_defaults(func=cmd_stability)
