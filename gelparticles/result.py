@@ -51,8 +51,10 @@ STUDIED_VARIANTS = {
     ("ground.contact", "barrier"): ("ground.contact = barrier: conservative, but its contact layer rings and "
                                     "lifts the first peak (+11 % against the continuum at V/Vc = 1.0 and "
                                     "resolution 12, docs/data/pancake_round.json)"),
-    ("run.step_bound", "global"): ("run.step_bound = global: the same peak counts and classes as the measured "
-                                   "bound on V/Vc = 0.2-2.0 at resolution 12, F(t) within 0.4 % L2"),
+    ("run.step_bound", "measured"): ("run.step_bound = measured: the same peak counts and classes as the global "
+                                     "bound on V/Vc = 0.2-2.0 at resolution 12, F(t) within 0.4 % L2, but a "
+                                     "lower-bound estimate that let a resolution-14 run blow up after take-off "
+                                     "(docs/data/measured_bound_c14_v0.88.json)"),
 }
 #: the barrier's own keys: compared only where the run uses the barrier
 BARRIER_KEYS = ("ground.stiffness", "ground.ramp", "ground.damping")

@@ -168,12 +168,13 @@ class Run(_Section):
     dt: Optional[float] = Field(None, gt=0, description="fixed time step [s] (overrides safety)")
     adaptive: bool = Field(True, description="re-estimate the stable step during the run")
     step_bound: Literal["global", "measured"] = Field(
-        "measured", description="stable-step bound of the adaptive step: 'global' (the largest stiffening anywhere "
+        "global", description="stable-step bound of the adaptive step: 'global' (the largest stiffening anywhere "
                               "times the whole ball's rest frequency) "
                               "or 'measured' (twice the largest frequency^2 of the deformed ball, by power "
                               "iteration every 128 steps, never above 'global'; the barrier's own step "
-                              "proposals stay on 'global', so it pays with ground.contact = 'constraint': "
-                              "docs/speed.md)")
+                              "proposals stay on 'global', so it pays with ground.contact = 'constraint'; not "
+                              "the default: a lower-bound estimate, it let a resolution-14 run at V/Vc = 0.88 "
+                              "blow up after take-off: docs/speed.md)")
     duration: Optional[float] = Field(None, gt=0, description="simulated time [s] (default: until take-off)")
     max_duration_nd: float = Field(30.0, gt=0, description="safety cap on simulated time [tau_c]")
     precision: Literal["float32", "float64"] = Field("float32", description="floating-point precision of the kernels")

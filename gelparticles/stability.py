@@ -16,10 +16,10 @@ from .runner import simulate
 from .scene import Scene
 
 BASE = {"nu": 0.499, "youngs_modulus": 1.0e4, "velocity_nd": 1.5, "resolution": 3, "safety": 0.7,
-        "ground_stiffness": "auto", "adaptive": True, "step_bound": "measured", "contact": "constraint"}
+        "ground_stiffness": "auto", "adaptive": True, "step_bound": "global", "contact": "constraint"}
 
 
-def matrix(full: bool = False, step_bound: str = "measured", contact: str = "constraint") -> list[dict]:
+def matrix(full: bool = False, step_bound: str = "global", contact: str = "constraint") -> list[dict]:
     """One-factor-at-a-time around BASE, plus nu x V/Vc, plus time-step factors with and without
     adaptation (``full``: the whole nu x E x V/Vc product as well). Every case runs with
     run.step_bound = ``step_bound`` and ground.contact = ``contact``; the constraint ground has no

@@ -5,15 +5,18 @@
 # Results: docs/data/*.json, docs/*.png, docs/figures; run files under out/ (not in git).
 # Then: python studies/tables.py > out/tables.md && python studies/splice.py out/tables.md
 #
-# Studies of the default model (shell points, ground.ramp 0.5, nu and G 'auto') run as the scene
-# says. The studies that characterise the cubic lattice (its ripple, orientation, ground stiffness
+# Studies of the default model (shell points, the constraint ground on the measured step bound, nu
+# and G 'auto') run as the scene says. The studies recorded on the barrier ground pin it with
+# $BARRIER; those that characterise the cubic lattice (its ripple, orientation, ground stiffness
 # and damping) pin it with $CUBIC: the cubic lattice as it was recorded (nu = 0.499, G = 0.1, the
-# barrier active from h).
+# barrier active from h, the global step bound).
 set -u
 mkdir -p docs/data docs/figures out/logs
 log() { echo "[$(date +%H:%M:%S)] $*" >> out/logs/run_all.log; }
 S=scenes/fig2c_A10B4_3.0ms.toml
-CUBIC=(--set lattice.points=cubic --set ground.ramp=1.0 --set material.stabilization=0.1 --set ball.poissons_ratio=0.499)
+BARRIER=(--set ground.contact=barrier)
+CUBIC=(--set lattice.points=cubic --set ground.contact=barrier --set ground.ramp=1.0 --set run.step_bound=global
+       --set material.stabilization=0.1 --set ball.poissons_ratio=0.499)
 ROT="lattice.rotation=[37.0, 23.0, 11.0]"
 crit() {  # crit NAME RESOLUTION VELOCITIES [--set ...]
   local name=$1 res=$2 vel=$3; shift 3
@@ -22,8 +25,6 @@ crit() {  # crit NAME RESOLUTION VELOCITIES [--set ...]
       --workers 1 --out out/$name --json > docs/data/$name.json
 }
 # ---- the default model ----------------------------------------------------------------------
-continuum() { log "continuum"; python studies/continuum_study.py --velocity-ratio 0.26,0.8,1.5 --resolution 8,12,16,24 \
-      --fe-cells 16,24 --orientations 8 --seeds 4 --workers 2 --json docs/data/continuum_study.json; }
 critical_res12() { crit critical_res12 12 0.5,0.8,1.1,1.5; }
 critical_res16() { crit critical_res16 16 0.5,0.8,1.1,1.5; }
 peaks_res12() { log "peaks res12"; gelparticles sweep $S --velocity-ratio 0.2,0.4,0.6,0.8,1.0,1.2,1.4,1.6,1.8,2.0 \
@@ -33,21 +34,21 @@ peaks_res24() { log "peaks res24"; gelparticles sweep $S --velocity-ratio 0.5,1.
 figures() { log "figures"; gelparticles figures --resolution 12 --velocity-ratio 0.05:3.0:16 --out docs/figures --workers 1 \
       --set analysis.prominence=0.15 --json > docs/data/figures.json; }
 asymmetry() { log "asymmetry"; python studies/asymmetry.py 12 docs/data/asymmetry_res12.json; }
-stability() { log "stability"; gelparticles stability --workers 1 --json > docs/data/stability.json
+stability() { log "stability"  # the default at resolution 3, and both grounds at 6 (docs/stability.md)
+  gelparticles stability --workers 1 --json > docs/data/stability.json
+  gelparticles stability --resolution 6 --workers 1 --json > docs/data/stability_res6.json
+  gelparticles stability --resolution 6 --contact barrier --workers 1 --json > docs/data/stability_barrier_res6.json
+  gelparticles stability --contact barrier --workers 1 --json > docs/data/stability_barrier.json
   gelparticles stability --step-bound measured --workers 1 --json > docs/data/stability_measured.json
-  gelparticles stability --contact constraint --workers 1 --json > docs/data/stability_constraint.json
-  gelparticles stability --contact constraint --step-bound measured --workers 1 --json \
-      > docs/data/stability_constraint_measured.json; }
+  gelparticles stability --resolution 6 --step-bound measured --workers 1 --json > docs/data/stability_res6_measured.json; }
 measured_bound() { log "measured bound"  # run.step_bound = measured against global, both grounds
   local M=studies/measured_bound.py
   python $M --resolution 16 --velocity-ratio 1.5 --contact constraint --json docs/data/measured_bound_c16_v1.5.json
   python $M --resolution 10 --velocity-ratio 2.56 --contact constraint --json docs/data/measured_bound_c10_v2.56.json
   python $M --resolution 12 --velocity-ratio 0.8 --contact constraint --json docs/data/measured_bound_c12_v0.8.json
+  python $M --resolution 14 --velocity-ratio 0.8771929824561404 --contact constraint --json docs/data/measured_bound_c14_v0.88.json
   python $M --resolution 16 --velocity-ratio 1.5 --contact barrier --json docs/data/measured_bound_b16_v1.5.json
-  python $M --resolution 10 --velocity-ratio 2.56 --contact barrier --json docs/data/measured_bound_b10_v2.56.json
-  gelparticles sweep $S --velocity-ratio 0.2,0.4,0.6,0.8,1.0,1.2,1.4,1.6,1.8,2.0 --set lattice.resolution=12 \
-      --set ground.contact=constraint --set run.step_bound=measured --workers 1 --out out/peaks_cm_res12 --json \
-      > docs/data/peaks_constraint_measured_res12_sweep.json; }
+  python $M --resolution 10 --velocity-ratio 2.56 --contact barrier --json docs/data/measured_bound_b10_v2.56.json; }
 nu() { log "nu"; python studies/nu_study.py 10 docs/data/nu_study_res10.json 0.45,0.49,0.495,0.499,0.4995,0.4999; }
 conv() { log "conv 0.3"; gelparticles convergence $S --resolution 8,12,16,20 --set impact.velocity_ratio=0.3 --workers 1 \
       --json --plot docs/convergence_v0.3.png > docs/data/convergence_v0.3.json
@@ -63,6 +64,9 @@ late_hill() {
       --workers 1 --out out/late_res12_mu05 --json > docs/data/late_hill_res12_mu05_sweep.json
   log "late hill";  python studies/late_hill.py docs/figures/runs/sweep/*.h5 out/critical_res16/*.h5 out/critical_res12/*.h5 \
       out/late_res16/*.h5 --json docs/data/late_hill.json; }
+# ---- the barrier ground, as recorded --------------------------------------------------------
+continuum() { log "continuum"; python studies/continuum_study.py --velocity-ratio 0.26,0.8,1.5 --resolution 8,12,16,24 \
+      --fe-cells 16,24 --orientations 8 --seeds 4 --workers 2 "${BARRIER[@]}" --json docs/data/continuum_study.json; }
 # ---- the cubic lattice, as recorded ---------------------------------------------------------
 cubic_critical() {
   crit critical_res12_cubic 12 0.3,0.5,0.7,0.9,1.2,1.6 "${CUBIC[@]}"
@@ -74,13 +78,13 @@ cubic_critical() {
   crit critical_res16_cubic_rot 16 0.5,0.8,1.1,1.5 "${CUBIC[@]}" --set "$ROT"; }
 cubic_orientation() { log "orientation"; studies/orientation_study.sh; }
 cubic_contact() { log "contact"; studies/contact_study.sh
-  local C="lattice.points='cubic';ground.ramp=1.0;material.stabilization=0.1;ball.poissons_ratio=0.499"
+  local C="lattice.points='cubic';ground.contact='barrier';run.step_bound='global';ground.ramp=1.0;material.stabilization=0.1;ball.poissons_ratio=0.499"
   log "damping"; python studies/ringing.py $S --velocity-ratio 0.8 --workers 1 --reference out/contact/ref_res16.h5 \
       --variant "lattice.resolution=8;ground.damping=0.3;$C" --variant "lattice.resolution=12;ground.damping=0.3;$C" \
       --variant "lattice.resolution=16;ground.damping=0.3;$C" --variant "lattice.resolution=16;$C" \
       --json docs/data/damping_study.json; }
-lane1() { continuum; critical_res12; critical_res16; asymmetry; nu; conv; cubic_critical; log "lane1 done"; }
-lane2() { peaks_res12; figures; stability; measured_bound; horizons; late_hill; peaks_res24; cubic_orientation; cubic_contact; log "lane2 done"; }
+lane1() { critical_res12; critical_res16; asymmetry; nu; conv; cubic_critical; log "lane1 done"; }
+lane2() { peaks_res12; figures; stability; measured_bound; horizons; late_hill; peaks_res24; continuum; cubic_orientation; cubic_contact; log "lane2 done"; }
 if [ $# -gt 0 ]; then
   for name in "$@"; do "$name"; done
   exit 0

@@ -1,5 +1,5 @@
 """The shipped Fig. 2 scenes as shipped: what each gives at its defaults (the figures their
-descriptions quote).
+descriptions quote), and the Fig. 2(c) scene at resolutions 12, 14 and 16 (why it ships at 14).
 
     python studies/shipped_scenes.py --json docs/data/shipped_scenes.json
 """
@@ -27,8 +27,13 @@ def main(argv=None):
         s = simulate(Scene.from_toml(name)).summary()
         rows.append({"scene": name, **{k: s[k] for k in KEYS}})
         print(json.dumps(rows[-1]), flush=True)
+    check = []
+    for res in (12, 14, 16):
+        s = simulate(Scene.from_toml("fig2c_A10B4_3.0ms", [f"lattice.resolution={res}"])).summary()
+        check.append({"scene": "fig2c_A10B4_3.0ms", **{k: s[k] for k in KEYS}})
+        print(json.dumps(check[-1]), flush=True)
     Path(a.json).write_text(json.dumps({"command": "python studies/shipped_scenes.py " + " ".join(argv or sys.argv[1:]),
-                                        "rows": rows}, indent=1))
+                                        "rows": rows, "fig2c_by_resolution": check}, indent=1))
 
 
 if __name__ == "__main__":

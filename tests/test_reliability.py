@@ -16,7 +16,7 @@ from gelparticles.result import reliability
     (dict(lattice__resolution=12, impact__velocity_ratio=0.26, ground__friction=0.5), 0.0, "unvalidated"),
     (dict(lattice__resolution=12, impact__velocity_ratio=0.8, ground__contact="barrier"), 0.005, "indicative"),
     (dict(lattice__resolution=12, impact__velocity_ratio=0.26, ground__contact="barrier"), 0.0, "indicative"),
-    (dict(lattice__resolution=12, impact__velocity_ratio=0.26, run__step_bound="global"), 0.0, "indicative"),
+    (dict(lattice__resolution=12, impact__velocity_ratio=0.26, run__step_bound="measured"), 0.0, "indicative"),
     (dict(lattice__resolution=8, impact__velocity_ratio=0.8, ground__contact="barrier"), 0.005, "unvalidated"),
     (dict(lattice__resolution=12, impact__velocity_ratio=2.5, ground__contact="barrier"), 0.3, "unvalidated"),
     (dict(lattice__resolution=12, impact__velocity_ratio=0.8, ground__contact="barrier", ground__friction=0.5), 0.0,
@@ -68,7 +68,7 @@ def test_an_auto_value_written_out_is_the_same_setting():
     written = make_scene(lattice__resolution=12, impact__velocity_ratio=0.26,
                          material__stabilization=float(base.stabilization),
                          ball__poissons_ratio=float(base.poissons_ratio),
-                         ground__contact="constraint", run__step_bound="measured")
+                         ground__contact="constraint", run__step_bound="global")
     assert reliability(written, "single", 0.0) == reliability(base, "single", 0.0)
     assert reliability(base, "single", 0.0)[0] == "converged"
 

@@ -106,8 +106,8 @@ def test_scene_key_reference_is_the_schemas():
 
 @pytest.mark.parametrize("over, key", [
     (["run.dt=1e-5", "run.safety=0.5"], "run.safety"),
-    (["run.dt=1e-5", 'run.step_bound="global"'], "run.step_bound"),
-    (["run.adaptive=false", 'run.step_bound="global"'], "run.step_bound"),
+    (["run.dt=1e-5", 'run.step_bound="measured"'], "run.step_bound"),
+    (["run.adaptive=false", 'run.step_bound="measured"'], "run.step_bound"),
     (['run.step_bound="banded"'], "run.step_bound"),
 ])
 def test_keys_a_fixed_step_would_drop_are_refused(over, key):

@@ -84,9 +84,9 @@ def test_stability_matrix_runs_every_case_on_the_chosen_bound_and_ground():
     # constraint has no stiffness, so its matrix leaves out the ground-stiffness rows
     from gelparticles.stability import matrix
 
-    base = matrix()
+    base = matrix(contact="barrier")
     assert {r["step_bound"] for r in base} == {"global"} and {r["contact"] for r in base} == {"barrier"}
-    cm = matrix(step_bound="measured", contact="constraint")
+    cm = matrix(step_bound="measured")          # the scene default ground: the constraint
     assert {r["step_bound"] for r in cm} == {"measured"} and {r["contact"] for r in cm} == {"constraint"}
     assert all(r["ground_stiffness"] == "auto" for r in cm)
     assert len(cm) == len(base) - sum(r["ground_stiffness"] != "auto" for r in base)

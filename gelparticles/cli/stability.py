@@ -33,8 +33,8 @@ def add_parser(sub):
     sb = sub.add_parser("stability", help="stability matrix on stiff and extreme cases (coarsest resolution)")
     sb.add_argument("--resolution", type=int, help="override the resolution of every case (default 3)")
     sb.add_argument("--full", action="store_true", help="add the whole nu x E x V/Vc product")
-    sb.add_argument("--step-bound", choices=["global", "measured"], default="measured",
-                    help="run.step_bound of every adaptive case (default measured, the scene default)")
+    sb.add_argument("--step-bound", choices=["global", "measured"], default="global",
+                    help="run.step_bound of every adaptive case (default global, the scene default)")
     sb.add_argument("--contact", choices=["barrier", "constraint"], default="constraint",
                     help="ground.contact of every case (default constraint, the scene default, which "
                          "leaves out the ground-stiffness rows)")
