@@ -24,8 +24,10 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy.optimize import least_squares
 
+#: the resolution ladder of ``run --error-bar`` and ``sweep --find-critical --error-bar``
+#: (docs/convergence.md, "Error bars from a resolution ladder")
+DEFAULT_LADDER = "12,16,20"
 #: GCI safety factors: a ladder in the asymptotic range, and one that is not
 SAFETY_GOOD = 1.25
 SAFETY_POOR = 3.0
@@ -62,6 +64,7 @@ def fit(h, phi, resolutions=None) -> dict:
     """The error bar of the finest value of ``phi`` over spacings ``h`` (any order, >= 2 values):
     {"value" (finest), "extrapolated", "uncertainty" (absolute, phi's unit), "observed_order"
     (None where not fitted), "trend", "resolutions"}."""
+    from scipy.optimize import least_squares
     h, phi = _sorted(h, phi)
     if len(h) < 2:
         raise ValueError("an error bar needs at least two resolutions")

@@ -313,3 +313,70 @@ def find_critical(scene_text: str, velocities, out_dir: Path, scene_name: str, o
                                                       [2 if _has_two(r) else 1 for r in rows])]
     out["monotone_in_velocity"] = len(out["crossings_nd"]) <= 1
     return out
+
+
+#: half-width [V/Vc] of the first speeds a finer rung of a V* ladder tries around the coarser
+#: rung's V* (widened by as much again, up to SEED_TRIES times, until they bracket it)
+SEED_HALF_WIDTH = 0.05
+SEED_TRIES = 4
+
+
+def critical_ladder(scene_text: str, velocities, out_dir: Path, scene_name: str, resolutions, radius: float,
+                    overrides=(), workers=1, scheduler=None, width: float = 0.04, progress=False,
+                    base_point=None, on_row=None) -> dict:
+    """V*/Vc with its discretisation error: ``find_critical`` at each resolution of the ladder
+    (coarsest first, in ``out_dir/res<N>``; the coarsest from ``velocities``, each finer one from
+    SEED_HALF_WIDTH either side of the coarser V*, widened until it brackets), every bracket at most
+    ``width`` wide, then V*(h) fitted like any ladder quantity (gelparticles.errorbar.fit).
+
+    Returns {"critical_velocity_nd" (finest rung's V*), "critical_velocity_uncertainty_nd" (u: the
+    fit's uncertainty plus the widest bracket half-width, so both the discretisation and the
+    bisection are in it), "extrapolated_nd", "trend", "observed_order", "by_resolution" ({N:
+    find_critical's result without its runs}), "monotone_in_velocity" (at every rung),
+    "crossings_by_resolution", "runs" (all, each with its resolution), "resolutions", "rule"}.
+    Where a rung finds no bracket, the V* entries are None and ``open_at`` names the rung."""
+    from .errorbar import fit
+    base_point = dict(base_point or {})
+    res = sorted(int(r) for r in resolutions)
+    by, runs, v_prev = {}, [], None
+    for r in res:
+        sub = Path(out_dir) / f"res{r}"
+        sub.mkdir(parents=True, exist_ok=True)
+        point = dict(base_point, resolution=r)
+        if v_prev is None:
+            out = find_critical(scene_text, velocities, sub, scene_name, overrides, workers, scheduler,
+                                progress=progress, base_point=point, width=width, on_row=on_row)
+        else:
+            out = None
+            for k in range(1, SEED_TRIES + 1):
+                half = SEED_HALF_WIDTH * k
+                seeds = sorted({round(v_prev - half, 6), round(v_prev + half, 6)}
+                               | {round(r0["velocity_nd"], 6) for r0 in (out or {}).get("runs", [])})
+                out = find_critical(scene_text, seeds, sub, scene_name, overrides, workers, scheduler,
+                                    progress=progress, base_point=point, width=width, on_row=on_row)
+                if out["critical_velocity_nd"] is not None:
+                    break
+        runs += [dict(x, resolution=r) for x in out["runs"]]
+        by[r] = {k: v for k, v in out.items() if k != "runs"}
+        if out["critical_velocity_nd"] is None:
+            break
+        v_prev = out["critical_velocity_nd"]
+    result = {"resolutions": res, "by_resolution": by, "runs": runs,
+              "rule": "the lowest change from a non-double to a double classification (5 % rule)",
+              "monotone_in_velocity": all(b["monotone_in_velocity"] for b in by.values()),
+              "crossings_by_resolution": {r: b["crossings_nd"] for r, b in by.items()},
+              "critical_velocity_nd": None, "critical_velocity_uncertainty_nd": None,
+              "extrapolated_nd": None, "trend": None, "observed_order": None, "open_at": None}
+    open_at = [r for r in res if r not in by or by[r]["critical_velocity_nd"] is None]
+    if open_at:
+        result["open_at"] = open_at[0]
+        return result
+    h = [radius / r for r in res]
+    vs = [by[r]["critical_velocity_nd"] for r in res]
+    bar = fit(h, vs, res)
+    half = max(by[r]["critical_velocity_uncertainty_nd"] for r in res)
+    result.update({"critical_velocity_nd": bar["value"], "critical_velocity_uncertainty_nd": bar["uncertainty"] + half,
+                   "extrapolated_nd": bar["extrapolated"], "trend": bar["trend"],
+                   "observed_order": bar["observed_order"], "discretisation_uncertainty_nd": bar["uncertainty"],
+                   "bracket_half_width_nd": half})
+    return result

@@ -7,7 +7,10 @@
 Runs the A10B4 scene twice (both bounds, the same settings otherwise) and prints one row each,
 plus the relative L2 distance of the smoothed F(t) of the 'measured' run from the 'global' one
 (gelparticles.analysis.relative_l2; time discretisation only: both runs resolve the same model).
-``--margin``, ``--every`` and ``--iterations`` replace gelparticles.stepper's MEASURE_MARGIN,
+``--trace`` records, at each measurement of the measured run, the estimate it takes (margin x the
+Rayleigh quotient), ARPACK's largest eigenvalue at the same positions
+(gelparticles.terms.stable_frequency_sq: the reference the margin is meant to cover) and the
+stiffening bound, under ``trace`` in the JSON. ``--margin``, ``--every`` and ``--iterations`` replace gelparticles.stepper's MEASURE_MARGIN,
 MEASURE_EVERY and MEASURE_ITERATIONS for the measured run. ``--barrier-on-measured`` lets the
 barrier's step proposals read the measured bound too (the package keeps them on the global one).
 """
@@ -46,8 +49,27 @@ def main(argv=None):
     p.add_argument("--iterations", type=int, default=stepper.MEASURE_ITERATIONS)
     p.add_argument("--barrier-on-measured", action="store_true",
                    help="the barrier's step proposals read the measured bound (a study variant)")
+    p.add_argument("--trace", action="store_true",
+                   help="at each measurement, the estimate against ARPACK's largest eigenvalue")
     p.add_argument("--json", default="")
     a = p.parse_args(argv)
+    trace = []
+    if a.trace:
+        import numpy as np
+        from gelparticles.terms import stable_frequency_sq
+        measure = stepper.MeasuredBound.measure
+
+        def traced(self, x):
+            measure(self, x)
+            sim = self.sim
+            lam = self.lam_meas.numpy()
+            ref = stable_frequency_sq(sim.model, self.elastic, positions=x.numpy().astype(np.float64))
+            trace.append({"s": float(sim.t_device.numpy()[0] / sim.scene.scales.time),
+                          "estimate_per_s2": float(lam[0]), "arpack_per_s2": float(ref),
+                          "estimate_over_arpack": float(lam[0] / ref),
+                          "stiffening_bound_per_s2": float(sim.control.w2_el.numpy()[0]),
+                          "stiffening": float(lam[1])})
+        stepper.MeasuredBound.measure = traced
     if a.every % stepper.ADAPT_EVERY:
         p.error(f"--every {a.every}: must be a multiple of {stepper.ADAPT_EVERY}")
     stepper.MEASURE_MARGIN, stepper.MEASURE_EVERY, stepper.MEASURE_ITERATIONS = a.margin, a.every, a.iterations
@@ -68,7 +90,10 @@ def main(argv=None):
         print(" ".join(f"{k}={v:.4g}" if isinstance(v, float) else f"{k}={v}" for k, v in r.items()), flush=True)
     out = {"resolution": a.resolution, "velocity_ratio": a.velocity, "contact": a.contact, "margin": a.margin,
            "every": a.every, "iterations": a.iterations, "barrier_on_measured": a.barrier_on_measured, "rows": rows,
-           "step_reduction": 1.0 - m["steps"] / g["steps"]}
+           "step_reduction": 1.0 - m["steps"] / g["steps"],
+           "command": "python studies/measured_bound.py " + " ".join(argv or sys.argv[1:])}
+    if a.trace:
+        out["trace"] = trace
     print(f"steps {g['steps']} -> {m['steps']} ({-100 * out['step_reduction']:+.1f} %)")
     if a.json:
         with open(a.json, "w") as fh:

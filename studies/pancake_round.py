@@ -2,10 +2,12 @@
 
     python studies/pancake_round.py --workers 2 --json docs/data/pancake_round.json
 
-A10B4, frictionless, nu = 0.499 set explicitly, 0.33 tau_c window. Grounds: the barrier (the
-package default), the constraint on the measured step bound (``ground.contact = "constraint"``,
-``run.step_bound = "measured"``), and the reconstructed-surface contact (studies/variants.py
-surface-patch) at resolutions 12, 16 and 24, V/Vc = 0.8 and 1.0. References: the linear FE on 32
+A10B4, frictionless, nu = 0.499 set explicitly, 0.33 tau_c window. Grounds: the barrier
+(``ground.contact = "barrier"``), the constraint on the measured step bound (``ground.contact =
+"constraint"``, ``run.step_bound = "measured"``), the constraint on the global bound (the package
+default) and the reconstructed-surface contact (studies/variants.py surface-patch) at resolutions
+12, 16 and 24, V/Vc = 0.8 and 1.0; ``--grounds`` picks some of them (the others' rows are kept
+from the file). References: the linear FE on 32
 cells (studies/axisym_fe.py; at 0.8 its whole curve, at 1.0 its first peak, 3.575 Fc,
 docs/data/fe_first_peak.json, mesh-converged to 0.3 %). Rows: F_m (first peak) and its error
 against the reference, the L2 of the smoothed F(t) against the FE curve (0.8), the raw ripple
@@ -29,8 +31,9 @@ SCENE = HERE.parent / "scenes" / "fig2c_A10B4_3.0ms.toml"
 OUT = HERE.parent / "out" / "pancake_round"
 BASE = ["ball.poissons_ratio=0.499", "analysis.smoothing=0.33"]
 GROUNDS = {
-    "barrier": ("curve", []),
+    "barrier": ("curve", ['ground.contact="barrier"']),
     "constraint, measured bound": ("curve", ['ground.contact="constraint"', 'run.step_bound="measured"']),
+    "constraint (default)": ("curve", []),
     "surface patch": ("surface-patch", []),
 }
 #: first peak of the FE reference on 32 cells at V/Vc = 1.0 (docs/data/fe_first_peak.json)
@@ -81,18 +84,28 @@ def main(argv=None):
     p.add_argument("--velocity-ratio", default="0.8,1.0")
     p.add_argument("--resolution", default="12,16,24")
     p.add_argument("--workers", type=int, default=2)
+    p.add_argument("--grounds", default=",".join(GROUNDS), help="which grounds to run (comma-separated names)")
     p.add_argument("--json", required=True)
     a = p.parse_args(argv)
     OUT.mkdir(parents=True, exist_ok=True)
+    chosen = [g.strip() for g in a.grounds.split(",")]
+    unknown = [g for g in chosen if g not in GROUNDS]
+    if unknown:
+        p.error(f"--grounds: unknown {unknown}; choose from {list(GROUNDS)}")
+    kept = []
+    if Path(a.json).exists():
+        kept = [r for r in json.loads(Path(a.json).read_text())["rows"] if r["ground"] not in chosen]
     vs = [float(x) for x in a.velocity_ratio.split(",")]
     rs = [int(x) for x in a.resolution.split(",")]
     jobs = []
-    if 0.8 in vs:
+    if 0.8 in vs and not (OUT / "fe_v0.8_n32.npz").exists():
         jobs.append(("fe", 0.8, 32, [], str(OUT / "fe_v0.8_n32.npz")))
     for name, (kind, extra) in GROUNDS.items():
+        if name not in chosen:
+            continue
         for v in vs:
             for r in rs:
-                tag = name.split(",")[0].replace(" ", "-")
+                tag = name.replace(",", "").replace("(", "").replace(")", "").replace(" ", "-")
                 jobs.append((kind, v, r, extra, str(OUT / f"{tag}_v{v}_r{r}.npz")))
     jobs.sort(key=lambda j: -j[2])          # the long runs first
     names = {j[4]: n for n, (k, e) in GROUNDS.items() for j in jobs if j[0] == k and j[3] == e}
@@ -105,7 +118,7 @@ def main(argv=None):
             print(f"{kind} v={v} res={r}: rc {rc}" + (f" {err}" if rc else ""), flush=True)
             done[out] = rc == 0
             fe_path = OUT / "fe_v0.8_n32.npz"
-            rows = []
+            rows = list(kept)
             fe_curve = None
             if fe_path.exists():
                 d = np.load(fe_path)

@@ -46,7 +46,7 @@ measured_bound() { log "measured bound"  # run.step_bound = measured against glo
   python $M --resolution 16 --velocity-ratio 1.5 --contact constraint --json docs/data/measured_bound_c16_v1.5.json
   python $M --resolution 10 --velocity-ratio 2.56 --contact constraint --json docs/data/measured_bound_c10_v2.56.json
   python $M --resolution 12 --velocity-ratio 0.8 --contact constraint --json docs/data/measured_bound_c12_v0.8.json
-  python $M --resolution 14 --velocity-ratio 0.8771929824561404 --contact constraint --json docs/data/measured_bound_c14_v0.88.json
+  python $M --resolution 14 --velocity-ratio 0.8771929824561404 --contact constraint --trace --json docs/data/measured_bound_c14_v0.88.json
   python $M --resolution 16 --velocity-ratio 1.5 --contact barrier --json docs/data/measured_bound_b16_v1.5.json
   python $M --resolution 10 --velocity-ratio 2.56 --contact barrier --json docs/data/measured_bound_b10_v2.56.json; }
 nu() { log "nu"; python studies/nu_study.py 10 docs/data/nu_study_res10.json 0.45,0.49,0.495,0.499,0.4995,0.4999; }

@@ -480,6 +480,8 @@ def main(argv=None):
              "surface-patch": lambda: surface_patch(a.penalty)}[a.variant]()
     if a.also_bulk_viscosity > 0 and a.variant != "bulk-viscosity":
         extra += bulk_viscosity(a.also_bulk_viscosity, a.compression_only)
+    if not any(x.startswith("ground.contact") for x in a.set + extra):
+        extra = ["ground.contact=barrier"] + extra       # the variants of the barrier, as recorded
     import curve
     sets = [x for s in a.set + extra for x in ("--set", s)]
     return curve.main([a.scene, a.out] + sets)

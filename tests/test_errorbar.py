@@ -94,3 +94,36 @@ def test_run_error_bar_holds_a_finer_run(tmp_path):
     again = json.loads(subprocess.run([*base, "--error-bar", "--resolution", "4,5,6", "--out", str(tmp_path / "h.h5"),
                                        "--json"], capture_output=True, text=True).stdout)
     assert all(r["reused"] for r in again["runs"])
+
+
+@pytest.mark.slow
+def test_sweep_find_critical_error_bar_command(tmp_path):
+    # `sweep --find-critical --error-bar`: one bisection per rung (each bracket at most --bracket
+    # wide, each rung's runs in its own folder), V* with an uncertainty that holds every rung's
+    # bracket half-width, the rule and the reliability in the result; text mode names the rungs
+    import json
+    import subprocess
+    from conftest import CLI
+    base = [*CLI, "sweep", "scenes/fig2c_A10B4_3.0ms.toml", "--find-critical", "--error-bar", "--resolution", "3,4",
+            "--velocity-ratio", "0.3,1.0,2.5", "--bracket", "0.3", "--workers", "2", "--out", str(tmp_path / "v")]
+    p = subprocess.run([*base, "--json"], capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    d = json.loads(p.stdout)
+    assert d["resolutions"] == [3, 4] and d["rule"] and d["reliability"] in ("converged", "indicative", "unvalidated")
+    # the rungs run coarsest first and stop at the first without a bracket, which open_at names
+    done = sorted(int(r) for r in d["by_resolution"])
+    assert done == [3, 4] or (d["open_at"] == done[-1] and d["critical_velocity_nd"] is None)
+    for r in done:
+        b = d["by_resolution"][str(r)]
+        if b["bracket_nd"]:
+            assert b["bracket_nd"][1] - b["bracket_nd"][0] <= 0.3
+        assert (tmp_path / "v" / f"res{r}").is_dir()
+    if d["critical_velocity_nd"] is not None:
+        assert d["critical_velocity_uncertainty_nd"] >= max(b["critical_velocity_uncertainty_nd"]
+                                                           for b in d["by_resolution"].values())
+    t = subprocess.run(base, capture_output=True, text=True)
+    assert t.returncode == 0 and "resolutions 3, 4" in t.stdout and "resolution 3:" in t.stdout, t.stdout
+    assert all(r["reused"] for r in json.loads(subprocess.run([*base, "--json"], capture_output=True,
+                                                              text=True).stdout)["runs"])
+    bad = subprocess.run([*CLI, "sweep", "scenes/fig2c_A10B4_3.0ms.toml", "--error-bar"], capture_output=True, text=True)
+    assert bad.returncode == 2 and "--error-bar" in bad.stderr and "\n" not in bad.stderr.strip()

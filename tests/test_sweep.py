@@ -208,3 +208,38 @@ def test_the_bracket_is_as_narrow_on_any_number_of_workers(monkeypatch, tmp_path
     lo, hi = out["bracket_nd"]
     assert hi - lo <= 0.04 and lo <= 1.113 < hi
     assert out["critical_velocity_uncertainty_nd"] <= 0.02
+
+
+def test_critical_ladder_extrapolates_a_known_limit(monkeypatch, tmp_path):
+    # a synthetic V*(h) = 1.10 + 0.4 (h/R)^2 at resolutions 6, 8, 12 (no simulation): the ladder
+    # bisects each rung to the bracket width, seeds the finer rungs from the coarser V*, and its bar
+    # V* +- u holds the limit 1.10 with u no wider than the fit needs plus the widest half-bracket
+    R = 0.025
+    true = {r: 1.10 + 0.4 / r ** 2 for r in (6, 8, 12)}
+
+    def fake(text, pts, *a, **k):
+        return [{"velocity_nd": p["velocity_nd"], "resolution": p["resolution"],
+                 "classification": "double" if p["velocity_nd"] > true[p["resolution"]] else "single"} for p in pts]
+    monkeypatch.setattr(sweep, "execute", fake)
+    out = sweep.critical_ladder("", [0.5, 0.8, 1.1, 1.5], tmp_path, "x", [12, 6, 8], R, workers=2, width=0.01)
+    assert out["resolutions"] == [6, 8, 12] and out["open_at"] is None
+    for r, b in out["by_resolution"].items():
+        lo, hi = b["bracket_nd"]
+        assert hi - lo <= 0.01 and lo <= true[r] < hi
+    v, u = out["critical_velocity_nd"], out["critical_velocity_uncertainty_nd"]
+    assert abs(v - 1.10) <= u
+    assert u <= out["discretisation_uncertainty_nd"] + out["bracket_half_width_nd"] + 1e-12
+    assert out["bracket_half_width_nd"] <= 0.005
+    # the finer rungs start next to the coarser V*: far fewer runs than a fresh grid each
+    assert len([r for r in out["runs"] if r["resolution"] == 12]) <= 8      # a fresh grid takes 12
+
+
+def test_critical_ladder_says_where_it_finds_no_bracket(monkeypatch, tmp_path):
+    # every run single at resolution 8: the ladder stops there and says so, no V* is made up
+    def fake(text, pts, *a, **k):
+        return [{"velocity_nd": p["velocity_nd"], "resolution": p["resolution"],
+                 "classification": "double" if (p["resolution"] == 6 and p["velocity_nd"] > 1.0) else "single"}
+                for p in pts]
+    monkeypatch.setattr(sweep, "execute", fake)
+    out = sweep.critical_ladder("", [0.5, 0.8, 1.1, 1.5], tmp_path, "x", [6, 8], 0.025, width=0.04)
+    assert out["open_at"] == 8 and out["critical_velocity_nd"] is None

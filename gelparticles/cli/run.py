@@ -7,6 +7,7 @@ from pathlib import Path
 
 from .. import jsonout
 from ..scene import Scene
+from ..errorbar import DEFAULT_LADDER
 from .common import CLIError, _list, _load_scene, _units_flag, _with_unit, _workers, scene_hash, writable_path
 
 
@@ -47,7 +48,6 @@ def _same_scene(path: Path, scene: Scene) -> bool:
 
 #: the default ladder of ``run --error-bar`` (provisional: which ladder keeps the continuum inside
 #: every bar is still to be measured, docs/convergence.md)
-DEFAULT_LADDER = "12,16,20"
 #: the quantities ``--error-bar`` fits, with how each is read off a run's summary
 LADDER_QUANTITIES = {
     "peak_force_nd": lambda s: s["peak_force_nd"],

@@ -13,6 +13,10 @@ from ..scene import Scene
 from .common import CLIError, _list, _scene_text, _speed_flags, _speeds, _workers, writable_folder, writable_path
 
 
+#: the speeds --find-critical starts from when none are given (V/Vc; the transition of the
+#: continuum lies near 1.1, docs/reproducing.md)
+CRITICAL_GRID_ND = (0.5, 0.8, 1.1, 1.5)
+
 SWEEP_HEADER = (f"{'V/Vc':>8} {'class':>8} {'peaks':>5} {'F_m/Fc':>8} {'t_c':>6} {'alpha_min':>9} "
                 f"{'reliability':>11} {'status':>10} {'wall[s]':>7}")
 
@@ -30,13 +34,45 @@ def _sweep_line(r) -> str:
             f"{'0' if reused else num('wall_time_s', 7, '.3g'):>7}" + ("  (reused)" if reused else ""))
 
 
+def _single_reliability(crit: dict, resolution: int) -> dict:
+    """The reliability of one resolution's V*: no discretisation error in its bar, so at best
+    ``indicative``."""
+    if crit["critical_velocity_nd"] is None:
+        return {"reliability": "unvalidated", "reliability_note": "no bracket: no run below is single and above double"}
+    if not crit["monotone_in_velocity"]:
+        return {"reliability": "unvalidated", "reliability_note": (
+            f"the peak count changes {len(crit['crossings_nd'])} times with V/Vc: the bisected one is the lowest")}
+    return {"reliability": "indicative", "reliability_note": (
+        f"the bisection bracket at resolution {resolution} alone; --error-bar adds the discretisation error")}
+
+
+def _ladder_reliability(crit: dict) -> dict:
+    """The reliability of a V* ladder: ``converged`` where every rung bisected a peak count that
+    is monotone in V/Vc and V*(h) converges monotonically; ``indicative`` where it is bracketed at
+    every rung otherwise; ``unvalidated`` where a rung finds no bracket."""
+    if crit["critical_velocity_nd"] is None:
+        return {"reliability": "unvalidated", "reliability_note": f"no bracket at resolution {crit['open_at']}"}
+    why = []
+    if not crit["monotone_in_velocity"]:
+        bad = [str(r) for r, c in crit["crossings_by_resolution"].items() if len(c) > 1]
+        why.append("the peak count is not monotone in V/Vc at resolution " + ", ".join(bad)
+                   + " (every crossing is listed; the bisected one is the lowest)")
+    if crit["trend"] != "monotone":
+        why.append(f"V* is {crit['trend']} along the ladder (its spread, times 3, is the bar)")
+    if why:
+        return {"reliability": "indicative", "reliability_note": "; ".join(why)}
+    return {"reliability": "converged", "reliability_note": (
+        "every rung bisects a count monotone in V/Vc and V* converges monotonically; the bar holds the "
+        "discretisation error and the widest bracket")}
+
+
 def cmd_sweep(args) -> int:
     from .. import sweep
     from ..plotting import plot_sweep
     from ..reduced import critical_state
     text, origin = _scene_text(args.scene)
     scene = Scene.from_toml_text(text, args.set or [], origin=origin)
-    vels = _speeds(args, scene) or [scene.velocity_nd]
+    vels = _speeds(args, scene) or (list(CRITICAL_GRID_ND) if args.find_critical else [scene.velocity_nd])
     res = _list(args.resolution, int, "--resolution")
     nus = _list(args.nu, float, "--nu")
     gels = _list(args.gel, str, "--gel")
@@ -62,8 +98,20 @@ def cmd_sweep(args) -> int:
         raise CLIError(f"--bracket {args.bracket}: must be a width > 0 (V/Vc)")
     if args.refine is not None and args.refine < 0:
         raise CLIError(f"--refine {args.refine}: must be >= 0")
-    if args.find_critical and (len(res) > 1 or len(nus) > 1 or len(gels) > 1):
-        raise CLIError("--find-critical sweeps velocity only: give one --resolution/--nu/--gel")
+    if args.error_bar and not args.find_critical:
+        raise CLIError("--error-bar: needs --find-critical (run SCENE --error-bar gives one impact's error bars)")
+    if args.error_bar:
+        from ..errorbar import DEFAULT_LADDER
+        res = _list(args.resolution or DEFAULT_LADDER, int, "--resolution")
+        if len(res) < 2 or any(r < 2 for r in res):
+            raise CLIError(f"--resolution {args.resolution!r}: an error bar needs at least two resolutions >= 2")
+        if args.refine is not None:
+            raise CLIError("--refine: not used with --error-bar (each rung bisects to --bracket)")
+    if args.find_critical and not args.error_bar and (len(res) > 1 or len(nus) > 1 or len(gels) > 1):
+        raise CLIError("--find-critical sweeps velocity only: give one --resolution/--nu/--gel "
+                       "(or --error-bar for a resolution ladder)")
+    if args.find_critical and (len(nus) > 1 or len(gels) > 1):
+        raise CLIError("--find-critical sweeps velocity only: give one --nu/--gel")
     done = []
 
     def on_row(r):
@@ -72,7 +120,14 @@ def cmd_sweep(args) -> int:
         if not args.json:
             print(_sweep_line(r), flush=True)
     try:
-        if args.find_critical:
+        if args.error_bar:
+            crit = sweep.critical_ladder(text, vels, out_dir, scene.name, res, scene.ball.radius, args.set or [],
+                                         workers, args.scheduler, width=args.bracket, progress=progress,
+                                         base_point={"nu": nus[0], "gel": gels[0]}, on_row=on_row)
+            rows = crit["runs"]
+            out = dict(crit)
+            out.update(_ladder_reliability(crit))
+        elif args.find_critical:
             crit = sweep.find_critical(text, vels, out_dir, scene.name, args.set or [], workers, args.scheduler,
                                        refine=args.refine if args.refine is not None else 0, progress=progress,
                                        width=None if args.refine is not None else args.bracket,
@@ -80,6 +135,7 @@ def cmd_sweep(args) -> int:
                                        on_row=on_row)
             rows = crit["runs"]
             out = dict(crit)
+            out.update(_single_reliability(crit, res[0] or scene.lattice.resolution))
         else:
             rows = sweep.execute(text, sweep.grid(vels, res, nus, gels), out_dir, scene.name, args.set or [],
                                  workers, args.scheduler, progress, on_row)
@@ -106,10 +162,27 @@ def cmd_sweep(args) -> int:
     if args.json:
         print(jsonout.dumps(out))
         return 0
-    if args.find_critical:
+    if args.error_bar:
         cv = out["critical_velocity_nd"]
-        print("critical V*/Vc (simulation): " + (f"{cv:.4g} +- {out['critical_velocity_uncertainty_nd']:.2g}"
-                                                if cv else "not bracketed"))
+        rungs = ", ".join(str(r) for r in out["resolutions"])
+        if cv is not None:
+            order = f", order {out['observed_order']:.2g}" if out["observed_order"] is not None else ""
+            print(f"critical V*/Vc (simulation, resolutions {rungs}, {out['rule']}): {cv:.4g} +- "
+                  f"{out['critical_velocity_uncertainty_nd']:.2g} (extrapolated {out['extrapolated_nd']:.4g}, "
+                  f"{out['trend']}{order}); {out['reliability']}: {out['reliability_note']}")
+        else:
+            print(f"critical V*/Vc (simulation, resolutions {rungs}): not bracketed at resolution {out['open_at']}; "
+                  f"{out['reliability']}: {out['reliability_note']}")
+        for r, b in out["by_resolution"].items():
+            v = b["critical_velocity_nd"]
+            print(f"  resolution {r}: " + (f"{v:.4g} +- {b['critical_velocity_uncertainty_nd']:.2g}" if v else "not bracketed")
+                  + ("" if b["monotone_in_velocity"] else "; not monotone in V/Vc, changes between "
+                     + ", ".join(f"{a:.4g} and {c:.4g}" for a, c in b["crossings_nd"])))
+    elif args.find_critical:
+        cv = out["critical_velocity_nd"]
+        print(f"critical V*/Vc (simulation, resolution {res[0] or scene.lattice.resolution}, 5 % rule): "
+              + (f"{cv:.4g} +- {out['critical_velocity_uncertainty_nd']:.2g}" if cv else "not bracketed")
+              + f"; {out['reliability']}: {out['reliability_note']}")
         if not out["monotone_in_velocity"]:
             print("  the peak count is not monotone in V/Vc: it changes between "
                   + ", ".join(f"{a:.4g} and {b:.4g}" for a, b in out["crossings_nd"])
@@ -135,11 +208,16 @@ def add_parser(sub):
     w.add_argument("--out", metavar="DIR", help="output folder (default out/sweep_<scene name>)")
     w.add_argument("--overwrite", action="store_true",
                    help="let this sweep replace the runs of a folder that holds another scene's or other --set values' sweep")
-    w.add_argument("--find-critical", action="store_true", help="bisect the single/double-peak boundary")
+    w.add_argument("--find-critical", action="store_true",
+                   help="bisect the single/double-peak boundary (from V/Vc = "
+                        + ", ".join(f"{v:g}" for v in CRITICAL_GRID_ND) + " unless speeds are given)")
     w.add_argument("--bracket", type=float, default=0.04,
                    help="--find-critical bisects until the bracket is at most this wide (full width, V/Vc; "
                         "default 0.04, i.e. +-0.02), whatever the number of workers")
     w.add_argument("--refine", type=int, help="--find-critical: a fixed number of bisection rounds instead of --bracket")
+    w.add_argument("--error-bar", action="store_true",
+                   help="with --find-critical: bisect at each resolution of a ladder (--resolution, default "
+                        "12,16,20) and report V* with its discretisation error")
     w.add_argument("--plot", metavar="FILE.png", help="F_m against V/Vc by class, with Hertz and affine (Fig. 3 style)")
     w.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     w.set_defaults(func=cmd_sweep)
