@@ -174,36 +174,40 @@ def profile_case(resolution: int, repeats: int = 5, calls: int = 20, bond_loop: 
             "outside_share": max(0.0, 1.0 - parts / step_s)}
 
 
-#: The lowest resolution whose smoothed F(t) at V/Vc = 1.5 is within 2 % L2 of resolution 24
-#: (docs/data/continuum_study.json: 9.9, 8.0 and 7.2 % at resolutions 8, 12, 16; so 24 itself;
-#: tests/test_bench.py reads the study to keep this in step with it).
-CONVERGED_RESOLUTION_V15 = 24
-#: the resolution of the shipped scenes (the bisection of the time-to-answer benchmark runs there)
-SCENE_RESOLUTION = 12
-
-
-def time_to_answer(workers: int | None = None, converged: bool = True) -> dict:
-    """What a physicist waits for, with ``workers`` processes (default: every core):
-    (a) the wall time of one run at V/Vc = 1.5 at CONVERGED_RESOLUTION_V15 (A10B4, defaults);
-    (b) the wall time of the bisection that finds V*/Vc (A10B4 at the shipped scenes' resolution,
-    defaults otherwise) from the grid 0.5, 0.8, 1.1, 1.5, refined until its bracket is <= 0.04 wide.
-    Every run is made afresh (a temporary folder, no reuse)."""
+def time_to_answer(workers: int | None = None, error_bar: bool = True, ladder: str | None = None) -> dict:
+    """What a physicist waits for, with ``workers`` processes (default: every core), each answer
+    with its error bar, every run made afresh (a temporary folder, no reuse):
+    (a) ``run --error-bar`` at V/Vc = 1.5 (A10B4, defaults, the default ladder): wall time and the
+        F_m bar (its half-width, absolute and as a fraction of F_m);
+    (b) ``sweep --find-critical --error-bar`` (A10B4, defaults, the default ladder, from V/Vc =
+        0.5, 0.8, 1.1, 1.5, brackets <= 0.04 wide): wall time and V* +- u.
+    ``error_bar=False`` skips (a)."""
+    from .errorbar import CRITICAL_GRID_ND, DEFAULT_LADDER
     workers = int(workers or os.cpu_count() or 1)
-    base = {"name": "tta", "ball": {"gel": "A10B4"}, "impact": {"velocity_ratio": 1.5}}
-    out = {"resolution": CONVERGED_RESOLUTION_V15, "workers": workers, "converged_force_wall_s": None}
-    if converged:
-        t0 = time.perf_counter()
-        r = simulate(Scene.from_dict(dict(base, lattice={"resolution": CONVERGED_RESOLUTION_V15})))
-        out["converged_force_wall_s"] = time.perf_counter() - t0
-        out["converged_force_status"] = r.status
-    text = (f'name = "tta"\n[ball]\ngel = "A10B4"\n[impact]\nvelocity_ratio = 1.0\n'
-            f'[lattice]\nresolution = {SCENE_RESOLUTION}\n')
+    rungs = [int(r) for r in (ladder or DEFAULT_LADDER).split(",")]
+    text = 'name = "tta"\n[ball]\ngel = "A10B4"\n[impact]\nvelocity_ratio = 1.5\n'
+    out = {"workers": workers, "ladder": rungs, "error_bar_wall_s": None}
     with tempfile.TemporaryDirectory() as d:
+        if error_bar:
+            scene = Scene.from_toml_text(text)
+            t0 = time.perf_counter()
+            lad = sweep.run_ladder(text, scene, rungs, Path(d) / "ladder", workers=workers)
+            out["error_bar_wall_s"] = time.perf_counter() - t0
+            fm = lad["error_bar"]["peak_force_nd"]
+            out.update({"error_bar_velocity_nd": 1.5, "peak_force_nd": fm.get("value"),
+                        "peak_force_uncertainty_nd": fm.get("uncertainty"),
+                        "peak_force_uncertainty_fraction": (fm["uncertainty"] / abs(fm["value"])
+                                                            if fm.get("uncertainty") is not None else None),
+                        "peak_force_trend": fm.get("trend"), "error_bar_reliability": lad["reliability"],
+                        "n_peaks_by_resolution": lad["n_peaks_by_resolution"]})
         t0 = time.perf_counter()
-        c = sweep.find_critical(text, [0.5, 0.8, 1.1, 1.5], Path(d), "tta", workers=workers, width=0.04)
+        c = sweep.critical_ladder(text, list(CRITICAL_GRID_ND), Path(d) / "critical", "tta", rungs,
+                                  Scene.from_toml_text(text).ball.radius, workers=workers, width=0.04)
         out["critical_velocity_wall_s"] = time.perf_counter() - t0
-    out["critical_velocity_nd"] = c["critical_velocity_nd"]
-    out["critical_velocity_uncertainty_nd"] = c["critical_velocity_uncertainty_nd"]
-    out["critical_velocity_runs"] = len(c["runs"])
-    out["critical_velocity_resolution"] = SCENE_RESOLUTION
+    out.update({"critical_velocity_nd": c["critical_velocity_nd"],
+                "critical_velocity_uncertainty_nd": c["critical_velocity_uncertainty_nd"],
+                "critical_velocity_extrapolated_nd": c["extrapolated_nd"],
+                "critical_velocity_by_resolution": {r: b["critical_velocity_nd"] for r, b in c["by_resolution"].items()},
+                "critical_velocity_open_at": c["open_at"], "critical_velocity_runs": len(c["runs"]),
+                "critical_velocity_monotone_in_velocity": c["monotone_in_velocity"]})
     return out

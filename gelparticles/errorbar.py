@@ -28,6 +28,9 @@ import numpy as np
 #: the resolution ladder of ``run --error-bar`` and ``sweep --find-critical --error-bar``
 #: (docs/convergence.md, "Error bars from a resolution ladder")
 DEFAULT_LADDER = "12,16,20"
+#: the speeds ``sweep --find-critical`` starts from when none are given (V/Vc; the transition of
+#: the continuum lies near 1.1, docs/reproducing.md)
+CRITICAL_GRID_ND = (0.5, 0.8, 1.1, 1.5)
 #: GCI safety factors: a ladder in the asymptotic range, and one that is not
 SAFETY_GOOD = 1.25
 SAFETY_POOR = 3.0

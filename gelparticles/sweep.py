@@ -380,3 +380,59 @@ def critical_ladder(scene_text: str, velocities, out_dir: Path, scene_name: str,
                    "observed_order": bar["observed_order"], "discretisation_uncertainty_nd": bar["uncertainty"],
                    "bracket_half_width_nd": half})
     return result
+
+
+#: the quantities a resolution ladder fits (``run --error-bar``), with how each is read off a
+#: run's summary
+LADDER_QUANTITIES = {
+    "peak_force_nd": lambda s: s["peak_force_nd"],
+    "first_peak_time_nd": lambda s: s["peak_times_nd"][0] if s["peak_times_nd"] else float("nan"),
+    "contact_time_nd": lambda s: s["contact_time_nd"],
+    "restitution": lambda s: s["restitution"],
+    "late_hill_prominence": lambda s: s["late_hill_prominence"],
+}
+#: the F_m bar (a fraction of F_m) within which a ladder whose peak count agrees is "converged"
+CONVERGED_BAR = 0.02
+
+
+def run_ladder(scene_text: str, scene, resolutions, folder: Path, overrides=(), workers=1, scheduler=None) -> dict:
+    """One impact at each resolution of a ladder (in parallel, resumable, every run file in
+    ``folder``), each of LADDER_QUANTITIES fitted against h = R / resolution
+    (gelparticles.errorbar.fit). Returns {"scene", "velocity_nd", "error_bar" {quantity: fit},
+    "n_peaks_by_resolution", "reliability", "reliability_note", "runs", "folder"}: ``converged``
+    where the F_m bar is at most CONVERGED_BAR of F_m and every rung completed with the same peak
+    count."""
+    from .errorbar import fit
+    points = [{"velocity_nd": scene.velocity_nd, "resolution": int(r)} for r in resolutions]
+    rows = execute(scene_text, points, folder, scene.name, list(overrides), workers=workers, scheduler=scheduler)
+    rows.sort(key=lambda r: r["resolution"])
+    h = [scene.ball.radius / r["resolution"] for r in rows]
+    bars = {}
+    for q, get in LADDER_QUANTITIES.items():
+        try:
+            bars[q] = fit(h, [get(r) for r in rows], [r["resolution"] for r in rows])
+        except ValueError as err:
+            bars[q] = {"error": str(err)}
+    counts = {int(r["resolution"]): int(r["n_peaks"]) for r in rows}
+    fm = bars["peak_force_nd"]
+    agree = len(set(counts.values())) == 1
+    complete = all(r["status"] == "completed" for r in rows)
+    finest = rows[-1]
+    within = fm.get("uncertainty") is not None and fm["uncertainty"] <= CONVERGED_BAR * abs(fm["value"])
+    if within and agree and complete:
+        rel, note = "converged", (f"the F_m bar is within {100 * CONVERGED_BAR:.0f} % and every resolution of "
+                                  "the ladder gives the same peak count")
+    else:
+        rel = "unvalidated" if (finest["reliability"] == "unvalidated" or not complete) else "indicative"
+        why = []
+        if not complete:
+            why.append("a rung did not complete: " + ", ".join(f"resolution {r['resolution']} {r['status']}"
+                                                              for r in rows if r["status"] != "completed"))
+        if fm.get("uncertainty") is not None and not within:
+            why.append(f"the F_m bar is {100 * fm['uncertainty'] / abs(fm['value']):.1f} % (> {100 * CONVERGED_BAR:.0f} %)")
+        if not agree:
+            why.append("the peak count changes along the ladder")
+        note = "; ".join(why) + (f"; finest run: {finest['reliability_note']}" if finest.get("reliability_note") else "")
+    return {"scene": scene.name, "velocity_nd": scene.velocity_nd, "error_bar": bars,
+            "n_peaks_by_resolution": counts, "reliability": rel, "reliability_note": note,
+            "runs": rows, "folder": str(folder)}

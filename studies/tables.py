@@ -91,18 +91,23 @@ def bench():
 
 def tta():
     d = load("time_to_answer.json")
-    if not d:
+    if not d or "ladder" not in d:
         return
-    a, b = d["converged"], d["bisection_alone"]
+    rungs = ", ".join(str(r) for r in d["ladder"])
     print("| | wall [s] | answer |")
     print("|---|---|---|")
-    print(f"| (a) one run, V/Vc = 1.5, resolution {a['resolution']} | {a['converged_force_wall_s']:.0f} | "
-          f"F(t) within 2 % L2 of resolution 24 (it is resolution {a['resolution']}) |")
-    print(f"| (b) V*/Vc bisection, resolution {b['critical_velocity_resolution']}, {b['critical_velocity_runs']} runs, "
-          f"{b['workers']} workers | {b['critical_velocity_wall_s']:.1f} | "
-          f"{b['critical_velocity_nd']:.3f} +- {b['critical_velocity_uncertainty_nd']:.3f} |")
-    print(f"| (b) in the same command as (a) | {a['critical_velocity_wall_s']:.1f} | "
-          f"{a['critical_velocity_nd']:.3f} +- {a['critical_velocity_uncertainty_nd']:.3f} |")
+    if d.get("error_bar_wall_s") is not None:
+        print(f"| (a) `run --error-bar`, V/Vc = 1.5, resolutions {rungs} | {d['error_bar_wall_s']:.0f} | "
+              f"F_m {d['peak_force_nd']:.3f} +- {d['peak_force_uncertainty_nd']:.3f} Fc "
+              f"({100 * d['peak_force_uncertainty_fraction']:.1f} %, {d['peak_force_trend']}; peaks "
+              + ", ".join(f"{n} at {r}" for r, n in d["n_peaks_by_resolution"].items()) + ") |")
+    cv = d["critical_velocity_nd"]
+    by = ", ".join(f"{float(v):.3f} at {r}" for r, v in d["critical_velocity_by_resolution"].items() if v is not None)
+    print(f"| (b) `sweep --find-critical --error-bar`, resolutions {rungs}, {d['critical_velocity_runs']} runs, "
+          f"{d['workers']} workers | {d['critical_velocity_wall_s']:.0f} | "
+          + (f"V*/Vc {cv:.3f} +- {d['critical_velocity_uncertainty_nd']:.3f} (extrapolated "
+             f"{d['critical_velocity_extrapolated_nd']:.3f}; {by})" if cv is not None
+             else f"not bracketed at resolution {d['critical_velocity_open_at']} ({by})") + " |")
 
 
 def contact():

@@ -1,19 +1,15 @@
 """The benchmark commands' inputs stay in step with the studies (speed itself is never asserted)."""
-import json
-from pathlib import Path
-
 from gelparticles import bench
 
-STUDY = Path(__file__).resolve().parent.parent / "docs" / "data" / "continuum_study.json"
-
-
-def test_converged_resolution_is_the_studys():
-    # the lowest resolution whose smoothed F(t) at V/Vc = 1.5 is within 2 % L2 of the finest run
-    d = json.loads(STUDY.read_text())
-    v15 = next(v for v in d["velocities"] if v["velocity_nd"] == 1.5)
-    rows = [r for r in v15["rows"] if r["kind"] == "particle"]
-    ok = [r["resolution"] for r in rows if r["l2_to_finest_particle"] <= 0.02]
-    assert bench.CONVERGED_RESOLUTION_V15 == min(ok)
+def test_time_to_answer_runs_both_ladders():
+    # `bench --time-to-answer` times (a) run --error-bar at V/Vc = 1.5 and (b) sweep --find-critical
+    # --error-bar, on the ladder asked for, and reports their widths (tiny ladder: the timings mean
+    # nothing here, what each answer carries does)
+    out = bench.time_to_answer(workers=1, ladder="3,4")
+    assert out["ladder"] == [3, 4] and out["error_bar_wall_s"] > 0 and out["critical_velocity_wall_s"] > 0
+    assert out["peak_force_uncertainty_nd"] >= 0 and out["peak_force_nd"] > 0
+    assert out["peak_force_uncertainty_fraction"] == out["peak_force_uncertainty_nd"] / out["peak_force_nd"]
+    assert (out["critical_velocity_nd"] is None) == (out["critical_velocity_open_at"] is not None)
 
 
 def test_profile_accounts_for_the_step():

@@ -11,17 +11,23 @@ def cmd_bench(args) -> int:
     if args.workers is not None and args.workers < 1:
         raise CLIError(f"--workers {args.workers}: must be >= 1")
     if args.time_to_answer:
-        out = time_to_answer(args.workers, converged=not args.skip_converged)
+        out = time_to_answer(args.workers, error_bar=not args.skip_converged, ladder=args.ladder)
         if args.json:
             print(jsonout.dumps(out))
             return 0
-        conv = out["converged_force_wall_s"]
-        print(f"(a) one converged run, V/Vc = 1.5, resolution {out['resolution']}: "
-              + (f"{conv:.1f} s" if conv is not None else "skipped"))
+        rungs = ", ".join(str(r) for r in out["ladder"])
+        if out["error_bar_wall_s"] is not None:
+            u = out["peak_force_uncertainty_nd"]
+            print(f"(a) run --error-bar, V/Vc = 1.5, resolutions {rungs}: {out['error_bar_wall_s']:.1f} s -> F_m "
+                  + (f"{out['peak_force_nd']:.4g} +- {u:.2g} Fc ({100 * out['peak_force_uncertainty_fraction']:.1f} %)"
+                     if u is not None else "no bar"))
+        else:
+            print("(a) run --error-bar: skipped")
         cv = out["critical_velocity_nd"]
-        print(f"(b) V*/Vc by bisection at resolution {out['critical_velocity_resolution']} ({out['critical_velocity_runs']} "
-              f"runs, {out['workers']} workers): {out['critical_velocity_wall_s']:.1f} s -> "
-              + (f"{cv:.3f} +- {out['critical_velocity_uncertainty_nd']:.3f}" if cv else "not bracketed"))
+        print(f"(b) sweep --find-critical --error-bar, resolutions {rungs} ({out['critical_velocity_runs']} runs, "
+              f"{out['workers']} workers): {out['critical_velocity_wall_s']:.1f} s -> "
+              + (f"V*/Vc {cv:.3f} +- {out['critical_velocity_uncertainty_nd']:.3f}" if cv
+                 else f"not bracketed at resolution {out['critical_velocity_open_at']}"))
         return 0
     if args.profile:
         res = resolution_for(args.particles or 30000)
@@ -71,7 +77,10 @@ def add_parser(sub):
                     help="time each piece of a step (about --particles, default 30000) and the share outside them")
     bn.add_argument("--time-to-answer", action="store_true",
                     help="wall time of (a) one converged run at V/Vc = 1.5 and (b) the V*/Vc bisection")
-    bn.add_argument("--skip-converged", action="store_true", help="with --time-to-answer: time (b) only")
+    bn.add_argument("--skip-converged", action="store_true",
+                    help="with --time-to-answer: time (b), the V* ladder, only")
+    bn.add_argument("--ladder", metavar="R1,R2,...",
+                    help="with --time-to-answer: the resolution ladder (default that of run --error-bar)")
     bn.add_argument("--workers", type=_workers, help="with --time-to-answer: processes (default: every core)")
     bn.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     bn.set_defaults(func=cmd_bench)

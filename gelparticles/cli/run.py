@@ -46,24 +46,11 @@ def _same_scene(path: Path, scene: Scene) -> bool:
     return agree(stored, now)
 
 
-#: the default ladder of ``run --error-bar`` (provisional: which ladder keeps the continuum inside
-#: every bar is still to be measured, docs/convergence.md)
-#: the quantities ``--error-bar`` fits, with how each is read off a run's summary
-LADDER_QUANTITIES = {
-    "peak_force_nd": lambda s: s["peak_force_nd"],
-    "first_peak_time_nd": lambda s: s["peak_times_nd"][0] if s["peak_times_nd"] else float("nan"),
-    "contact_time_nd": lambda s: s["contact_time_nd"],
-    "restitution": lambda s: s["restitution"],
-    "late_hill_prominence": lambda s: s["late_hill_prominence"],
-}
-
-
 def cmd_error_bar(args, scene) -> int:
     """``run --error-bar``: the scene at each resolution of the ladder (in parallel, resumable, every
     file kept in a folder beside the main result), each quantity fitted against h
     (gelparticles.errorbar)."""
     from .. import sweep
-    from ..errorbar import fit
     from ..sizing import check_size
 
     res = _list(args.resolution or DEFAULT_LADDER, int, "--resolution")
@@ -78,36 +65,10 @@ def cmd_error_bar(args, scene) -> int:
         sweep.claim_folder(folder, text, args.set or [], ["resolution"], overwrite=args.overwrite)
     except sweep.SweepFolderError as err:
         raise CLIError(str(err)) from None
-    points = [{"velocity_nd": scene.velocity_nd, "resolution": r} for r in res]
     extra = [o for o in (args.set or []) if not o.startswith(("impact.velocity", "lattice.resolution"))]
-    rows = sweep.execute(text, points, folder, scene.name, extra, workers=args.workers or 1)
-    rows.sort(key=lambda r: r["resolution"])
-    h = [scene.ball.radius / r["resolution"] for r in rows]
-    bars = {}
-    for q, get in LADDER_QUANTITIES.items():
-        vals = [get(r) for r in rows]
-        try:
-            bars[q] = fit(h, vals, [r["resolution"] for r in rows])
-        except ValueError as err:
-            bars[q] = {"error": str(err)}
-    counts = {int(r["resolution"]): int(r["n_peaks"]) for r in rows}
-    fm = bars["peak_force_nd"]
-    agree = len(set(counts.values())) == 1
-    finest = rows[-1]
-    if fm.get("uncertainty") is not None and fm["uncertainty"] <= 0.02 * abs(fm["value"]) and agree \
-            and all(r["status"] == "completed" for r in rows):
-        rel, note = "converged", "the F_m bar is within 2 % and every resolution of the ladder gives the same peak count"
-    else:
-        rel = "unvalidated" if finest["reliability"] == "unvalidated" else "indicative"
-        why = []
-        if fm.get("uncertainty") is not None and fm["uncertainty"] > 0.02 * abs(fm["value"]):
-            why.append(f"the F_m bar is {100 * fm['uncertainty'] / abs(fm['value']):.1f} % (> 2 %)")
-        if not agree:
-            why.append("the peak count changes along the ladder")
-        note = "; ".join(why) + (f"; finest run: {finest['reliability_note']}" if finest.get("reliability_note") else "")
-    out = {"scene": scene.name, "velocity_nd": scene.velocity_nd, "error_bar": bars,
-           "n_peaks_by_resolution": counts, "reliability": rel, "reliability_note": note,
-           "runs": rows, "folder": str(folder)}
+    out = sweep.run_ladder(text, scene, res, folder, extra, workers=args.workers or 1)
+    bars, counts, fm = out["error_bar"], out["n_peaks_by_resolution"], out["error_bar"]["peak_force_nd"]
+    rel, note = out["reliability"], out["reliability_note"]
     if args.json:
         print(jsonout.dumps(out))
         return 0

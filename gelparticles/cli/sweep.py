@@ -8,14 +8,11 @@ import sys
 from pathlib import Path
 
 from .. import jsonout
+from ..errorbar import CRITICAL_GRID_ND
 from ..paper import EXPERIMENT_CROSSOVER_ND, EXPERIMENT_SECOND_PEAK_ND
 from ..scene import Scene
 from .common import CLIError, _list, _scene_text, _speed_flags, _speeds, _workers, writable_folder, writable_path
 
-
-#: the speeds --find-critical starts from when none are given (V/Vc; the transition of the
-#: continuum lies near 1.1, docs/reproducing.md)
-CRITICAL_GRID_ND = (0.5, 0.8, 1.1, 1.5)
 
 SWEEP_HEADER = (f"{'V/Vc':>8} {'class':>8} {'peaks':>5} {'F_m/Fc':>8} {'t_c':>6} {'alpha_min':>9} "
                 f"{'reliability':>11} {'status':>10} {'wall[s]':>7}")
