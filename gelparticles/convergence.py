@@ -10,6 +10,9 @@ Errors are relative fractions:
     raw_force_l2_error = the same for the raw (unsmoothed) F(t)
 observed_order = least-squares slope of log(peak_force_error) against log(h) over the rows of the
 reference series that are coarser than the reference (needs at least two).
+error_bar = the fit ``run --error-bar`` makes (gelparticles.errorbar.fit) of F_m and the contact time
+against h over the reference series: the finest value +- its uncertainty, the extrapolated value,
+the observed order and the trend, so the study's own rows say how far its finest run is from h = 0.
 The Hertz and affine models are scored against the same reference, with their (tiny) run time.
 """
 from __future__ import annotations
@@ -86,6 +89,15 @@ def convergence_study(scene_text: str, resolutions, horizons=(None,), materials=
         h = np.log([1.0 / r["resolution"] for r in coarse])
         e = np.log([r["peak_force_error"] for r in coarse])
         order = float(np.polyfit(h, e, 1)[0])
+    from .errorbar import fit
+    h0 = [base.ball.radius / rows[i]["resolution"] for i in series0]
+    bars = {}
+    if len(series0) >= 2:
+        for key in ("peak_force_nd", "contact_time_nd"):
+            try:
+                bars[key] = fit(h0, [rows[i][key] for i in series0], [rows[i]["resolution"] for i in series0])
+            except ValueError as err:
+                bars[key] = {"error": str(err)}
     v = base.velocity_nd
     smooth_nd = base.smoothing_nd
     reduced = []
@@ -102,7 +114,7 @@ def convergence_study(scene_text: str, resolutions, horizons=(None,), materials=
     return {"scene": base.name, "velocity_nd": v, "rows": rows,
             "reference": {"method": "finest", "resolution": settings[iref][0]["resolution"],
                           "material": first["material"], "horizon": first["horizon"]},
-            "observed_order": order, "reduced_models": reduced}
+            "observed_order": order, "error_bar": bars, "reduced_models": reduced}
 
 
 def plot_work_precision(study: dict, path: str):

@@ -27,6 +27,12 @@ crit() {  # crit NAME RESOLUTION VELOCITIES [--set ...]
 # ---- the default model ----------------------------------------------------------------------
 critical_res12() { crit critical_res12 12 0.5,0.8,1.1,1.5; }
 critical_res16() { crit critical_res16 16 0.5,0.8,1.1,1.5; }
+critical_ladder() { log "critical ladder"  # V* with its discretisation error, the default ladder
+  gelparticles sweep $S --find-critical --error-bar --workers 2 --out out/critical_ladder --json \
+      > docs/data/critical_ladder.json; }
+ladder() { log "ladder"  # does the default ladder's F_m bar hold the continuum?
+  python studies/ladder_study.py --velocity-ratio 0.26,0.8,1.0,1.5,2.56 --ladder 12,16,20 --workers 2 \
+      --json docs/data/ladder_study.json; }
 peaks_res12() { log "peaks res12"; gelparticles sweep $S --velocity-ratio 0.2,0.4,0.6,0.8,1.0,1.2,1.4,1.6,1.8,2.0 \
       --set lattice.resolution=12 --workers 1 --out out/peaks_res12 --json > docs/data/peaks_res12_sweep.json; }
 peaks_res24() { log "peaks res24"; gelparticles sweep $S --velocity-ratio 0.5,1.0,1.12,1.2 \
@@ -83,7 +89,7 @@ cubic_contact() { log "contact"; studies/contact_study.sh
       --variant "lattice.resolution=8;ground.damping=0.3;$C" --variant "lattice.resolution=12;ground.damping=0.3;$C" \
       --variant "lattice.resolution=16;ground.damping=0.3;$C" --variant "lattice.resolution=16;$C" \
       --json docs/data/damping_study.json; }
-lane1() { critical_res12; critical_res16; asymmetry; nu; conv; cubic_critical; log "lane1 done"; }
+lane1() { critical_res12; critical_res16; critical_ladder; ladder; asymmetry; nu; conv; cubic_critical; log "lane1 done"; }
 lane2() { peaks_res12; figures; stability; measured_bound; horizons; late_hill; peaks_res24; continuum; cubic_orientation; cubic_contact; log "lane2 done"; }
 if [ $# -gt 0 ]; then
   for name in "$@"; do "$name"; done

@@ -60,10 +60,55 @@ def stability():
     print("\n| nu | E [Pa] | V/Vc | V/c_d | res | safety | adaptive | ground | status | energy error | penetration/R | min J | steps | message |")
     print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for r in d["rows"]:
+        ground = "constraint" if r.get("contact") == "constraint" else r["ground_stiffness"]
         print(f"| {r['nu']} | {r['youngs_modulus']:.0e} | {r['velocity_nd']} | {f(r['velocity_over_wave_speed'])} | "
-              f"{r['resolution']} | {r['safety']} | {r['adaptive']} | {r['ground_stiffness']} | {r['status']} | "
+              f"{r['resolution']} | {r['safety']} | {r['adaptive']} | {ground} | {r['status']} | "
               f"{f(r['energy_error'], '{:.2e}')} | {f(r['max_penetration_nd'], '{:.2e}')} | {f(r['min_J'], '{:.3f}')} | "
               f"{r['steps']} | {r['message'][:60]} |")
+
+
+#: the recorded stability matrices: (file, what it is, the command beside it)
+STABILITY_MATRICES = (
+    ("stability.json", "default (constraint, global bound), resolution 3", "gelparticles stability"),
+    ("stability_barrier.json", "barrier, resolution 3", "gelparticles stability --contact barrier"),
+    ("stability_measured.json", "constraint, measured bound, resolution 3", "gelparticles stability --step-bound measured"),
+    ("stability_res6.json", "default, resolution 6", "gelparticles stability --resolution 6"),
+    ("stability_barrier_res6.json", "barrier, resolution 6", "gelparticles stability --resolution 6 --contact barrier"),
+    ("stability_res6_measured.json", "constraint, measured bound, resolution 6",
+     "gelparticles stability --resolution 6 --step-bound measured"),
+)
+
+
+def _case(r):
+    return (r["nu"], r["youngs_modulus"], r["velocity_nd"], r["safety"], r["adaptive"],
+            "auto" if r.get("contact") == "constraint" else r["ground_stiffness"])
+
+
+def stability_compare():
+    """Every recorded matrix: how many cases ran, and each case's status side by side."""
+    mats = [(name, what, cmd, load(name)) for name, what, cmd in STABILITY_MATRICES]
+    mats = [m for m in mats if m[3]]
+    if not mats:
+        return
+    print("| matrix | command | `ok` |")
+    print("|---|---|---|")
+    for name, what, cmd, d in mats:
+        ok = sum(r["status"] == "ok" for r in d["rows"])
+        print(f"| {what} ({name}) | `{cmd} --workers 1 --json` | {ok} of {len(d['rows'])} |")
+    cases = []
+    for *_, d in mats:
+        for r in d["rows"]:
+            if _case(r) not in cases:
+                cases.append(_case(r))
+    print()
+    print("| nu | E [Pa] | V/Vc | safety | adaptive | ground [E] | " + " | ".join(w for _, w, _, _ in mats) + " |")
+    print("|---|---|---|---|---|---|" + "---|" * len(mats))
+    for c in cases:
+        cells = []
+        for *_, d in mats:
+            r = next((r for r in d["rows"] if _case(r) == c), None)
+            cells.append("—" if r is None else (f"ok {r['energy_error']:.1e}" if r["status"] == "ok" else r["status"]))
+        print(f"| {c[0]} | {c[1]:.0e} | {c[2]} | {c[3]} | {c[4]} | {c[5]} | " + " | ".join(cells) + " |")
 
 
 def bench():
@@ -383,15 +428,111 @@ def layer_stiffness():
               f"{r['lambda_min_Eh']:.3g} | {r['condition']:.0f} | {r['jacobi_sweeps_to_1e-3']} | {r['cg_iterations_to_1e-3']} |")
 
 
+def _near(rows, v, key="velocity_nd"):
+    return min(rows, key=lambda r: abs(r[key] - v))
+
+
+def headline():
+    """The README's headline table: every figure read from docs/data, each row with its source."""
+    print("| result | figure | source (docs/data, command) |")
+    print("|---|---|---|")
+    lad = load("critical_ladder.json")
+    c12 = load("critical_res12.json")
+    if lad and lad.get("critical_velocity_nd") is not None:
+        by = "; ".join(f"{b['critical_velocity_nd']:.3f} at {r}" for r, b in lad["by_resolution"].items())
+        print(f"| transition V*/Vc (5 % rule), with its discretisation error | {lad['critical_velocity_nd']:.3f} +- "
+              f"{lad['critical_velocity_uncertainty_nd']:.3f} ({lad['reliability']}; by resolution: {by}); "
+              f"affine model 0.65, experiment {EXPERIMENT_CROSSOVER_ND[0]}-{EXPERIMENT_CROSSOVER_ND[1]} | "
+              "critical_ladder.json: `bash studies/run_all.sh critical_ladder` |")
+    elif c12:
+        print(f"| transition V*/Vc (5 % rule, bisection at resolution 12) | {c12['critical_velocity_nd']:.3f} +- "
+              f"{c12['critical_velocity_uncertainty_nd']:.3f}, the bisection bracket alone (affine model 0.65, "
+              f"experiment {EXPERIMENT_CROSSOVER_ND[0]}-{EXPERIMENT_CROSSOVER_ND[1]}) | critical_res12.json: "
+              "`bash studies/run_all.sh critical_res12` |")
+    fig = load("figures.json")
+    if fig:
+        sw = fig["sweep"]
+        lo = [_near(sw, v) for v in (0.26, 0.77)]
+        hi = [_near(sw, v) for v in (1.74, 2.28)]
+        print(f"| F_m against Hertz (Eq. 1 at Eq. 3), V/Vc = {lo[0]['velocity_nd']:.2f} / {lo[1]['velocity_nd']:.2f}, "
+              f"resolution {fig['resolution']} | {lo[0]['sim_peak_force_nd']:.3f} / {lo[1]['sim_peak_force_nd']:.2f} against "
+              f"{lo[0]['hertz_peak_force_nd']:.3f} / {lo[1]['hertz_peak_force_nd']:.2f} Fc | figures.json: "
+              "`bash studies/run_all.sh figures` |")
+        print(f"| F_m against the affine model, V/Vc = {hi[0]['velocity_nd']:.2f} / {hi[1]['velocity_nd']:.2f} | "
+              f"{hi[0]['sim_peak_force_nd']:.1f} / {hi[1]['sim_peak_force_nd']:.1f} against "
+              f"{hi[0]['affine_peak_force_nd']:.1f} / {hi[1]['affine_peak_force_nd']:.1f} Fc | figures.json |")
+    var = load("variants_v0.26.json")
+    pr = load("pancake_round.json")
+    if var and pr:
+        c = next(r for r in var["rows"] if r["variant"] == "constraint")
+        rows = [r for r in pr["rows"] if r["ground"] == "constraint (default)"]
+        if rows:
+            at08 = {r["resolution"]: r for r in rows if r["velocity_nd"] == 0.8}
+            at10 = {r["resolution"]: r for r in rows if r["velocity_nd"] == 1.0}
+            res = sorted(at08)
+            print("| accuracy against run time: smoothed F(t) against the continuum (FE) | V/Vc = 0.26, resolution 12: "
+                  f"{100 * c['l2_to_fe']:.1f} % L2; V/Vc = 0.8, resolution " + " / ".join(map(str, res)) + ": "
+                  + " / ".join(f"{100 * at08[r]['l2_to_fe']:.1f}" for r in res) + " % L2 in "
+                  + " / ".join(f"{at08[r]['wall_s']:.0f}" for r in res) + " s a run | variants_v0.26.json, "
+                  f"pancake_round.json: `{pr['command']}` |")
+            bar = {r["resolution"]: r for r in pr["rows"] if r["ground"] == "barrier" and r["velocity_nd"] == 1.0}
+            print(f"| first peak at V/Vc = 1.0 against the continuum (FE, {rows[0].get('reference_first_peak_nd', 3.575)} Fc "
+                  "at V/Vc = 1.0, mesh-converged to 0.3 %) | resolution " + " / ".join(map(str, sorted(at10))) + ": "
+                  + " / ".join(f"{100 * at10[r]['first_peak_error']:+.1f}" for r in sorted(at10)) + " % (barrier "
+                  + " / ".join(f"{100 * bar[r]['first_peak_error']:+.1f}" for r in sorted(bar)) + " %), the "
+                  f"landings taking {100 * min(r['energy_dissipated_fraction'] for r in rows):.1f}-"
+                  f"{100 * max(r['energy_dissipated_fraction'] for r in rows):.1f} % of the impact energy; no "
+                  "reference at 1.5 and 2.56 | pancake_round.json, fe_first_peak.json |")
+    ori = load("orientation_constraint_res12.json")
+    if ori:
+        w = [max(v["sets"]["orientation"]["worst_l2_to_mean"], v["sets"]["seed"]["worst_l2_to_mean"])
+             for v in ori["velocities"]]
+        print(f"| dependence on orientation and seed (resolution 12, worst of 8 / 4 against the mean, V/Vc = "
+              + ", ".join(f"{v['velocity_nd']:g}" for v in ori["velocities"]) + f") | {100 * min(w):.1f}-{100 * max(w):.1f} % L2 "
+              "| orientation_constraint_res12.json |")
+    b = load("bench.json")
+    if b:
+        mid = sorted(b["cases"], key=lambda r: r["particles"])[len(b["cases"]) // 2]
+        lm = {c["particles"]: c for c in (b.get("lammps") or {}).get("cases", []) if "error" not in c}
+        ratio = (f", {lm[mid['particles']]['speed_ratio_gelparticles_over_lammps']:.1f}x LAMMPS peri/lps"
+                 if mid["particles"] in lm else "")
+        print(f"| speed (one core, {mid['precision']}, {mid['particles']} particles) | "
+              f"{mid['step_particle_steps_per_s'] / 1e6:.1f} M particle-steps/s{ratio} | bench.json: "
+              "`gelparticles bench --vs-lammps --json` |")
+    t = load("time_to_answer.json")
+    if t and "ladder" in t:
+        rungs = ", ".join(str(r) for r in t["ladder"])
+        print(f"| time to an answer with its error bar ({t['workers']} cores, resolutions {rungs}) | "
+              + (f"F_m at V/Vc = 1.5: {t['peak_force_nd']:.2f} +- {t['peak_force_uncertainty_nd']:.2f} Fc in "
+                 f"{t['error_bar_wall_s']:.0f} s; " if t.get("error_bar_wall_s") else "")
+              + (f"V*/Vc {t['critical_velocity_nd']:.3f} +- {t['critical_velocity_uncertainty_nd']:.3f} in "
+                 f"{t['critical_velocity_wall_s'] / 60:.0f} min" if t["critical_velocity_nd"] is not None else
+                 f"V*/Vc not bracketed at resolution {t['critical_velocity_open_at']}")
+              + " | time_to_answer.json: `gelparticles bench --time-to-answer --json` |")
+    mb = load("measured_bound_c16_v1.5.json")
+    fail = load("measured_bound_c14_v0.88.json")
+    if mb:
+        g, m = mb["rows"]
+        extra = ""
+        if fail:
+            fm = fail["rows"][1]
+            extra = (f"; not the default: at V/Vc = {fail['velocity_ratio']:.2f}, resolution {fail['resolution']} "
+                     f"it ended `{fm['status']}` (energy error {fm['energy_error']:.2g})")
+        print(f"| fewer steps: `run.step_bound = \"measured\"` (the deformed ball's largest frequency, measured "
+              f"during the run) | {100 * mb['step_reduction']:.0f} % fewer steps at V/Vc = {mb['velocity_ratio']}, "
+              f"resolution {mb['resolution']} ({m['steps']} against {g['steps']}), F(t) within "
+              f"{100 * m['l2_to_global']:.1f} % L2{extra} | measured_bound_c16_v1.5.json, measured_bound_c14_v0.88.json |")
+
+
 if __name__ == "__main__":
     for title, fn in (("convergence", lambda: (convergence("convergence_v0.3.json"), convergence("convergence_v1.5.json"),
                                                convergence("convergence_horizon_material_v0.3.json"))),
-                      ("nu", nu_study), ("stability", stability), ("bench", bench), ("contact", contact), ("orientation", orientation),
+                      ("nu", nu_study), ("stability", stability), ("stability_compare", stability_compare), ("bench", bench), ("contact", contact), ("orientation", orientation),
                       ("critical", lambda: [critical(n) for n in sorted(os.listdir(D)) if n.startswith("critical_")]),
                       ("late_hill", late_hill), ("figures", figures), ("asymmetry", asymmetry),
                       ("continuum", continuum), ("contact_layer", contact_layer), ("variants", variants),
                       ("peaks", peaks), ("peaks_constraint", peaks_constraint), ("tta", tta), ("callgrind", callgrind),
                       ("fe_first_peak", fe_first_peak), ("pancake_round", pancake_round),
-                      ("layer_stiffness", layer_stiffness)):
+                      ("layer_stiffness", layer_stiffness), ("headline", headline)):
         print(f"\n<!-- {title} -->")
         fn()

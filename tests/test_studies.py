@@ -22,15 +22,23 @@ def cli(*args):
 
 @pytest.mark.slow
 def test_convergence_command_json(tmp_path):
-    d = cli("convergence", "scenes/fig2c_A10B4_3.0ms.toml", "--resolution", "3,4,5", "--json",
+    # the work-precision study at V/Vc = 0.05 (resolutions 4-6): its rows, and the error bar it fits
+    # like run --error-bar, which must hold an independent continuum value, the Q2/P1 finite
+    # elements' F_m on 6 cells (docs/data/q2p1_study.json, nu = 0.499 as the scene resolves it;
+    # mesh-converged to 0.3 % between 4 and 6 cells); at these resolutions the bar is wide (<= 30 %)
+    d = cli("convergence", "scenes/hertz_low_speed.toml", "--resolution", "4,5,6", "--json",
             "--plot", str(tmp_path / "wp.png"))
-    assert d["reference"] == {"method": "finest", "resolution": 5, "material": "neo-hookean", "horizon": 2.0}
-    assert [r["resolution"] for r in d["rows"]] == [3, 4, 5]
+    assert d["reference"] == {"method": "finest", "resolution": 6, "material": "neo-hookean", "horizon": 2.0}
+    assert [r["resolution"] for r in d["rows"]] == [4, 5, 6]
     for r in d["rows"]:
         for k in ("particles", "wall_time_s", "peak_force_error", "contact_time_error", "force_l2_error"):
             assert k in r
-    assert d["rows"][-1]["peak_force_error"] == 0.0
-    assert isinstance(d["observed_order"], float)
+    q2p1 = json.loads((SCENES.parent / "docs" / "data" / "q2p1_study.json").read_text())["rows"]
+    ref = next(r["peak_force_nd"] for r in q2p1 if r["velocity_ratio"] == 0.05 and r["cells"] == 6)
+    b = d["error_bar"]["peak_force_nd"]
+    assert b["resolutions"] == [4, 5, 6]
+    assert abs(b["value"] - ref) <= b["uncertainty"] <= 0.3 * b["value"]
+    assert b["observed_order"] is None or 0.5 <= b["observed_order"] <= 4.0
     assert {m["model"] for m in d["reduced_models"]} == {"hertz", "affine"}
     assert (tmp_path / "wp.png").stat().st_size > 10000
 

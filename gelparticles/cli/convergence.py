@@ -48,6 +48,11 @@ def cmd_convergence(args) -> int:
         print(f"{m['model']:>11} {'':>4} {'':>6} {'':>4} {'':>9} {'':>6} {m['wall_time_s']:8.2g} {'':>8} {'':>6} "
               f"{m['peak_force_error']:8.2e} {m['contact_time_error']:8.2e} {m['force_l2_error']:8.2e}")
     print(f"observed order of the peak-force error: {study['observed_order']}")
+    for q, b in study.get("error_bar", {}).items():
+        if "uncertainty" in b:
+            order = f", order {b['observed_order']:.2g}" if b["observed_order"] is not None else ""
+            print(f"error bar of {q} (as run --error-bar): {b['value']:.5g} +- {b['uncertainty']:.2g} "
+                  f"(extrapolated {b['extrapolated']:.5g}, {b['trend']}{order})")
     return 0
 
 
