@@ -54,7 +54,10 @@ measured_bound() { log "measured bound"  # run.step_bound = measured against glo
   python $M --resolution 12 --velocity-ratio 0.8 --contact constraint --json docs/data/measured_bound_c12_v0.8.json
   python $M --resolution 14 --velocity-ratio 0.8771929824561404 --contact constraint --trace --json docs/data/measured_bound_c14_v0.88.json
   python $M --resolution 16 --velocity-ratio 1.5 --contact barrier --json docs/data/measured_bound_b16_v1.5.json
-  python $M --resolution 10 --velocity-ratio 2.56 --contact barrier --json docs/data/measured_bound_b10_v2.56.json; }
+  python $M --resolution 10 --velocity-ratio 2.56 --contact barrier --json docs/data/measured_bound_b10_v2.56.json
+  gelparticles sweep $S --velocity-ratio 0.2,0.4,0.6,0.8,1.0,1.2,1.4,1.6,1.8,2.0 --set lattice.resolution=12 \
+      --set run.step_bound=measured --workers 1 --out out/peaks_cm_res12 --json \
+      > docs/data/peaks_constraint_measured_res12_sweep.json; }
 nu() { log "nu"; python studies/nu_study.py 10 docs/data/nu_study_res10.json 0.45,0.49,0.495,0.499,0.4995,0.4999; }
 conv() { log "conv 0.3"; gelparticles convergence $S --resolution 8,12,16,20 --set impact.velocity_ratio=0.3 --workers 1 \
       --json --plot docs/convergence_v0.3.png > docs/data/convergence_v0.3.json

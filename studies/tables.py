@@ -416,6 +416,24 @@ def pancake_round():
               f"{r['wall_s']:.3g} |")
 
 
+def measured_trace():
+    """The measured bound's estimates against ARPACK through the run that blew up on it."""
+    d = load("measured_bound_c14_v0.88.json")
+    if not d:
+        return
+    g, m = d["rows"]
+    print(f"Global bound: {g['status']}, {g['steps']} steps, energy error {g['energy_error']:.1e}. Measured bound: "
+          f"{m['status']} after {m['steps']} steps, energy error {m['energy_error']:.2g}.")
+    if not d.get("trace"):
+        return
+    print()
+    print("| s = t/tau_c | 2 x Rayleigh quotient [1/s^2] | ARPACK [1/s^2] | ratio | stiffening bound [1/s^2] | stiffening |")
+    print("|---|---|---|---|---|---|")
+    for r in d["trace"]:
+        print(f"| {r['s']:.2f} | {r['estimate_per_s2']:.3g} | {r['arpack_per_s2']:.3g} | {r['estimate_over_arpack']:.2f} | "
+              f"{r['stiffening_bound_per_s2']:.3g} | {r['stiffening']:.2f} |")
+
+
 def layer_stiffness():
     """The outer layer's stiffness spectrum (studies/layer_stiffness.py)."""
     d = load("layer_stiffness.json")
@@ -533,6 +551,7 @@ if __name__ == "__main__":
                       ("continuum", continuum), ("contact_layer", contact_layer), ("variants", variants),
                       ("peaks", peaks), ("peaks_constraint", peaks_constraint), ("tta", tta), ("callgrind", callgrind),
                       ("fe_first_peak", fe_first_peak), ("pancake_round", pancake_round),
-                      ("layer_stiffness", layer_stiffness), ("headline", headline)):
+                      ("layer_stiffness", layer_stiffness), ("headline", headline),
+                      ("measured_trace", measured_trace)):
         print(f"\n<!-- {title} -->")
         fn()
