@@ -11,7 +11,7 @@ import sys
 from pathlib import Path
 
 KEYS = ("velocity_nd", "status", "n_peaks", "peak_forces_nd", "classification", "late_hill_prominence",
-        "reliability", "energy_error", "steps", "wall_time_s", "resolution")
+        "reliability", "energy_error", "energy_dissipated_fraction", "steps", "wall_time_s", "resolution", "particles")
 
 
 def main(argv=None):

@@ -416,6 +416,53 @@ def pancake_round():
               f"{r['wall_s']:.3g} |")
 
 
+def ladder_study():
+    """run --error-bar at several speeds, against the continuum where it exists (studies/ladder_study.py)."""
+    d = load("ladder_study.json")
+    if not d:
+        return
+    print("| V/Vc | ladder | F_m by resolution [Fc] | F_m +- U [Fc] | U / F_m | trend (order) | extrapolated | continuum | holds it | finest error | peaks | wall [s] |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+    for r in d["rows"]:
+        if "error" in r:
+            print(f"| {r['velocity_nd']:g} | {', '.join(map(str, r['ladder']))} | error: {r['error'][:80]} |" + " |" * 9)
+            continue
+        vals = " / ".join(f"{v:.3f}" for _, v in sorted(r["values_by_resolution"].items(), key=lambda kv: int(kv[0])))
+        order = f" ({r['observed_order']:.2g})" if r["observed_order"] is not None else ""
+        ref = r.get("reference_nd")
+        print(f"| {r['velocity_nd']:g} | {', '.join(map(str, r['ladder']))} | {vals} | {r['peak_force_nd']:.3f} +- "
+              f"{r['uncertainty_nd']:.3f} | {100 * r['uncertainty_fraction']:.1f} % | {r['trend']}{order} | "
+              f"{r['extrapolated_nd']:.3f} | {f(ref, '{:.3f}')} | {('yes' if r['holds_reference'] else '**no**') if ref else '—'} | "
+              f"{f(r.get('finest_error'), '{:+.1%}')} | "
+              + ", ".join(f"{n}" for _, n in sorted(r["n_peaks_by_resolution"].items(), key=lambda kv: int(kv[0])))
+              + f" | {r['wall_s']:.0f} |")
+
+
+def critical_ladder():
+    """V* with its discretisation error (sweep --find-critical --error-bar)."""
+    d = load("critical_ladder.json")
+    if not d:
+        return
+    cv = d.get("critical_velocity_nd")
+    if cv is not None:
+        order = f", observed order {d['observed_order']:.2g}" if d.get("observed_order") is not None else ""
+        print(f"V*/Vc = **{cv:.3f} +- {d['critical_velocity_uncertainty_nd']:.3f}** (finest rung; extrapolated "
+              f"{d['extrapolated_nd']:.3f}, {d['trend']}{order}; the bar: {d['discretisation_uncertainty_nd']:.3f} "
+              f"discretisation + {d['bracket_half_width_nd']:.3f} half-bracket); {d['reliability']}: "
+              f"{d['reliability_note']}\n")
+    else:
+        print(f"V*/Vc not bracketed at resolution {d.get('open_at')}; {d.get('reliability')}: {d.get('reliability_note')}\n")
+    print("| resolution | V*/Vc | bracket | runs | every crossing of the 5 % rule | monotone in V/Vc |")
+    print("|---|---|---|---|---|---|")
+    for r, b in d["by_resolution"].items():
+        n = sum(1 for x in d["runs"] if int(x["resolution"]) == int(r))
+        br = b.get("bracket_nd")
+        print(f"| {r} | {f(b.get('critical_velocity_nd'), '{:.3f}')} | "
+              + (f"{br[0]:.3f}-{br[1]:.3f}" if br else "—") + f" | {n} | "
+              + ("; ".join(f"{a:.3f}-{c:.3f}" for a, c in b.get("crossings_nd", [])) or "—")
+              + f" | {'yes' if b.get('monotone_in_velocity') else 'no'} |")
+
+
 def measured_trace():
     """The measured bound's estimates against ARPACK through the run that blew up on it."""
     d = load("measured_bound_c14_v0.88.json")
@@ -552,6 +599,7 @@ if __name__ == "__main__":
                       ("peaks", peaks), ("peaks_constraint", peaks_constraint), ("tta", tta), ("callgrind", callgrind),
                       ("fe_first_peak", fe_first_peak), ("pancake_round", pancake_round),
                       ("layer_stiffness", layer_stiffness), ("headline", headline),
-                      ("measured_trace", measured_trace)):
+                      ("measured_trace", measured_trace), ("ladder_study", ladder_study),
+                      ("critical_ladder", critical_ladder)):
         print(f"\n<!-- {title} -->")
         fn()
