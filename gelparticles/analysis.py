@@ -61,6 +61,27 @@ def uniform_grid(t: np.ndarray, f: np.ndarray, max_points: int = 20000) -> tuple
     return tu, np.interp(tu, t, f)
 
 
+def sensor(t: np.ndarray, f: np.ndarray, omega: float, zeta: float) -> tuple[np.ndarray, np.ndarray]:
+    """What a force sensor of natural angular frequency ``omega`` (1/unit of t) and damping ratio
+    ``zeta`` reads when the force f(t) acts on it: the second-order system
+        y'' + 2 zeta omega y' + omega^2 y = omega^2 f,   y = y' = 0 before the record
+    (a plate of mass m on load cells of stiffness k: omega^2 = k/m; unit static gain), solved
+    exactly for the linear interpolant of f on a uniform grid (scipy.signal.lsim), and continued
+    with f = 0 after the record for 5 decay times 1/(zeta omega) (at most 10 periods, at least the
+    record's own step) so that the sensor's ringing is kept. Returns (t_uniform, y)."""
+    from scipy.signal import lsim
+    tu, fu = uniform_grid(t, f)
+    if omega <= 0 or len(tu) < 2:
+        return tu, fu
+    step = tu[1] - tu[0]
+    tail = 20.0 * np.pi / omega if zeta <= 0 else min(5.0 / (zeta * omega), 20.0 * np.pi / omega)
+    n_tail = int(np.ceil(tail / step))
+    t_all = tu[0] + step * np.arange(len(tu) + n_tail)
+    u = np.concatenate([fu, np.zeros(n_tail)])
+    _, y, _ = lsim(([omega**2], [1.0, 2.0 * zeta * omega, omega**2]), u, t_all - t_all[0], interp=True)
+    return t_all, np.asarray(y, dtype=float)
+
+
 def smooth(t: np.ndarray, f: np.ndarray, window: float) -> tuple[np.ndarray, np.ndarray]:
     """Centred moving average of width ``window`` (same unit as t) on a uniform grid.
 

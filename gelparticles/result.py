@@ -248,9 +248,19 @@ class Result:
         """alpha(t) = mass-centre height / R."""
         return self.z_cm / self.scene.ball.radius
 
-    def smoothed_nd(self) -> tuple[np.ndarray, np.ndarray]:
-        """(s, F/Fc) smoothed by the scene's moving average on a uniform grid."""
-        return analysis.smooth(self.s, self.force_nd, self.scene.smoothing_nd)
+    def sensed_nd(self) -> tuple[np.ndarray, np.ndarray]:
+        """(s, F/Fc) as the scene's force sensor reads it (``analysis.sensor_frequency``, a
+        second-order system, gelparticles.analysis.sensor), on a uniform grid; the contact force
+        itself where there is no sensor."""
+        if self.scene.analysis.sensor_frequency > 0:
+            return analysis.sensor(self.s, self.force_nd, self.scene.sensor_omega_nd, self.scene.analysis.sensor_damping)
+        return self.s, self.force_nd
+
+    def smoothed_nd(self, contact: bool = False) -> tuple[np.ndarray, np.ndarray]:
+        """(s, F/Fc) smoothed by the scene's moving average on a uniform grid: of what the sensor
+        reads (the contact force where there is none), or of the contact force (``contact``)."""
+        s, f = (self.s, self.force_nd) if contact else self.sensed_nd()
+        return analysis.smooth(s, f, self.scene.smoothing_nd)
 
     def peaks_nd(self) -> analysis.Peaks:
         s, f = self.smoothed_nd()
@@ -328,6 +338,15 @@ class Result:
             "wall_time_s": float(self.wall_time_s),
             "provenance": self.provenance,
         }
+        if self.scene.analysis.sensor_frequency > 0 and has:
+            # the contact force's own figures beside the sensor's
+            s_c, f_c = self.smoothed_nd(contact=True)
+            pc = analysis.find_force_peaks(s_c, f_c, self.scene.analysis.prominence)
+            out["contact_force"] = {"peak_force_nd": float(pc.values.max()) if pc.count else float(f_c.max()),
+                                    "n_peaks": int(pc.count), "peak_times_nd": [float(x) for x in pc.times],
+                                    "peak_forces_nd": [float(x) for x in pc.values],
+                                    "classification": analysis.classify(s_c, f_c, prominence=self.scene.analysis.prominence,
+                                                                        window=self.scene.smoothing_nd)}
         out["reliability"], out["reliability_note"] = reliability(self.scene, out["classification"],
                                                                   float(lh[1]), self.status, self.stop_reason())
         out["warnings"] = self.warnings(out["contact_time_nd"])

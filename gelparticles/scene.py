@@ -161,6 +161,11 @@ class Analysis(_Section):
     smoothing_s: Optional[float] = Field(None, gt=0, description="moving-average window [s]")
     prominence: float = Field(0.05, gt=0, lt=1, description="peak rule: least prominence of a peak, as a "
                                                             "fraction of the largest smoothed F")
+    sensor_frequency: float = Field(0.0, ge=0, description="natural frequency [Hz] of the force sensor (a plate on "
+                                                           "load cells): F(t) passes a second-order system before the "
+                                                           "smoothing; 0 = off, the contact force itself")
+    sensor_damping: float = Field(0.1, gt=0, le=2.0, description="damping ratio of the force sensor (with "
+                                                                 "analysis.sensor_frequency > 0)")
 
 
 class Run(_Section):
@@ -262,6 +267,9 @@ class Scene(_Section):
         if (r.dt is not None or not r.adaptive) and r.step_bound != Run.model_fields["step_bound"].default:
             why = f"run.dt = {r.dt} (a fixed step)" if r.dt is not None else "run.adaptive = false"
             raise ValueError(f"run.step_bound = {r.step_bound!r}: bounds the adaptive step, not used with {why}")
+        if self.analysis.sensor_frequency == 0 and self.analysis.sensor_damping != Analysis.model_fields["sensor_damping"].default:
+            raise ValueError(f"analysis.sensor_damping = {self.analysis.sensor_damping}: not used without "
+                             "analysis.sensor_frequency > 0 (the sensor is off)")
         if self.analysis.smoothing_s is not None and "smoothing" in self.analysis.model_fields_set:
             raise ValueError("analysis.smoothing and analysis.smoothing_s are both given: give one")
         return self
@@ -366,6 +374,11 @@ class Scene(_Section):
         if self.analysis.smoothing_s is not None:
             return self.analysis.smoothing_s / self.scales.time
         return self.analysis.smoothing
+
+    @property
+    def sensor_omega_nd(self) -> float:
+        """Angular natural frequency of the force sensor times tau_c (0 = no sensor)."""
+        return 2.0 * math.pi * self.analysis.sensor_frequency * self.scales.time
 
     @property
     def ground_stiffness(self) -> float:

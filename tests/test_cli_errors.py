@@ -70,5 +70,5 @@ def test_no_traceback_whatever_the_arguments(capsys, tmp_path, monkeypatch, argv
     out = capsys.readouterr()
     assert rc in (0, 1, 2), (argv, rc, out.err)
     assert "Traceback" not in out.err
-    errors = [ln for ln in out.err.splitlines() if "error" in ln]
+    errors = [ln for ln in out.err.splitlines() if "error:" in ln]      # not the usage line's --error-bar
     assert len(errors) <= 1, (argv, out.err)

@@ -165,6 +165,11 @@ def cmd_run(args) -> int:
             elif isinstance(v, list):
                 v = "[" + ", ".join(f"{x:.4g}" if isinstance(x, float) else str(x) for x in v) + "]"
             print(f"  {k:26s} {v}")
+        if "contact_force" in summary:     # with a force sensor: the contact force's own figures
+            c = summary["contact_force"]
+            print(f"  {'contact force (no sensor)':26s} F_m {c['peak_force_nd']:.5g}, {c['n_peaks']} peak"
+                  f"{'s' if c['n_peaks'] != 1 else ''} at [" + ", ".join(f"{x:.4g}" for x in c["peak_times_nd"])
+                  + f"], {c['classification']}")
         print(f"  result file                {out}")
         if args.plot:
             print(f"  plot                       {args.plot}")
