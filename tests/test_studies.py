@@ -269,3 +269,23 @@ def test_layer_spectrum_is_stiff_and_ill_conditioned(tmp_path):
     r = layer_stiffness.spectrum(4)
     assert 0 < r["lambda_min_Eh"] < r["k_mean_Eh"] < r["lambda_max_Eh"]
     assert r["condition"] > 100
+
+
+def test_transition_map_writes_a_row_per_value(tmp_path):
+    # studies/transition_map.py at toy size: one --find-critical per value of the factor, each in
+    # its own folder (a second call reuses every run), the table and the figure written
+    sys.path.insert(0, str(SCENES.parent / "studies"))
+    import transition_map
+    argv = [str(SCENES / "fig2c_A10B4_3.0ms.toml"), "--factor", "ground.friction=0,0.5", "--resolution", "3",
+            "--workers", "1", "--out", str(tmp_path / "map"), "--json", str(tmp_path / "m.json"),
+            "--plot", str(tmp_path / "m.png")]
+    transition_map.main(argv)
+    d = json.loads((tmp_path / "m.json").read_text())
+    assert d["factor"] == "ground.friction" and [r["value"] for r in d["rows"]] == ["0", "0.5"]
+    assert all(r["runs"] >= 4 and r["curve"] for r in d["rows"])
+    assert (tmp_path / "m.png").stat().st_size > 10000
+    transition_map.main(argv)
+    again = json.loads((tmp_path / "m.json").read_text())
+    assert all(r["reused"] == r["runs"] for r in again["rows"])
+    with pytest.raises(SystemExit):
+        transition_map.main([*argv[:2], "ground.friction=-1", *argv[3:]])
