@@ -126,9 +126,13 @@ class Lattice(_Section):
 
 
 class Material(_Section):
-    model: Literal["neo-hookean", "spring"] = Field(
-        "neo-hookean", description="'neo-hookean' (state-based correspondence solid, any nu) or 'spring' "
-                                   "(bond-based springs, nu fixed at 1/4)")
+    model: Literal["neo-hookean", "gent", "spring"] = Field(
+        "neo-hookean", description="'neo-hookean' (state-based correspondence solid, any nu), 'gent' (the same "
+                                   "with Gent's strain-stiffening shear part, limit material.gent_limit) or "
+                                   "'spring' (bond-based springs, nu fixed at 1/4)")
+    gent_limit: Optional[float] = Field(
+        None, gt=0, description="with material.model = 'gent': J_m, the limiting value of I1 - 3 (the shear "
+                                "stiffness grows as 1/(1 - (I1 - 3)/J_m); neo-Hookean as J_m -> infinity)")
     stabilization: float | Literal["auto"] = Field(
         "auto", description="zero-energy-mode control G (Silling 2017), 0 to 10; 'auto' = 1 on shells, 0.1 on "
                             "the cubic lattice (docs/convergence.md)")
@@ -242,6 +246,10 @@ class Scene(_Section):
         if self.material.model == "spring" and self.material.viscosity > 0:
             raise ValueError(f"material.viscosity = {self.material.viscosity}: needs material.model = "
                              "'neo-hookean' (damping uses the deformation gradient)")
+        if self.material.model == "gent" and self.material.gent_limit is None:
+            raise ValueError("material.model = 'gent': give material.gent_limit (J_m, the limiting I1 - 3)")
+        if self.material.model != "gent" and self.material.gent_limit is not None:
+            raise ValueError(f"material.gent_limit = {self.material.gent_limit}: needs material.model = 'gent'")
         G = self.material.stabilization
         if G != "auto" and not 0.0 <= G <= 10.0:
             raise ValueError(f"material.stabilization = {G}: must be in [0, 10] or 'auto'")

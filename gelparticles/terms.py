@@ -104,8 +104,12 @@ class NeoHookeanTerm(Term):
     energy_column = "elastic_energy"
     elastic = True
 
-    def __init__(self, model, stabilization: float, bond_loop: str = "pairs"):
+    def __init__(self, model, stabilization: float, bond_loop: str = "pairs", gent_limit: float | None = None):
         self.k = kernels_loader.get(model.scalar)
+        # Gent's limiting I1 - 3 (material.model = "gent"), as 1/J_m: 0 is the neo-Hookean solid
+        self.inv_jm = 0.0 if gent_limit is None else 1.0 / float(gent_limit)
+        if gent_limit is not None:
+            self.name = "gent"
         self.bond_loop = bond_loop
         # one band of the stable-step bound: the global bound (a per-depth-band bound broke down
         # near V/Vc = 2.5 and was removed)
@@ -132,7 +136,8 @@ class NeoHookeanTerm(Term):
             wp.launch(self.k.nh_shape_pairs, n, device=d,
                       inputs=[state.x, model.X, model.hoffsets, model.hnbrs, model.hw, model.vol], outputs=[self.S])
             wp.launch(self.k.nh_stress, n, device=d,
-                      inputs=[self.S, model.Kinv, S(self.mu), S(self.lam_p), S(self.a_rest), S(self.c_s)],
+                      inputs=[self.S, model.Kinv, S(self.mu), S(self.lam_p), S(self.a_rest), S(self.c_s),
+                              S(self.inv_jm)],
                       outputs=[self.F, self.B, self.psi, self.J])
             wp.launch(self.k.nh_force_pairs, n, device=d,
                       inputs=[state.x, model.X, model.hoffsets, model.hnbrs, model.hw, model.vol, self.B,
@@ -140,7 +145,7 @@ class NeoHookeanTerm(Term):
         else:
             wp.launch(self.k.nh_deformation, n, device=d,
                       inputs=[state.x, model.X, model.offsets, model.nbrs, model.wvol, model.Kinv,
-                              S(self.mu), S(self.lam_p), S(self.a_rest), S(self.c_s)],
+                              S(self.mu), S(self.lam_p), S(self.a_rest), S(self.c_s), S(self.inv_jm)],
                       outputs=[self.F, self.B, self.psi, self.J])
             wp.launch(self.k.nh_force, n, device=d,
                       inputs=[state.x, model.X, model.offsets, model.nbrs, model.wvol, model.vol, self.B,
@@ -164,8 +169,9 @@ class NeoHookeanTerm(Term):
     def stiffening(self, model):
         """Launch the stiffening reduction (max sigma_1 sigma_2 of F per depth band) into ``s_max``."""
         self.s_max.zero_()
-        wp.launch(self.k.stiffening, model.count, device=model.device, inputs=[self.F, self.band],
-                  outputs=[self.s_max])
+        S = model.scalar
+        wp.launch(self.k.stiffening, model.count, device=model.device,
+                  inputs=[self.F, self.band, S(self.mu), S(self.lam_p), S(self.inv_jm)], outputs=[self.s_max])
         return self.s_max
 
 
@@ -451,8 +457,9 @@ def build_terms(scene, model, chunk: int, control: StepControl) -> list[Term]:
     """The terms a scene enables, in application order: elastic, viscosity, gravity, ground, adhesion,
     friction."""
     terms: list[Term] = []
-    if scene.material.model == "neo-hookean":
-        elastic = NeoHookeanTerm(model, scene.stabilization, scene.bond_loop)
+    if scene.material.model in ("neo-hookean", "gent"):
+        elastic = NeoHookeanTerm(model, scene.stabilization, scene.bond_loop,
+                                 scene.material.gent_limit if scene.material.model == "gent" else None)
     else:
         elastic = SpringTerm(model)
     terms.append(elastic)

@@ -10,6 +10,12 @@ gelparticles.lattice on irregular points), wV_ij = w_ij V_j):
            defined for every J, so an inverted contact layer is pushed back instead of giving NaN;
            its small-strain limit is linear elasticity with Lame constants lambda, mu)
     P(F) = mu F + lam' (J - a) cof(F),     cof(F) = J F^{-T} computed without inverting F
+Gent's strain-stiffening shear part (material.model = "gent", J_m = material.gent_limit, passed as
+inv_jm = 1/J_m; inv_jm = 0 is the neo-Hookean solid above, to the bit) replaces mu/2 (I1 - 3), I1 =
+tr F^T F, by
+    -mu J_m/2 ln(1 - x),  x = (I1 - 3)/J_m,   so P_shear = mu g F, g = 1/(1 - x),
+continued beyond x_c = GENT_CUTOFF by the quadratic that matches -ln(1 - x) to second order there
+(g = 1/(1 - x_c) + (x - x_c)/(1 - x_c)^2): finite for every F, as the inversion-safe volumetric part.
 Force on i (variational, f = -dE/dx):
     f_i = V_i sum_j wV_ij [ (P_i K_i^{-1} + P_j K_j^{-1}) xi_ij + c_s (eta_ij - (F_i + F_j) xi_ij / 2) ]
         = V_i sum_j wV_ij [ (B_i + B_j) xi_ij + c_s eta_ij ],   B = P K^{-1} - c_s F / 2
@@ -25,7 +31,12 @@ all its neighbours, so every bond is visited from both ends, with no atomics. *p
 index, and its contribution is scattered to both ends with atomic adds, half the bond work. The
 energy (nh_energy) is computed only when the observables are sampled.
 """
+import math
+
 import warp as wp
+
+#: x = (I1 - 3)/J_m beyond which Gent's -ln(1 - x) is continued by its second-order Taylor polynomial
+GENT_CUTOFF = 0.9
 
 
 def make(scalar, vec3, mat33):
@@ -40,10 +51,35 @@ def make(scalar, vec3, mat33):
         r2 = vec3(F[2, 0], F[2, 1], F[2, 2])
         return wp.matrix_from_rows(wp.cross(r1, r2), wp.cross(r2, r0), wp.cross(r0, r1))
 
+    x_c = scalar(GENT_CUTOFF)
+    d1 = scalar(1.0 / (1.0 - GENT_CUTOFF))
+    f_c = scalar(-math.log(1.0 - GENT_CUTOFF))
+
+    @wp.func
+    def shear(trC: scalar, mu: scalar, inv_jm: scalar):
+        """(g, psi_shear [Pa], dg/dx) of the shear part at I1 = trC: the neo-Hookean (1, mu/2 (I1 - 3), 0)
+        for inv_jm = 0, Gent's otherwise (module docstring)."""
+        g = scalar(1.0)
+        psi = half * mu * (trC - scalar(3.0))
+        dg = scalar(0.0)
+        if inv_jm > scalar(0.0):
+            xg = (trC - scalar(3.0)) * inv_jm
+            if xg < x_c:
+                g = scalar(1.0) / (scalar(1.0) - xg)
+                psi = -half * mu / inv_jm * wp.log(scalar(1.0) - xg)
+                dg = g * g
+            else:
+                e = xg - x_c
+                g = d1 + d1 * d1 * e
+                psi = half * mu / inv_jm * (f_c + d1 * e + half * d1 * d1 * e * e)
+                dg = d1 * d1
+        return vec3(g, psi, dg)
+
     @wp.kernel(module="unique")
     def nh_deformation(x: wp.array(dtype=vec3), X: wp.array(dtype=vec3), offsets: wp.array(dtype=wp.int32),
                        nbrs: wp.array(dtype=wp.int32), wvol: wp.array(dtype=scalar),
                        Kinv: wp.array(dtype=mat33), mu: scalar, lam_p: scalar, a_rest: scalar, c_s: scalar,
+                       inv_jm: scalar,
                        F_out: wp.array(dtype=mat33), B_out: wp.array(dtype=mat33),
                        psi_out: wp.array(dtype=scalar), J_out: wp.array(dtype=scalar)):
         """F_i, B_i = P(F_i) K_i^{-1} - c_s F_i / 2 [Pa m^-5], energy density psi_i [Pa] and J_i."""
@@ -57,12 +93,12 @@ def make(scalar, vec3, mat33):
         F = S * Kinv[i]
         J = wp.determinant(F)
         C = cofactor(F)
-        P = mu * F + lam_p * (J - a_rest) * C
+        sh = shear(wp.ddot(F, F), mu, inv_jm)
+        P = (mu * scalar(sh[0])) * F + lam_p * (J - a_rest) * C
         F_out[i] = F
         B_out[i] = P * Kinv[i] - (half * c_s) * F
-        trC = wp.ddot(F, F)
         dJ = J - a_rest
-        psi_out[i] = half * mu * (trC - scalar(3.0)) + half * lam_p * dJ * dJ - half * mu * mu / lam_p
+        psi_out[i] = scalar(sh[1]) + half * lam_p * dJ * dJ - half * mu * mu / lam_p
         J_out[i] = J
 
     @wp.kernel(module="unique")
@@ -104,18 +140,19 @@ def make(scalar, vec3, mat33):
 
     @wp.kernel(module="unique")
     def nh_stress(S: wp.array(dtype=mat33), Kinv: wp.array(dtype=mat33), mu: scalar, lam_p: scalar,
-                  a_rest: scalar, c_s: scalar,
+                  a_rest: scalar, c_s: scalar, inv_jm: scalar,
                   F_out: wp.array(dtype=mat33), B_out: wp.array(dtype=mat33),
                   psi_out: wp.array(dtype=scalar), J_out: wp.array(dtype=scalar)):
         """F_i = S_i K_i^{-1}; B_i, psi_i and J_i as in nh_deformation (pointwise)."""
         i = wp.tid()
         F = S[i] * Kinv[i]
         J = wp.determinant(F)
-        P = mu * F + lam_p * (J - a_rest) * cofactor(F)
+        sh = shear(wp.ddot(F, F), mu, inv_jm)
+        P = (mu * scalar(sh[0])) * F + lam_p * (J - a_rest) * cofactor(F)
         F_out[i] = F
         B_out[i] = P * Kinv[i] - (half * c_s) * F
         dJ = J - a_rest
-        psi_out[i] = half * mu * (wp.ddot(F, F) - scalar(3.0)) + half * lam_p * dJ * dJ - half * mu * mu / lam_p
+        psi_out[i] = scalar(sh[1]) + half * lam_p * dJ * dJ - half * mu * mu / lam_p
         J_out[i] = J
 
     @wp.kernel(module="unique")
@@ -202,18 +239,29 @@ def make(scalar, vec3, mat33):
         return vec2(l1, l2)
 
     @wp.kernel(module="unique")
-    def stiffening(F: wp.array(dtype=mat33), band: wp.array(dtype=wp.int32), s_max: wp.array(dtype=scalar)):
+    def stiffening(F: wp.array(dtype=mat33), band: wp.array(dtype=wp.int32), mu: scalar, lam_p: scalar,
+                   inv_jm: scalar, s_max: wp.array(dtype=scalar)):
         """Per depth band b (band[i] of particle i): max over its particles of sigma_1 sigma_2 (the
         largest singular value of cof F), at least sigma_1, into s_max[b]: the volumetric stiffness,
         hence the band's highest frequency, grows with it. The singular values come from the
-        eigenvalues of C = F^T F in closed form (sigma_k^2 = lambda_k)."""
+        eigenvalues of C = F^T F in closed form (sigma_k^2 = lambda_k). With Gent's shear part
+        (inv_jm > 0) the value is multiplied by sqrt(max(1, (lam' + mu h)/(lam' + mu))), h = g +
+        2 inv_jm g' I1 the largest eigenvalue of its shear tangent over mu (g' = dg/dx), so that
+        the bound grows with the shear stiffening too; inv_jm = 0 leaves it as it was."""
         i = wp.tid()
         Fi = F[i]
-        ev = top_two_eigenvalues(wp.transpose(Fi) * Fi)
+        C = wp.transpose(Fi) * Fi
+        ev = top_two_eigenvalues(C)
         l1 = wp.max(ev[0], scalar(0.0))
         l2 = wp.max(ev[1], scalar(0.0))
         a = wp.sqrt(l1)
-        wp.atomic_max(s_max, band[i], wp.max(wp.sqrt(l1 * l2), a))
+        s = wp.max(wp.sqrt(l1 * l2), a)
+        if inv_jm > scalar(0.0):
+            trC = C[0, 0] + C[1, 1] + C[2, 2]
+            sh = shear(trC, mu, inv_jm)
+            hh = scalar(sh[0]) + scalar(2.0) * inv_jm * scalar(sh[2]) * trC
+            s = s * wp.sqrt(wp.max(scalar(1.0), (lam_p + mu * hh) / (lam_p + mu)))
+        wp.atomic_max(s_max, band[i], s)
 
     return {"nh_deformation": nh_deformation, "nh_force": nh_force, "nh_shape_pairs": nh_shape_pairs,
             "nh_stress": nh_stress, "nh_force_pairs": nh_force_pairs, "nh_energy": nh_energy,
