@@ -70,28 +70,30 @@ def test_a_non_monotone_sweep_reports_every_crossing():
 
 @pytest.mark.slow
 def test_run_error_bar_holds_a_finer_run(tmp_path):
-    # a resolution 4 / 5 / 6 ladder at V/Vc = 0.05: its F_m bar (finest value +- U) holds the
+    # a resolution 5 / 6 / 7 ladder at V/Vc = 0.05: its F_m bar (finest value +- U) holds the
     # resolution-10 run of the same scene and is at most 20 % of F_m; the ladder's files stay in a
-    # folder beside the main result, and a second call resumes them
+    # folder beside the main result, and a second call resumes them. (Resolution 4 is below the
+    # ladder: on the constraint ground its 268 particles land in rings that the 0.33 tau_c window
+    # leaves as 17 maxima, F_m 0.132 against 0.102 at 10, so a 4 / 5 / 6 bar is 26 % wide.)
     import json
     import subprocess
     from conftest import CLI
     base = [*CLI, "run", "scenes/hertz_low_speed.toml"]
-    p = subprocess.run([*base, "--error-bar", "--resolution", "4,5,6", "--workers", "2", "--out",
+    p = subprocess.run([*base, "--error-bar", "--resolution", "5,6,7", "--workers", "2", "--out",
                         str(tmp_path / "h.h5"), "--json"], capture_output=True, text=True)
     assert p.returncode == 0, p.stderr
     d = json.loads(p.stdout)
     b = d["error_bar"]["peak_force_nd"]
     assert set(d["error_bar"]) == {"peak_force_nd", "first_peak_time_nd", "contact_time_nd", "restitution",
                                    "late_hill_prominence"}
-    assert b["resolutions"] == [4, 5, 6] and b["uncertainty"] <= 0.2 * b["value"]
-    assert sorted(d["n_peaks_by_resolution"]) == ["4", "5", "6"] or sorted(d["n_peaks_by_resolution"]) == [4, 5, 6]
+    assert b["resolutions"] == [5, 6, 7] and b["uncertainty"] <= 0.2 * b["value"]
+    assert sorted(d["n_peaks_by_resolution"]) == ["5", "6", "7"] or sorted(d["n_peaks_by_resolution"]) == [5, 6, 7]
     assert len(list((tmp_path / "h_ladder").glob("*.h5"))) == 3
     q = subprocess.run([*base, "--set", "lattice.resolution=10", "--out", str(tmp_path / "r10.h5"), "--json"],
                        capture_output=True, text=True)
     fine = json.loads(q.stdout)["peak_force_nd"]
     assert abs(fine - b["value"]) <= b["uncertainty"]
-    again = json.loads(subprocess.run([*base, "--error-bar", "--resolution", "4,5,6", "--out", str(tmp_path / "h.h5"),
+    again = json.loads(subprocess.run([*base, "--error-bar", "--resolution", "5,6,7", "--out", str(tmp_path / "h.h5"),
                                        "--json"], capture_output=True, text=True).stdout)
     assert all(r["reused"] for r in again["runs"])
 

@@ -58,7 +58,7 @@ def test_units_and_counts_fail_loudly(args, needle):
     assert p.returncode == 2
     assert needle in p.stderr and "Traceback" not in p.stderr
     # one line from the package; argparse's own errors add its usage line
-    assert len([ln for ln in p.stderr.strip().splitlines() if "error" in ln]) == 1
+    assert len([ln for ln in p.stderr.strip().splitlines() if "error:" in ln]) == 1   # not the usage's --error-bar
 
 
 @pytest.mark.slow

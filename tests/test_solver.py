@@ -99,7 +99,10 @@ def test_only_the_terms_a_scene_needs():
 
 @pytest.mark.slow
 def test_spring_material_runs_and_conserves_energy():
-    r = simulate(make_scene(lattice__resolution=5, material__model="spring", impact__velocity_ratio=0.3))
+    # on the conservative barrier: the spring solid's own energy balance (the constraint ground
+    # takes the landings' energy and adds its one-step stops to the integration error)
+    r = simulate(make_scene(lattice__resolution=5, material__model="spring", impact__velocity_ratio=0.3,
+                            ground__contact="barrier"))
     E0 = 0.5 * r.scene.scales.mass * r.scene.velocity**2
     assert r.status == "completed"
     assert np.max(np.abs(r.total_energy - E0)) / E0 < 0.01
@@ -111,7 +114,7 @@ def test_friction_and_damping_dissipate():
     e_free = simulate(make_scene(**base)).summary()["restitution"]
     r_fric = simulate(make_scene(ground__friction=0.5, **base))
     r_visc = simulate(make_scene(material__viscosity=5.0, **base))
-    r_cdmp = simulate(make_scene(ground__damping=0.3, **base))
+    r_cdmp = simulate(make_scene(ground__damping=0.3, ground__contact="barrier", **base))   # the barrier's damping
     for r in (r_fric, r_visc, r_cdmp):
         assert r.status == "completed"
         E0 = 0.5 * r.scene.scales.mass * r.scene.velocity**2
@@ -146,8 +149,8 @@ def test_ground_stiffness_auto_is_the_rigid_floor_limit():
     # x4 changes the smoothed F(t) by 3.5 % L2 (shells, resolution 8, V/Vc = 0.8; 8-9 % on the
     # aligned cubic lattice), whereas a soft ground (1 E) adds a contact-layer mode (period ~7 h/Vc)
     # that changes it by 17 % (32 % with the old activation distance of h). Bars: 8 % and 12 %.
-    def curve(**kw):
-        return simulate(make_scene(impact__velocity_ratio=0.8, lattice__resolution=8, **kw))
+    def curve(**kw):     # the barrier ground, whose stiffness this is
+        return simulate(make_scene(impact__velocity_ratio=0.8, lattice__resolution=8, ground__contact="barrier", **kw))
     base = curve()
     k = base.scene.ground_stiffness
     assert k == pytest.approx(0.501 / (1.499 * 0.002), rel=1e-3)   # (1-nu)/((1+nu)(1-2nu))
@@ -238,7 +241,7 @@ def test_elastic_landings_on_the_barrier_ripple_inelastic_ones_on_the_constraint
         s, f = r.s - r.touch_time_nd, r.force_nd
         s2, f2 = analysis.smooth(s, f, 0.5)
         return analysis.ripple_rms(s, f), float(np.mean(f2[(s2 > 0.2) & (s2 < 2.0)]))
-    rb, mb = ripple(simulate(make_scene(impact__velocity_ratio=0.8, lattice__resolution=8)))
+    rb, mb = ripple(simulate(make_scene(impact__velocity_ratio=0.8, lattice__resolution=8, ground__contact="barrier")))
     rc, mc = ripple(simulate(make_scene(impact__velocity_ratio=0.8, lattice__resolution=8, ground__contact="constraint")))
     assert rc < 0.65 * rb
     assert mc == pytest.approx(mb, rel=0.01)
@@ -252,7 +255,7 @@ def test_lattice_rotation():
     # resolution 6, where the lattice ripple is 20-25 % rms of the peak; measured 11 %)
     def run(rot):
         return simulate(make_scene(impact__velocity_ratio=0.5, lattice__resolution=6, lattice__rotation=rot,
-                                   lattice__points="cubic"))
+                                   lattice__points="cubic", ground__contact="barrier"))   # as its studies ran
     base, quarter, generic = run([0, 0, 0]), run([0, 0, 90]), run([37, 23, 11])
     s0, f0 = base.smoothed_nd()
     s1, f1 = quarter.smoothed_nd()

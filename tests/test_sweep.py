@@ -37,8 +37,8 @@ def test_sweep_summary_and_resume(tmp_path):
     again = sweep.execute(SCENE, pts, tmp_path, "tiny", workers=1)
     assert all(r["reused"] for r in again)
     assert [r["peak_force_nd"] for r in again] == [r["peak_force_nd"] for r in rows]
-    # a file run from another scene (here another ground stiffness) is not taken for this one
-    other = sweep.execute(SCENE, pts[:1], tmp_path, "tiny", overrides=["ground.stiffness=2.0"], workers=1)
+    # a file run from another scene (here another Poisson ratio) is not taken for this one
+    other = sweep.execute(SCENE, pts[:1], tmp_path, "tiny", overrides=["ball.poissons_ratio=0.49"], workers=1)
     assert not other[0]["reused"]
     assert other[0]["peak_force_nd"] != rows[0]["peak_force_nd"]
     # a change of the analysis only (the peak bar) re-analyses the stored run instead of re-running it
