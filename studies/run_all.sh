@@ -30,6 +30,12 @@ critical_res16() { crit critical_res16 16 0.5,0.8,1.1,1.5; }
 critical_ladder() { log "critical ladder"  # V* with its discretisation error, the default ladder
   gelparticles sweep $S --find-critical --error-bar --workers 2 --out out/critical_ladder --json \
       > docs/data/critical_ladder.json; }
+critical_ladder_late_hill() { log "critical ladder, late-hill rule"  # the same, two peaks = a late hill >= 5 %
+  gelparticles sweep $S --find-critical --error-bar --rule late-hill --workers 1 --out out/critical_ladder_lh --json \
+      > docs/data/critical_ladder_late_hill.json; }
+pancake_v3() { log "pancake v3"  # the pancake at V/Vc = 3, resolution 12
+  gelparticles run $S --set impact.velocity_ratio=3.0 --set analysis.smoothing=0.33 --set lattice.resolution=12 \
+      --out out/pancake_v3_res12.h5 --overwrite --json > docs/data/pancake_v3_res12.json; }
 ladder() { log "ladder"  # does the default ladder's F_m bar hold the continuum?
   python studies/ladder_study.py --velocity-ratio 0.26,0.8,1.0,1.5,2.56 --ladder 12,16,20 --workers 2 \
       --json docs/data/ladder_study.json; }
@@ -92,7 +98,7 @@ cubic_contact() { log "contact"; studies/contact_study.sh
       --variant "lattice.resolution=8;ground.damping=0.3;$C" --variant "lattice.resolution=12;ground.damping=0.3;$C" \
       --variant "lattice.resolution=16;ground.damping=0.3;$C" --variant "lattice.resolution=16;$C" \
       --json docs/data/damping_study.json; }
-lane1() { critical_res12; critical_res16; critical_ladder; ladder; asymmetry; nu; conv; cubic_critical; log "lane1 done"; }
+lane1() { critical_res12; critical_res16; critical_ladder; critical_ladder_late_hill; ladder; pancake_v3; asymmetry; nu; conv; cubic_critical; log "lane1 done"; }
 lane2() { peaks_res12; figures; stability; measured_bound; horizons; late_hill; peaks_res24; continuum; cubic_orientation; cubic_contact; log "lane2 done"; }
 if [ $# -gt 0 ]; then
   for name in "$@"; do "$name"; done

@@ -243,3 +243,37 @@ def test_critical_ladder_says_where_it_finds_no_bracket(monkeypatch, tmp_path):
     monkeypatch.setattr(sweep, "execute", fake)
     out = sweep.critical_ladder("", [0.5, 0.8, 1.1, 1.5], tmp_path, "x", [6, 8], 0.025, width=0.04)
     assert out["open_at"] == 8 and out["critical_velocity_nd"] is None
+
+
+def test_the_highest_crossing_is_the_one_above_which_every_run_is_double(monkeypatch, tmp_path):
+    # a count with a false double window (0.86-0.90, as the first hill's ripple gives at resolution
+    # 12) below the real onset at 1.08: "lowest" bisects the window, "highest" the onset
+    def cls(v):
+        return "double" if (0.86 <= v <= 0.90 or v > 1.08) else "single"
+
+    def fake(text, pts, *a, **k):
+        return [{"velocity_nd": p["velocity_nd"], "classification": cls(p["velocity_nd"])} for p in pts]
+    monkeypatch.setattr(sweep, "execute", fake)
+    grid = [0.5, 0.8, 0.88, 1.0, 1.1, 1.5]      # 1.0: a single run between the window and the onset
+    lo = sweep.find_critical("", grid, tmp_path, "x", width=0.01)
+    hi = sweep.find_critical("", grid, tmp_path, "x", width=0.01, crossing="highest")
+    assert lo["bracket_nd"][0] <= 0.86 <= lo["bracket_nd"][1] and lo["crossing"] == "lowest"
+    assert hi["bracket_nd"][0] <= 1.08 < hi["bracket_nd"][1] and hi["crossing"] == "highest"
+    assert not lo["monotone_in_velocity"] and len(hi["crossings_nd"]) == 3
+    with pytest.raises(ValueError):
+        sweep.find_critical("", grid, tmp_path, "x", crossing="middle")
+
+
+def test_the_late_hill_rule_ignores_the_first_hills_maxima(monkeypatch, tmp_path):
+    # rule "late-hill": two peaks where the late hill is >= 5 % of max F deep, whatever the 5 % rule
+    # counts on the first hill (a false "double" window at 0.86-0.90 here); the bisection finds the
+    # late hill's 5 % depth, 0.05 at V/Vc = 1.1 for a depth growing as 0.5 (V - 1)
+    def fake(text, pts, *a, **k):
+        return [{"velocity_nd": p["velocity_nd"], "late_hill_prominence": max(0.0, 0.5 * (p["velocity_nd"] - 1.0)),
+                 "classification": "double" if 0.86 <= p["velocity_nd"] <= 0.90 else "single"} for p in pts]
+    monkeypatch.setattr(sweep, "execute", fake)
+    out = sweep.find_critical("", [0.5, 0.88, 1.0, 1.5], tmp_path, "x", width=0.01, rule="late-hill")
+    lo, hi = out["bracket_nd"]
+    assert lo <= 1.1 <= hi and hi - lo <= 0.01 and out["rule"] == "late-hill" and out["monotone_in_velocity"]
+    with pytest.raises(ValueError):
+        sweep.find_critical("", [0.5, 1.5], tmp_path, "x", rule="dips")
