@@ -63,13 +63,16 @@ RELIABLE_RESOLUTION = 12
 #: V/Vc range in which resolution 12 gives the continuum's F(t) and single peak -> "converged": at
 #: 0.26 F(t) within 2.1 % L2 of the finite-element solution and F_m within 0.3 % of it
 #: (docs/data/variants_v0.26.json, row "constraint"); at 0.05 F_m within 1 % of the Q2/P1 solution
-#: (docs/data/q2p1_study.json against docs/data/figures.json); one peak at resolutions 12 and 24
-#: throughout (docs/data/peaks_res12_sweep.json, peaks_res24_sweep.json)
+#: (0.2 %: docs/data/q2p1_study.json against docs/data/figures.json); one peak at resolutions 12
+#: and 24 at 0.2 (docs/data/peaks_res12_sweep.json, peaks_constraint_res24_sweep.json) and at every
+#: speed of the Fig. 3 sweep up to 0.3 (figures.json)
 CONVERGED_VELOCITY_ND = (0.05, 0.3)
-#: V/Vc up to which the studies ran (peak table 0.2-2.0: docs/data/peaks_res12_sweep.json)
+#: V/Vc up to which the studies ran (peak table 0.2-2.0 at resolutions 12 and 24:
+#: docs/data/peaks_res12_sweep.json, peaks_constraint_res24_sweep.json)
 STUDIED_VELOCITY_ND = 2.0
-#: late-hill depth (fraction of max F) above which both resolutions 12 and 24 show the second hill
-#: (docs/data/late_hill.json)
+#: late-hill depth (fraction of max F) above which both resolutions 12 and 24 show the second hill:
+#: from V/Vc = 1.1-1.12 up both are >= 5 %, below it both <= 3.4 % (docs/data/peaks_res12_sweep.json,
+#: critical_res12.json, peaks_res24_sweep.json, peaks_constraint_res24_sweep.json)
 ROBUST_LATE_HILL = 0.05
 
 

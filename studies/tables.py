@@ -316,45 +316,29 @@ def variants_table(d):
 
 
 def peaks():
-    """The 5 % rule's verdict and the rule-free late-hill depth at resolution 12 against 24."""
-    a, b = load("peaks_res12_sweep.json"), load("peaks_res24_sweep.json")
-    if not a:
+    """The 5 % rule's verdict, the rule-free late-hill depth, F_m and the ground's loss on the default
+    ground at resolutions 12, 16 and 24 (every recorded run of the default at those resolutions)."""
+    cols = {12: ["peaks_res12_sweep.json", "critical_res12.json"], 16: ["critical_res16.json"],
+            24: ["peaks_res24_sweep.json", "peaks_constraint_res24_sweep.json"]}
+    by = {}
+    for res, names in cols.items():
+        for n in names:
+            for r in (load(n) or {}).get("runs", []):
+                by.setdefault(res, {}).setdefault(round(r["velocity_nd"], 4), r)
+    if not by:
         return
-    fine = {round(r["velocity_nd"], 6): r for r in (b or {}).get("runs", [])}
-    coarse = {round(r["velocity_nd"], 6): r for r in a["runs"]}
-    crit = load("critical_res12.json")
-    for r in (crit or {}).get("runs", []):
-        coarse.setdefault(round(r["velocity_nd"], 6), r)
 
     def cells(r):
         if r is None:
-            return "— | — | — | —"
-        return (f"{r['classification']} | {r['n_peaks']} | {', '.join(f'{x:.2f}' for x in r['peak_times_nd'])} | "
-                f"{r['late_hill_prominence']:.3f}")
-    print("| V/Vc | res 12: class | peaks | peak times t/tau_c | late-hill depth | res 24: class | peaks | "
-          "peak times t/tau_c | late-hill depth |")
-    print("|---|---|---|---|---|---|---|---|---|")
-    for v in sorted(set(coarse) | set(fine)):
-        print(f"| {v:.4g} | {cells(coarse.get(v))} | {cells(fine.get(v))} |")
-
-
-def peaks_constraint():
-    """The same with ground.contact = constraint, with its energy loss and first peak."""
-    a, b = load("peaks_constraint_res12_sweep.json"), load("peaks_constraint_res24_sweep.json")
-    if not a:
-        return
-    fine = {round(r["velocity_nd"], 6): r for r in (b or {}).get("runs", [])}
-    print("| V/Vc | res 12: class | peaks | peak times t/tau_c | F_m/Fc | energy lost | res 24: class | peaks | "
-          "peak times t/tau_c | F_m/Fc | energy lost |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|")
-
-    def cells(r):
-        if r is None:
-            return "— | — | — | — | —"
-        return (f"{r['classification']} | {r['n_peaks']} | {', '.join(f'{x:.2f}' for x in r['peak_times_nd'])} | "
-                f"{r['peak_force_nd']:.3g} | {100 * r.get('energy_dissipated_fraction', r['energy_error']):.1f} % ")
-    for r in sorted(a["runs"], key=lambda r: r["velocity_nd"]):
-        print(f"| {r['velocity_nd']:.3g} | {cells(r)}| {cells(fine.get(round(r['velocity_nd'], 6)))}|")
+            return "— | — | —"
+        return (f"{r['n_peaks']} ({r['classification']}) | {r['late_hill_prominence']:.3f} | "
+                f"{r['peak_force_nd']:.3g}, " + (f"{100 * r['energy_dissipated_fraction']:.1f} %"
+                                                 if r.get("energy_dissipated_fraction") is not None else "—"))
+    res = sorted(by)
+    print("| V/Vc | " + " | ".join(f"res {x}: peaks (class) | late hill | F_m/Fc, energy taken" for x in res) + " |")
+    print("|---|" + "---|---|---|" * len(res))
+    for v in sorted(set().union(*[set(by[x]) for x in res])):
+        print(f"| {v:.4g} | " + " | ".join(cells(by[x].get(v)) for x in res) + " |")
 
 
 def callgrind():
@@ -438,11 +422,12 @@ def ladder_study():
               + f" | {r['wall_s']:.0f} |")
 
 
-def critical_ladder():
+def critical_ladder(name="critical_ladder.json"):
     """V* with its discretisation error (sweep --find-critical --error-bar)."""
-    d = load("critical_ladder.json")
+    d = load(name)
     if not d:
         return
+    print(f"`{name}` (rule: {d.get('rule')}):\n")
     cv = d.get("critical_velocity_nd")
     if cv is not None:
         order = f", observed order {d['observed_order']:.2g}" if d.get("observed_order") is not None else ""
@@ -461,6 +446,35 @@ def critical_ladder():
               + (f"{br[0]:.3f}-{br[1]:.3f}" if br else "—") + f" | {n} | "
               + ("; ".join(f"{a:.3f}-{c:.3f}" for a, c in b.get("crossings_nd", [])) or "—")
               + f" | {'yes' if b.get('monotone_in_velocity') else 'no'} |")
+
+
+def pancake_v3():
+    """The run at V/Vc = 3, resolution 12, against the affine model."""
+    d = load("pancake_v3_res12.json")
+    if not d:
+        return
+    from gelparticles.reduced import affine_impact
+    a = affine_impact(d["velocity_nd"])
+    pf = d["peak_forces_nd"]
+    ratio = f"{pf[-1] / pf[0]:.2f}" if len(pf) >= 2 else "—"
+    print("| | F_m/Fc | second / first peak | alpha_min | peaks | energy taken | status |")
+    print("|---|---|---|---|---|---|---|")
+    print(f"| simulation, resolution {d['resolution']} | {d['peak_force_nd']:.3g} | {ratio} | {d['alpha_min']:.3f} | "
+          f"{d['n_peaks']} | {100 * d.get('energy_dissipated_fraction', 0.0):.1f} % | {d['status']} |")
+    print(f"| affine model | {a.peak_force_nd:.3g} | 1 (symmetric) | {float(min(a.alpha)):.3f} | 2 | — | — |")
+
+
+def shipped():
+    """The four Fig. 2 scenes as shipped, and Fig. 2(c) by resolution."""
+    d = load("shipped_scenes.json")
+    if not d:
+        return
+    print("| scene | resolution | V/Vc | peaks | class | peak forces F/Fc | late hill | reliability | energy taken |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for r in d["rows"] + d.get("fig2c_by_resolution", []):
+        print(f"| {r['scene']} | {r['resolution']} | {r['velocity_nd']:.3g} | {r['n_peaks']} | {r['classification']} | "
+              f"{', '.join(f'{x:.3g}' for x in r['peak_forces_nd'])} | {r['late_hill_prominence']:.3f} | "
+              f"{r['reliability']} | " + (f"{100 * r['energy_dissipated_fraction']:.1f} %" if r.get("energy_dissipated_fraction") is not None else "—") + " |")
 
 
 def measured_trace():
@@ -596,10 +610,11 @@ if __name__ == "__main__":
                       ("critical", lambda: [critical(n) for n in sorted(os.listdir(D)) if n.startswith("critical_")]),
                       ("late_hill", late_hill), ("figures", figures), ("asymmetry", asymmetry),
                       ("continuum", continuum), ("contact_layer", contact_layer), ("variants", variants),
-                      ("peaks", peaks), ("peaks_constraint", peaks_constraint), ("tta", tta), ("callgrind", callgrind),
+                      ("peaks", peaks), ("tta", tta), ("callgrind", callgrind),
                       ("fe_first_peak", fe_first_peak), ("pancake_round", pancake_round),
                       ("layer_stiffness", layer_stiffness), ("headline", headline),
                       ("measured_trace", measured_trace), ("ladder_study", ladder_study),
-                      ("critical_ladder", critical_ladder)):
+                      ("pancake_v3", pancake_v3), ("shipped", shipped),
+                      ("critical_ladder", lambda: (critical_ladder(), print(), critical_ladder("critical_ladder_late_hill.json")))):
         print(f"\n<!-- {title} -->")
         fn()
