@@ -515,15 +515,19 @@ def headline():
     """The README's headline table: every figure read from docs/data, each row with its source."""
     print("| result | figure | source (docs/data, command) |")
     print("|---|---|---|")
-    lad = load("critical_ladder.json")
+    ladders = [(n, load(n), cmd) for n, cmd in (("critical_ladder.json", "critical_ladder"),
+                                                 ("critical_ladder_late_hill.json", "critical_ladder_late_hill"))]
+    ladders = [(n, d, cmd) for n, d, cmd in ladders if d]
+    for n, lad, cmd in ladders:
+        by = "; ".join(f"{b['critical_velocity_nd']:.3f} at {r}" if b.get("critical_velocity_nd") is not None
+                       else f"none at {r}" for r, b in lad["by_resolution"].items())
+        head = (f"{lad['critical_velocity_nd']:.3f} +- {lad['critical_velocity_uncertainty_nd']:.3f}"
+                if lad.get("critical_velocity_nd") is not None else f"not bracketed at resolution {lad.get('open_at')}")
+        print(f"| transition V*/Vc with its discretisation error (two peaks: {lad['rule']}) | {head} "
+              f"({lad['reliability']}; by resolution: {by}); affine model 0.65, experiment "
+              f"{EXPERIMENT_CROSSOVER_ND[0]}-{EXPERIMENT_CROSSOVER_ND[1]} | {n}: `bash studies/run_all.sh {cmd}` |")
     c12 = load("critical_res12.json")
-    if lad and lad.get("critical_velocity_nd") is not None:
-        by = "; ".join(f"{b['critical_velocity_nd']:.3f} at {r}" for r, b in lad["by_resolution"].items())
-        print(f"| transition V*/Vc (5 % rule), with its discretisation error | {lad['critical_velocity_nd']:.3f} +- "
-              f"{lad['critical_velocity_uncertainty_nd']:.3f} ({lad['reliability']}; by resolution: {by}); "
-              f"affine model 0.65, experiment {EXPERIMENT_CROSSOVER_ND[0]}-{EXPERIMENT_CROSSOVER_ND[1]} | "
-              "critical_ladder.json: `bash studies/run_all.sh critical_ladder` |")
-    elif c12:
+    if not ladders and c12:
         print(f"| transition V*/Vc (5 % rule, bisection at resolution 12) | {c12['critical_velocity_nd']:.3f} +- "
               f"{c12['critical_velocity_uncertainty_nd']:.3f}, the bisection bracket alone (affine model 0.65, "
               f"experiment {EXPERIMENT_CROSSOVER_ND[0]}-{EXPERIMENT_CROSSOVER_ND[1]}) | critical_res12.json: "
