@@ -69,7 +69,7 @@ conv() { log "conv 0.3"; gelparticles convergence $S --resolution 8,12,16,20 --s
       --json --plot docs/convergence_v0.3.png > docs/data/convergence_v0.3.json
   log "conv 1.5"; gelparticles convergence $S --resolution 8,12,16,20 --set impact.velocity_ratio=1.5 --workers 1 \
       --json --plot docs/convergence_v1.5.png > docs/data/convergence_v1.5.json; }
-horizons() { log "horizons"; gelparticles convergence $S --resolution 8,10,12,16 --horizon 2.0,2.5 --material neo-hookean,spring \
+horizons() { log "horizons"; gelparticles convergence $S --resolution 8,10,12,16 --horizon 2.0,1.75 --material neo-hookean,spring \
       --set impact.velocity_ratio=0.3 --workers 1 --json --plot docs/convergence_horizon_material_v0.3.png \
       > docs/data/convergence_horizon_material_v0.3.json; }
 late_hill() {
