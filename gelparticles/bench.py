@@ -174,13 +174,15 @@ def profile_case(resolution: int, repeats: int = 5, calls: int = 20, bond_loop: 
             "outside_share": max(0.0, 1.0 - parts / step_s)}
 
 
-def time_to_answer(workers: int | None = None, error_bar: bool = True, ladder: str | None = None) -> dict:
+def time_to_answer(workers: int | None = None, error_bar: bool = True, ladder: str | None = None,
+                   rule: str = "late-hill") -> dict:
     """What a physicist waits for, with ``workers`` processes (default: every core), each answer
     with its error bar, every run made afresh (a temporary folder, no reuse):
     (a) ``run --error-bar`` at V/Vc = 1.5 (A10B4, defaults, the default ladder): wall time and the
         F_m bar (its half-width, absolute and as a fraction of F_m);
-    (b) ``sweep --find-critical --error-bar`` (A10B4, defaults, the default ladder, from V/Vc =
-        0.5, 0.8, 1.1, 1.5, brackets <= 0.04 wide): wall time and V* +- u.
+    (b) ``sweep --find-critical --error-bar --rule RULE`` (A10B4, defaults, the default ladder, from
+        V/Vc = 0.5, 0.8, 1.1, 1.5, brackets <= 0.04 wide): wall time and V* +- u; by default the
+        late-hill rule, the one the resolutions agree on (docs/reproducing.md).
     ``error_bar=False`` skips (a)."""
     from .errorbar import CRITICAL_GRID_ND, DEFAULT_LADDER
     workers = int(workers or os.cpu_count() or 1)
@@ -202,9 +204,9 @@ def time_to_answer(workers: int | None = None, error_bar: bool = True, ladder: s
                         "n_peaks_by_resolution": lad["n_peaks_by_resolution"]})
         t0 = time.perf_counter()
         c = sweep.critical_ladder(text, list(CRITICAL_GRID_ND), Path(d) / "critical", "tta", rungs,
-                                  Scene.from_toml_text(text).ball.radius, workers=workers, width=0.04)
+                                  Scene.from_toml_text(text).ball.radius, workers=workers, width=0.04, rule=rule)
         out["critical_velocity_wall_s"] = time.perf_counter() - t0
-    out.update({"critical_velocity_nd": c["critical_velocity_nd"],
+    out.update({"critical_velocity_rule": c["rule"], "critical_velocity_nd": c["critical_velocity_nd"],
                 "critical_velocity_uncertainty_nd": c["critical_velocity_uncertainty_nd"],
                 "critical_velocity_extrapolated_nd": c["extrapolated_nd"],
                 "critical_velocity_by_resolution": {r: b["critical_velocity_nd"] for r, b in c["by_resolution"].items()},

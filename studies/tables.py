@@ -148,7 +148,8 @@ def tta():
               + ", ".join(f"{n} at {r}" for r, n in d["n_peaks_by_resolution"].items()) + ") |")
     cv = d["critical_velocity_nd"]
     by = ", ".join(f"{float(v):.3f} at {r}" for r, v in d["critical_velocity_by_resolution"].items() if v is not None)
-    print(f"| (b) `sweep --find-critical --error-bar`, resolutions {rungs}, {d['critical_velocity_runs']} runs, "
+    print(f"| (b) `sweep --find-critical --error-bar` ({d.get('critical_velocity_rule', '')}), resolutions {rungs}, "
+          f"{d['critical_velocity_runs']} runs, "
           f"{d['workers']} workers | {d['critical_velocity_wall_s']:.0f} | "
           + (f"V*/Vc {cv:.3f} +- {d['critical_velocity_uncertainty_nd']:.3f} (extrapolated "
              f"{d['critical_velocity_extrapolated_nd']:.3f}; {by})" if cv is not None

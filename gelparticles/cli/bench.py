@@ -11,7 +11,7 @@ def cmd_bench(args) -> int:
     if args.workers is not None and args.workers < 1:
         raise CLIError(f"--workers {args.workers}: must be >= 1")
     if args.time_to_answer:
-        out = time_to_answer(args.workers, error_bar=not args.skip_converged, ladder=args.ladder)
+        out = time_to_answer(args.workers, error_bar=not args.skip_converged, ladder=args.ladder, rule=args.rule)
         if args.json:
             print(jsonout.dumps(out))
             return 0
@@ -24,7 +24,8 @@ def cmd_bench(args) -> int:
         else:
             print("(a) run --error-bar: skipped")
         cv = out["critical_velocity_nd"]
-        print(f"(b) sweep --find-critical --error-bar, resolutions {rungs} ({out['critical_velocity_runs']} runs, "
+        print(f"(b) sweep --find-critical --error-bar --rule {args.rule}, resolutions {rungs} "
+              f"({out['critical_velocity_runs']} runs, "
               f"{out['workers']} workers): {out['critical_velocity_wall_s']:.1f} s -> "
               + (f"V*/Vc {cv:.3f} +- {out['critical_velocity_uncertainty_nd']:.3f}" if cv
                  else f"not bracketed at resolution {out['critical_velocity_open_at']}"))
@@ -79,6 +80,8 @@ def add_parser(sub):
                     help="wall time of (a) one converged run at V/Vc = 1.5 and (b) the V*/Vc bisection")
     bn.add_argument("--skip-converged", action="store_true",
                     help="with --time-to-answer: time (b), the V* ladder, only")
+    bn.add_argument("--rule", choices=["peaks", "late-hill"], default="late-hill",
+                    help="with --time-to-answer: the rule of (b) (default late-hill)")
     bn.add_argument("--ladder", metavar="R1,R2,...",
                     help="with --time-to-answer: the resolution ladder (default that of run --error-bar)")
     bn.add_argument("--workers", type=_workers, help="with --time-to-answer: processes (default: every core)")
