@@ -130,7 +130,9 @@ def main(argv=None):
             fe = None
             if fe_curve is not None:
                 fe = {"velocity_nd": 0.8, "cells": 32, **json.loads(str(np.load(fe_path)["summary"]))}
-            Path(a.json).write_text(json.dumps({"command": "python studies/pancake_round.py " + " ".join(argv or sys.argv[1:]),
+            Path(a.json).write_text(json.dumps({"command": f"python studies/pancake_round.py --workers 2 --json {a.json} "
+                                                           "(every ground; --grounds NAME re-runs those, keeping "
+                                                           "the others' rows)",
                                                 "fe_reference_v0.8": fe, "rows": rows}, indent=1))
 
 

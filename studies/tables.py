@@ -558,9 +558,10 @@ def headline():
                   f"{100 * c['l2_to_fe']:.1f} % L2; V/Vc = 0.8, resolution " + " / ".join(map(str, res)) + ": "
                   + " / ".join(f"{100 * at08[r]['l2_to_fe']:.1f}" for r in res) + " % L2 in "
                   + " / ".join(f"{at08[r]['wall_s']:.0f}" for r in res) + " s a run | variants_v0.26.json, "
-                  f"pancake_round.json: `{pr['command']}` |")
+                  "pancake_round.json: `python studies/pancake_round.py --workers 2 --json docs/data/pancake_round.json` |")
             bar = {r["resolution"]: r for r in pr["rows"] if r["ground"] == "barrier" and r["velocity_nd"] == 1.0}
-            print(f"| first peak at V/Vc = 1.0 against the continuum (FE, {rows[0].get('reference_first_peak_nd', 3.575)} Fc "
+            ref10 = at10[min(at10)].get("reference_first_peak_nd")
+            print(f"| first peak at V/Vc = 1.0 against the continuum (FE, {ref10:.3f} Fc "
                   "at V/Vc = 1.0, mesh-converged to 0.3 %) | resolution " + " / ".join(map(str, sorted(at10))) + ": "
                   + " / ".join(f"{100 * at10[r]['first_peak_error']:+.1f}" for r in sorted(at10)) + " % (barrier "
                   + " / ".join(f"{100 * bar[r]['first_peak_error']:+.1f}" for r in sorted(bar)) + " %), the "
@@ -612,7 +613,7 @@ if __name__ == "__main__":
     for title, fn in (("convergence", lambda: (convergence("convergence_v0.3.json"), convergence("convergence_v1.5.json"),
                                                convergence("convergence_horizon_material_v0.3.json"))),
                       ("nu", nu_study), ("stability", stability), ("stability_compare", stability_compare), ("bench", bench), ("contact", contact), ("orientation", orientation),
-                      ("critical", lambda: [critical(n) for n in sorted(os.listdir(D)) if n.startswith("critical_")]),
+                      ("critical", lambda: [critical(n) for n in sorted(os.listdir(D)) if n.startswith("critical_") and "ladder" not in n]),
                       ("late_hill", late_hill), ("figures", figures), ("asymmetry", asymmetry),
                       ("continuum", continuum), ("contact_layer", contact_layer), ("variants", variants),
                       ("peaks", peaks), ("tta", tta), ("callgrind", callgrind),
