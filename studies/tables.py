@@ -135,25 +135,23 @@ def bench():
 
 
 def tta():
+    """What an answer with its bar costs (bench --time-to-answer): the wall time and the bar's width
+    (the values themselves are the studies' on the other pages: one value per quantity)."""
     d = load("time_to_answer.json")
     if not d or "ladder" not in d:
         return
     rungs = ", ".join(str(r) for r in d["ladder"])
-    print("| | wall [s] | answer |")
+    print("| | wall [s] | width of the answer's bar |")
     print("|---|---|---|")
     if d.get("error_bar_wall_s") is not None:
         print(f"| (a) `run --error-bar`, V/Vc = 1.5, resolutions {rungs} | {d['error_bar_wall_s']:.0f} | "
-              f"F_m {d['peak_force_nd']:.3f} +- {d['peak_force_uncertainty_nd']:.3f} Fc "
-              f"({100 * d['peak_force_uncertainty_fraction']:.1f} %, {d['peak_force_trend']}; peaks "
-              + ", ".join(f"{n} at {r}" for r, n in d["n_peaks_by_resolution"].items()) + ") |")
-    cv = d["critical_velocity_nd"]
-    by = ", ".join(f"{float(v):.3f} at {r}" for r, v in d["critical_velocity_by_resolution"].items() if v is not None)
+              f"F_m +- {d['peak_force_uncertainty_nd']:.2f} Fc ({100 * d['peak_force_uncertainty_fraction']:.1f} %, "
+              f"{d['peak_force_trend']}) |")
+    u = d["critical_velocity_uncertainty_nd"]
     print(f"| (b) `sweep --find-critical --error-bar` ({d.get('critical_velocity_rule', '')}), resolutions {rungs}, "
-          f"{d['critical_velocity_runs']} runs, "
-          f"{d['workers']} workers | {d['critical_velocity_wall_s']:.0f} | "
-          + (f"V*/Vc {cv:.3f} +- {d['critical_velocity_uncertainty_nd']:.3f} (extrapolated "
-             f"{d['critical_velocity_extrapolated_nd']:.3f}; {by})" if cv is not None
-             else f"not bracketed at resolution {d['critical_velocity_open_at']} ({by})") + " |")
+          f"{d['critical_velocity_runs']} runs | {d['critical_velocity_wall_s']:.0f} | "
+          + (f"V*/Vc +- {u:.3f}" if u is not None else f"not bracketed at resolution {d['critical_velocity_open_at']}")
+          + " |")
 
 
 def contact():
@@ -587,12 +585,12 @@ def headline():
     t = load("time_to_answer.json")
     if t and "ladder" in t:
         rungs = ", ".join(str(r) for r in t["ladder"])
+        u = t["critical_velocity_uncertainty_nd"]
         print(f"| time to an answer with its error bar ({t['workers']} cores, resolutions {rungs}) | "
-              + (f"F_m at V/Vc = 1.5: {t['peak_force_nd']:.2f} +- {t['peak_force_uncertainty_nd']:.2f} Fc in "
+              + (f"F_m at V/Vc = 1.5 with a +-{100 * t['peak_force_uncertainty_fraction']:.0f} % bar in "
                  f"{t['error_bar_wall_s']:.0f} s; " if t.get("error_bar_wall_s") else "")
-              + (f"V*/Vc {t['critical_velocity_nd']:.3f} +- {t['critical_velocity_uncertainty_nd']:.3f} in "
-                 f"{t['critical_velocity_wall_s'] / 60:.0f} min" if t["critical_velocity_nd"] is not None else
-                 f"V*/Vc not bracketed at resolution {t['critical_velocity_open_at']}")
+              + (f"V*/Vc (late-hill rule) with a +-{u:.2f} bar in {t['critical_velocity_wall_s'] / 60:.1f} min"
+                 if u is not None else f"V*/Vc not bracketed at resolution {t['critical_velocity_open_at']}")
               + " | time_to_answer.json: `gelparticles bench --time-to-answer --json` |")
     mb = load("measured_bound_c16_v1.5.json")
     fail = load("measured_bound_c14_v0.88.json")
