@@ -2,14 +2,15 @@
 affine model and the experiment.
 
     python studies/transition_map.py scenes/fig2c_A10B4_3.0ms.toml --factor ground.friction=0,0.1,0.3,0.5,1.0 \
-        [--set KEY=VALUE ...] [--resolution 12 | --error-bar [--ladder 12,16,20]] [--bracket 0.04] \
+        [--set KEY=VALUE ...] [--resolution 12 | --error-bar [--ladder 12,16,20]] [--rule late-hill] [--bracket 0.04] \
         [--workers 2] [--scheduler ADDRESS] [--out out/map] --json docs/data/map_friction.json \
         [--plot docs/figures/map_friction.png]
 
 For each value of the factor (a scene key and a comma list of TOML values) the script runs
 `sweep --find-critical` (one resolution) or `sweep --find-critical --error-bar` (the ladder) in its
 own folder under ``--out`` (resumable: every run file is reused; on a Dask cluster with
-``--scheduler``), from V/Vc = 0.5, 0.8, 1.1, 1.5, each bracket at most ``--bracket`` wide. Rows:
+``--scheduler``), from V/Vc = 0.5, 0.8, 1.1, 1.5, each bracket at most ``--bracket`` wide, two
+peaks by ``--rule`` (default the late-hill rule, which the resolutions agree on). Rows:
 the value, V*/Vc +- u, the reliability, every crossing, runs, and the dissipation each value's runs
 report (the ground's `energy_dissipated_fraction`, so a dissipative factor's loss is not confused
 with the constraint ground's own). The figure: V*/Vc +- u against the factor, with the first value's
@@ -44,6 +45,8 @@ def main(argv=None):
     p.add_argument("--error-bar", action="store_true", help="bisect on the ladder, V* with its discretisation error")
     p.add_argument("--ladder", default=None, help="with --error-bar (default that of run --error-bar)")
     p.add_argument("--bracket", type=float, default=0.04)
+    p.add_argument("--rule", choices=["peaks", "late-hill"], default="late-hill",
+                   help="what counts as two peaks (sweep --find-critical --rule; default late-hill)")
     p.add_argument("--workers", type=int, default=2)
     p.add_argument("--scheduler", default=None)
     p.add_argument("--out", default=str(ROOT / "out" / "map"))
@@ -75,12 +78,12 @@ def main(argv=None):
             rungs = [int(r) for r in (a.ladder or DEFAULT_LADDER).split(",")]
             radius = Scene.from_toml_text(text, over).ball.radius
             c = sweep.critical_ladder(text, list(CRITICAL_GRID_ND), folder, name, rungs, radius, over, a.workers,
-                                      a.scheduler, width=a.bracket)
+                                      a.scheduler, width=a.bracket, rule=a.rule)
             crossings = c["crossings_by_resolution"]
         else:
             over = over + [f"lattice.resolution={a.resolution}"]
             c = sweep.find_critical(text, list(CRITICAL_GRID_ND), folder, name, over, a.workers, a.scheduler,
-                                    width=a.bracket)
+                                    width=a.bracket, rule=a.rule)
             crossings = {a.resolution: c["crossings_nd"]}
         runs = c["runs"]
         reused = sum(1 for r in runs if str(r.get("reused")) in ("True", "1", "true"))
@@ -98,7 +101,7 @@ def main(argv=None):
                                                    "runs", "wall_s")}), flush=True)
         Path(a.json).write_text(json.dumps({
             "command": "python studies/transition_map.py " + " ".join(argv or sys.argv[1:]),
-            "factor": key, "overrides": a.set, "resolution": None if a.error_bar else a.resolution,
+            "factor": key, "overrides": a.set, "rule": a.rule, "resolution": None if a.error_bar else a.resolution,
             "ladder": (a.ladder or DEFAULT_LADDER) if a.error_bar else None, "bracket": a.bracket,
             "affine_critical_velocity_nd": critical_state().velocity_nd,
             "wall_s": time.perf_counter() - t_all, "rows": rows}, indent=1))
