@@ -273,45 +273,31 @@ def _has_two(row, rule: str = "peaks") -> bool:
     return row.get("classification") == "double"
 
 
-#: which change of the verdict ``find_critical`` bisects where there are several: ``lowest``, the
-#: lowest double run and the run below it; ``highest``, the highest run that is not double and the
-#: run above it (double from there up, on the speeds run)
-CROSSINGS = ("lowest", "highest")
-
-
 def find_critical(scene_text: str, velocities, out_dir: Path, scene_name: str, overrides=(), workers=1,
                   scheduler=None, refine: int = 4, progress=False, base_point=None,
-                  width: float | None = None, on_row=None, crossing: str = "lowest", rule: str = "peaks") -> dict:
+                  width: float | None = None, on_row=None, rule: str = "peaks") -> dict:
     """Sweep ``velocities``, then bisect (geometric midpoints, ``workers`` points per round) the
-    bracket between the lowest ``double`` run and the run just below it (``crossing = "highest"``:
-    the highest run that is not double and the run just above it): ``refine`` rounds, or, with
-    ``width``, as many rounds as it takes to narrow the bracket to ``width`` (V/Vc).
+    bracket between the lowest two-peaked run (by ``rule``, RULES) and the run just below it:
+    ``refine`` rounds, or, with ``width``, as many rounds as it takes to narrow the bracket to
+    ``width`` (V/Vc).
 
     Returns {"critical_velocity_nd", "critical_velocity_uncertainty_nd", "shoulder_velocity_nd",
     "bracket_nd", "runs"}; the critical velocity is the centre of the final bracket and its
     uncertainty half the bracket's width. If no run is double, or the lowest is, the bracket is open
     and the critical velocity is None."""
+    if rule not in RULES:
+        raise ValueError(f"rule = {rule!r}: choose from {RULES}")
     base_point = base_point or {}
     pts = [dict(base_point, velocity_nd=float(v)) for v in sorted(velocities)]
     rows = execute(scene_text, pts, out_dir, scene_name, overrides, workers, scheduler, progress, on_row)
-
-    if crossing not in CROSSINGS:
-        raise ValueError(f"crossing = {crossing!r}: choose from {CROSSINGS}")
-    if rule not in RULES:
-        raise ValueError(f"rule = {rule!r}: choose from {RULES}")
 
     def two(r):
         return _has_two(r, rule)
 
     def bracket(rs):
         rs = sorted(rs, key=lambda r: r["velocity_nd"])
-        pairs = list(zip(rs[:-1], rs[1:]))
-        if crossing == "highest":
-            pairs = pairs[::-1]
-        for lo, hi in pairs:
+        for lo, hi in zip(rs[:-1], rs[1:]):
             if not two(lo) and two(hi):
-                if crossing == "highest" and not all(two(r) for r in rs if r["velocity_nd"] > hi["velocity_nd"]):
-                    return None
                 return lo["velocity_nd"], hi["velocity_nd"]
         return None
 
@@ -332,7 +318,7 @@ def find_critical(scene_text: str, velocities, out_dir: Path, scene_name: str, o
     shoulders = [r["velocity_nd"] for r in rows if r.get("classification") == "shoulder"]
     out = {"critical_velocity_nd": None, "critical_velocity_uncertainty_nd": None,
            "shoulder_velocity_nd": min(shoulders) if shoulders else None, "bracket_nd": list(br) if br else None,
-           "crossing": crossing, "runs": rows}
+           "runs": rows}
     if br:
         out["critical_velocity_nd"] = 0.5 * (br[0] + br[1])
         out["critical_velocity_uncertainty_nd"] = 0.5 * (br[1] - br[0])
@@ -354,7 +340,7 @@ SEED_TRIES = 4
 
 def critical_ladder(scene_text: str, velocities, out_dir: Path, scene_name: str, resolutions, radius: float,
                     overrides=(), workers=1, scheduler=None, width: float = 0.04, progress=False,
-                    base_point=None, on_row=None, crossing: str = "lowest", rule: str = "peaks") -> dict:
+                    base_point=None, on_row=None, rule: str = "peaks") -> dict:
     """V*/Vc with its discretisation error: ``find_critical`` at each resolution of the ladder
     (coarsest first, in ``out_dir/res<N>``; the coarsest from ``velocities``, each finer one from
     SEED_HALF_WIDTH either side of the coarser V*, widened until it brackets), every bracket at most
@@ -376,19 +362,15 @@ def critical_ladder(scene_text: str, velocities, out_dir: Path, scene_name: str,
         point = dict(base_point, resolution=r)
         if v_prev is None:
             out = find_critical(scene_text, velocities, sub, scene_name, overrides, workers, scheduler,
-                                progress=progress, base_point=point, width=width, on_row=on_row, crossing=crossing,
-                                rule=rule)
+                                progress=progress, base_point=point, width=width, on_row=on_row, rule=rule)
         else:
             out = None
             for k in range(1, SEED_TRIES + 1):
                 half = SEED_HALF_WIDTH * k
                 seeds = sorted({round(v_prev - half, 6), round(v_prev + half, 6)}
                                | {round(r0["velocity_nd"], 6) for r0 in (out or {}).get("runs", [])})
-                if crossing == "highest":   # the starting speeds above too: "double above it" is checked there
-                    seeds = sorted(set(seeds) | {round(float(v), 6) for v in velocities if v > v_prev + half})
                 out = find_critical(scene_text, seeds, sub, scene_name, overrides, workers, scheduler,
-                                    progress=progress, base_point=point, width=width, on_row=on_row, crossing=crossing,
-                                rule=rule)
+                                    progress=progress, base_point=point, width=width, on_row=on_row, rule=rule)
                 if out["critical_velocity_nd"] is not None:
                     break
         runs += [dict(x, resolution=r) for x in out["runs"]]
@@ -398,9 +380,7 @@ def critical_ladder(scene_text: str, velocities, out_dir: Path, scene_name: str,
         v_prev = out["critical_velocity_nd"]
     what = ("a double classification (5 % rule)" if rule == "peaks"
             else f"a late hill >= {100 * LATE_HILL_BAR:.0f} % of max F")
-    where = {"lowest": "the lowest change to ", "highest": "the highest change to "}[crossing]
-    result = {"resolutions": res, "by_resolution": by, "runs": runs, "crossing": crossing,
-              "rule": where + what + (", every run above it too" if crossing == "highest" else ""),
+    result = {"resolutions": res, "by_resolution": by, "runs": runs, "rule": "the lowest change to " + what,
               "monotone_in_velocity": all(b["monotone_in_velocity"] for b in by.values()),
               "crossings_by_resolution": {r: b["crossings_nd"] for r, b in by.items()},
               "critical_velocity_nd": None, "critical_velocity_uncertainty_nd": None,

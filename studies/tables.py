@@ -436,7 +436,7 @@ def critical_ladder(name="critical_ladder.json"):
               f"{d['reliability_note']}\n")
     else:
         print(f"V*/Vc not bracketed at resolution {d.get('open_at')}; {d.get('reliability')}: {d.get('reliability_note')}\n")
-    print("| resolution | V*/Vc | bracket | runs | every crossing of the 5 % rule | monotone in V/Vc |")
+    print("| resolution | V*/Vc | bracket | runs | every change of the verdict | monotone in V/Vc |")
     print("|---|---|---|---|---|---|")
     for r, b in d["by_resolution"].items():
         n = sum(1 for x in d["runs"] if int(x["resolution"]) == int(r))

@@ -245,25 +245,6 @@ def test_critical_ladder_says_where_it_finds_no_bracket(monkeypatch, tmp_path):
     assert out["open_at"] == 8 and out["critical_velocity_nd"] is None
 
 
-def test_the_highest_crossing_is_the_one_above_which_every_run_is_double(monkeypatch, tmp_path):
-    # a count with a false double window (0.86-0.90, as the first hill's ripple gives at resolution
-    # 12) below the real onset at 1.08: "lowest" bisects the window, "highest" the onset
-    def cls(v):
-        return "double" if (0.86 <= v <= 0.90 or v > 1.08) else "single"
-
-    def fake(text, pts, *a, **k):
-        return [{"velocity_nd": p["velocity_nd"], "classification": cls(p["velocity_nd"])} for p in pts]
-    monkeypatch.setattr(sweep, "execute", fake)
-    grid = [0.5, 0.8, 0.88, 1.0, 1.1, 1.5]      # 1.0: a single run between the window and the onset
-    lo = sweep.find_critical("", grid, tmp_path, "x", width=0.01)
-    hi = sweep.find_critical("", grid, tmp_path, "x", width=0.01, crossing="highest")
-    assert lo["bracket_nd"][0] <= 0.86 <= lo["bracket_nd"][1] and lo["crossing"] == "lowest"
-    assert hi["bracket_nd"][0] <= 1.08 < hi["bracket_nd"][1] and hi["crossing"] == "highest"
-    assert not lo["monotone_in_velocity"] and len(hi["crossings_nd"]) == 3
-    with pytest.raises(ValueError):
-        sweep.find_critical("", grid, tmp_path, "x", crossing="middle")
-
-
 def test_the_late_hill_rule_ignores_the_first_hills_maxima(monkeypatch, tmp_path):
     # rule "late-hill": two peaks where the late hill is >= 5 % of max F deep, whatever the 5 % rule
     # counts on the first hill (a false "double" window at 0.86-0.90 here); the bisection finds the

@@ -39,7 +39,7 @@ def _single_reliability(crit: dict, resolution: int) -> dict:
     if not crit["monotone_in_velocity"]:
         return {"reliability": "unvalidated", "reliability_note": (
             f"the verdict changes {len(crit['crossings_nd'])} times with V/Vc: the bisected one is the "
-            f"{crit.get('crossing', 'lowest')}")}
+            "lowest")}
     return {"reliability": "indicative", "reliability_note": (
         f"the bisection bracket at resolution {resolution} alone; --error-bar adds the discretisation error")}
 
@@ -54,7 +54,7 @@ def _ladder_reliability(crit: dict) -> dict:
     if not crit["monotone_in_velocity"]:
         bad = [str(r) for r, c in crit["crossings_by_resolution"].items() if len(c) > 1]
         why.append("the verdict is not monotone in V/Vc at resolution " + ", ".join(bad)
-                   + f" (every crossing is listed; the bisected one is the {crit.get('crossing', 'lowest')})")
+                   + " (every crossing is listed; the bisected one is the lowest)")
     if crit["trend"] != "monotone":
         why.append(f"V* is {crit['trend']} along the ladder (its spread, times 3, is the bar)")
     if why:
@@ -122,7 +122,7 @@ def cmd_sweep(args) -> int:
             crit = sweep.critical_ladder(text, vels, out_dir, scene.name, res, scene.ball.radius, args.set or [],
                                          workers, args.scheduler, width=args.bracket, progress=progress,
                                          base_point={"nu": nus[0], "gel": gels[0]}, on_row=on_row,
-                                         crossing=args.crossing, rule=args.rule)
+                                         rule=args.rule)
             rows = crit["runs"]
             out = dict(crit)
             out.update(_ladder_reliability(crit))
@@ -131,7 +131,7 @@ def cmd_sweep(args) -> int:
                                        refine=args.refine if args.refine is not None else 0, progress=progress,
                                        width=None if args.refine is not None else args.bracket,
                                        base_point={"resolution": res[0], "nu": nus[0], "gel": gels[0]},
-                                       on_row=on_row, crossing=args.crossing, rule=args.rule)
+                                       on_row=on_row, rule=args.rule)
             rows = crit["runs"]
             out = dict(crit)
             out.update(_single_reliability(crit, res[0] or scene.lattice.resolution))
@@ -179,14 +179,14 @@ def cmd_sweep(args) -> int:
                      + ", ".join(f"{a:.4g} and {c:.4g}" for a, c in b["crossings_nd"])))
     elif args.find_critical:
         cv = out["critical_velocity_nd"]
-        rule = ("5 % rule" if args.rule == "peaks" else "late hill >= 5 %") + f", {args.crossing} crossing"
+        rule = "5 % rule" if args.rule == "peaks" else "late hill >= 5 %"
         print(f"critical V*/Vc (simulation, resolution {res[0] or scene.lattice.resolution}, {rule}): "
               + (f"{cv:.4g} +- {out['critical_velocity_uncertainty_nd']:.2g}" if cv else "not bracketed")
               + f"; {out['reliability']}: {out['reliability_note']}")
         if not out["monotone_in_velocity"]:
             print("  the peak count is not monotone in V/Vc: it changes between "
                   + ", ".join(f"{a:.4g} and {b:.4g}" for a, b in out["crossings_nd"])
-                  + f" (the bisected bracket is the {args.crossing} change to two peaks)")
+                  + " (the bisected bracket is the lowest change to two peaks)")
         lo, hi = EXPERIMENT_CROSSOVER_ND
         print(f"  affine model: {c.velocity_nd:.3f}; experiment: shoulder {lo}-{hi}, second peak "
               f"{EXPERIMENT_SECOND_PEAK_ND}; "
@@ -218,9 +218,6 @@ def add_parser(sub):
     w.add_argument("--rule", choices=["peaks", "late-hill"], default="peaks",
                    help="--find-critical: what counts as two peaks: 'peaks', the 5 %% rule's double class "
                         "(default), or 'late-hill', a late hill >= 5 %% of max F, whatever maxima the first hill has")
-    w.add_argument("--crossing", choices=["lowest", "highest"], default="lowest",
-                   help="--find-critical: which change to two peaks is bisected where there are several "
-                        "(default lowest; highest: the one above which every run is double)")
     w.add_argument("--error-bar", action="store_true",
                    help="with --find-critical: bisect at each resolution of a ladder (--resolution, default "
                         "12,16,20) and report V* with its discretisation error")
