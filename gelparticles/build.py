@@ -12,10 +12,9 @@ from scipy.spatial.transform import Rotation
 
 from . import kernels_loader
 from .lattice import build_lattice
-from .sizing import check_size
+from .sizing import check_size, expected_duration
 from .model import STEP_BANDS_H, Model, State, build_model
 from .observables import Observables
-from .reduced import affine_impact, hertz_impact
 from .scene import Scene, SceneError
 from .terms import StepControl, Term, build_terms, stable_frequency_sq
 
@@ -24,16 +23,6 @@ CHUNK = 256
 #: V/c_d above which the run warns: the impact is then no longer "slow" compared with the
 #: gel's dilatational waves (the gels of the paper have V/c_d < 0.1; docs/incompressibility.md).
 WAVE_SPEED_WARN = 0.2
-
-
-def expected_duration(scene: Scene) -> float:
-    """Expected simulated time of a run [s]: run.duration, or the shorter reduced-model contact
-    time +30 % (for the dry-run step estimate and the progress bar only)."""
-    if scene.run.duration:
-        return float(scene.run.duration)
-    v = scene.velocity_nd
-    tc = min(hertz_impact(v).contact_time_nd, affine_impact(v).contact_time_nd) if v < 5 else 2.5
-    return 1.3 * tc * scene.scales.time
 
 
 @dataclass

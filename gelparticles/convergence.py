@@ -140,6 +140,5 @@ def plot_work_precision(study: dict, path: str):
     axes[0].legend(fontsize=7)
     fig.suptitle(f"{study['scene']}: V/Vc = {study['velocity_nd']:.3g}, reference resolution "
                  f"{ref['resolution']} (numbers: resolution)", fontsize=9)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    from .plotting import save_figure
+    save_figure(fig, path, dpi=120)

@@ -295,7 +295,9 @@ def build_lattice(radius: float, resolution: int, horizon: float, project_surfac
         x, vols, surface, ijk = x[order], vols[order], surface[order], ijk[order]
         pairs = cKDTree(x).query_pairs(horizon * h * (1 + 1e-9), output_type="ndarray")
         K = pair_shape_tensors(x, vols, pairs, np.ones(len(pairs)))
-        if np.any(np.linalg.det(K) <= 1e-12 * (horizon * h) ** 6 * h ** 6):
+        # det K ~ (h^3 delta^2)^3: a relative threshold, the same at every size of ball (the
+        # smallest det K / (delta^6 h^9) of non-degenerate shells is 2.3 at horizon 1.5)
+        if np.any(np.linalg.det(K) <= 1e-9 * (horizon * h) ** 6 * h ** 9):
             raise ValueError(f"lattice.horizon = {horizon}: a particle has coplanar neighbours (degenerate shape "
                              f"tensor) at lattice.resolution = {resolution}; raise lattice.horizon")
         interior = np.linalg.norm(x, axis=1) <= radius - horizon * h

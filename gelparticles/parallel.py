@@ -13,12 +13,22 @@ def map_jobs(fn, jobs: list, workers: int = 1, progress=None, on_result=None) ->
     if (workers or 1) > 1 and len(jobs) > 1:
         with ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("spawn")) as ex:
             futs = {ex.submit(fn, *job): i for i, job in enumerate(jobs)}
-            for done, fut in enumerate(as_completed(futs), 1):
-                results[futs[fut]] = fut.result()
-                if on_result:
-                    on_result(futs[fut], results[futs[fut]])
-                if progress:
-                    progress(done, len(jobs))
+            try:
+                for done, fut in enumerate(as_completed(futs), 1):
+                    results[futs[fut]] = fut.result()
+                    if on_result:
+                        on_result(futs[fut], results[futs[fut]])
+                    if progress:
+                        progress(done, len(jobs))
+            except KeyboardInterrupt:
+                # Ctrl-C reaches the workers with the parent (one process group); SIGTERM may reach
+                # the parent alone: pass it on, so each running job keeps its file, and start no more
+                for f in futs:
+                    f.cancel()
+                for p in list(getattr(ex, "_processes", {}).values()):
+                    if p.is_alive():
+                        p.terminate()
+                raise
     else:
         for i, job in enumerate(jobs):
             results[i] = fn(*job)

@@ -1,6 +1,9 @@
 """Matplotlib figures (Agg backend: files only, no screen needed)."""
 from __future__ import annotations
 
+import os
+from pathlib import Path
+
 import matplotlib
 
 matplotlib.use("Agg")
@@ -38,6 +41,8 @@ def save_figure(fig, path, dpi: int = 120, tight: bool = True):
     global last_figure
     if tight:
         fig.tight_layout()
+    if isinstance(path, (str, os.PathLike)):
+        Path(path).parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=dpi, bbox_inches="tight")
     last_figure = fig
     plt.close(fig)
@@ -203,8 +208,10 @@ def plot_compare(a, b, path):
         s, f = res.smoothed_nd()
         on = s >= 0.0
         d = res.summary()
+        n = d["n_peaks"]
+        count = f"{n} peak{'s' if n != 1 else ''}" if n is not None else f"no verdict: {res.stop_reason()}"
         ax.plot(s[on] - s0, f[on], lw=2, color=c, label=f"{name}: $V/V_c$ {d['velocity_nd']:.3g}, resolution {d['resolution']}, "
-                                                      f"{d['n_peaks']} peak{'s' if d['n_peaks'] != 1 else ''}")
+                                                      f"{count}")
     ax.set_xlabel(T_ND + " (0: the undeformed sphere touches)")
     ax.set_ylabel(F_ND)
     outside_legend(ax)

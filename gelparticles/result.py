@@ -29,6 +29,23 @@ SUMMARY_KEYS = ("status", "velocity_nd", "peak_force_nd", "peak_force_raw_nd", "
                 "velocity_over_wave_speed", "impulse_nd", "energy_error", "energy_dissipated_fraction", "min_J", "max_penetration_nd",
                 "particles", "bonds", "steps", "dt", "dt_initial", "resolution", "points", "poissons_ratio",
                 "touch_time_nd", "reliability", "reliability_note", "warnings", "wall_time_s")
+#: the figures of a whole impact: a run that did not complete (interrupted, stopped by a guard,
+#: ended in contact) gives none of them as a result. Each is null in the summary, and the summary's
+#: ``absent`` {key: reason} says why: one format for the terminal, --json, the file and ``info``
+WHOLE_IMPACT_KEYS = ("peak_force_nd", "peak_force_raw_nd", "n_peaks", "peak_times_nd", "peak_forces_nd",
+                     "classification", "late_hill_time_nd", "late_hill_prominence", "contact_time_nd",
+                     "deformation_time_nd", "restitution", "alpha_min", "spreading_radius_max_nd", "impulse_nd",
+                     "energy_dissipated_fraction", "contact_force")
+
+
+def absent_lines(summary: dict) -> list[str]:
+    """The summary's absent figures as lines, one per reason: ``absent: k1, k2 (reason)``."""
+    by_reason: dict[str, list[str]] = {}
+    for k, why in (summary.get("absent") or {}).items():
+        by_reason.setdefault(why, []).append(k)
+    return [f"absent: {', '.join(keys)} ({why})" for why, keys in by_reason.items()]
+
+
 #: the energy column of a term that dissipates and accounts for it (GroundConstraintTerm.energy_column,
 #: the constraint ground): part of the total energy, so energy_error stays the integration error;
 #: energy_dissipated_fraction reports it
@@ -356,6 +373,11 @@ class Result:
                                                                   float(lh[1]), self.status, self.stop_reason())
         out["warnings"] = self.warnings(out["contact_time_nd"])
         out = {k: out[k] for k in SUMMARY_KEYS if k in out} | {k: v for k, v in out.items() if k not in SUMMARY_KEYS}
+        if self.status != "completed":
+            why = f"{self.stop_reason()}: the record is not a whole impact"
+            out["absent"] = {k: why for k in WHOLE_IMPACT_KEYS if k in out}
+            for k in out["absent"]:
+                out[k] = None
         if self.status_message:
             out["status_message"] = self.status_message
         if self.guard:

@@ -17,6 +17,7 @@ import numpy as np
 import warp as wp
 from tqdm import tqdm
 
+from . import signals
 from .build import CHUNK, Simulation, build, expected_duration
 from .observables import KINETIC_COLUMNS
 from .provenance import provenance
@@ -233,8 +234,8 @@ def simulate(scene: Scene, progress: bool = False, out=None, on_start=None) -> R
     status, message = "completed", ""
     try:
         status, message = run_loop(sim, record, progress=cb)
-    except KeyboardInterrupt:
-        status, message = "interrupted", "interrupted by the user (SIGINT)"
+    except KeyboardInterrupt as err:        # Ctrl-C, or SIGTERM (gelparticles.signals)
+        status, message = "interrupted", signals.message(err)
     finally:
         if bar is not None:
             bar.close()

@@ -18,6 +18,9 @@ from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, ValidationError,
 
 from .materials import GELS, Scales, lame_parameters, wave_speeds
 
+#: a scene name: a file name, never a path (and its refusal in words)
+NAME_PATTERN = r"^[A-Za-z0-9][A-Za-z0-9._+-]{0,127}$"
+NAME_RULE = "a scene name is letters, digits and . _ + -, starting with a letter or digit, at most 128 characters"
 #: The least Poisson ratio of ``ball.poissons_ratio = "auto"`` (see docs, "Near incompressibility").
 DEFAULT_POISSON_NEO_HOOKEAN = 0.499
 #: ``"auto"`` raises nu until the impact speed is at most this fraction of the dilatational wave
@@ -79,7 +82,25 @@ def poisson_for_mach(velocity_nd: float, mach: float) -> float:
     P = (velocity_nd / mach) ** 2
     if P <= 1.0:
         return 0.0
-    return (-(P - 1.0) + math.sqrt((P - 1.0) ** 2 + 8.0 * P * (P - 1.0))) / (4.0 * P)
+    # the same root without the cancellation of -(P - 1) + sqrt(...) at large P
+    return 2.0 * (P - 1.0) / ((P - 1.0) + math.sqrt((P - 1.0) ** 2 + 8.0 * P * (P - 1.0)))
+
+
+def lambda_over_mu(nu: float) -> float:
+    """lambda / mu = 2 nu / (1 - 2 nu) of an isotropic solid."""
+    return 2.0 * nu / (1.0 - 2.0 * nu)
+
+
+#: unit roundoff of each run.precision (half the gap between 1 and the next float)
+UNIT_ROUNDOFF = {"float32": 2.0 ** -24, "float64": 2.0 ** -53}
+#: the largest and smallest normal number of each run.precision
+FLOAT_RANGE = {"float32": (1.1754944e-38, 3.4028235e38), "float64": (2.2250738585072014e-308, 1.7976931348623157e308)}
+#: room kept on each side of the float range for the products the kernels form of two such figures
+#: (force x displacement, stress x volume): every scale figure lies within FLOAT_ROOM of the range
+FLOAT_ROOM = 1.0e6
+#: the largest pressure rounding the precision may leave, in mu: lambda x unit roundoff of J - 1
+#: must stay below this (above it the rounding of the volume change is felt in the shear response)
+MAX_PRESSURE_ROUNDING = 0.01
 
 
 #: material.stabilization = "auto" by point generator. Shells: G = 1, the value whose smoothed F(t)
@@ -205,6 +226,10 @@ class Run(_Section):
     observe_every: int = Field(4, ge=1, description="record energies, alpha, R_m every k steps")
     save_every: int = Field(0, ge=0, description="save positions every k steps (0 = never)")
     energy_tolerance: float = Field(0.05, gt=0, description="guard: relative growth of total energy")
+    max_steps: int = Field(100_000_000, ge=1, description="size guard: a scene whose estimated step count (the "
+                                                           "expected duration over the first stable step; the "
+                                                           "adaptive step only adds to it) exceeds it is refused "
+                                                           "before anything is built; raise it to run longer")
     max_particles: int = Field(5_000_000, ge=1, description="size guard: a scene whose estimated particle count "
                                                              "(4/3 pi resolution^3) exceeds it is refused before "
                                                              "anything is built; raise it to run larger balls")
@@ -213,7 +238,7 @@ class Run(_Section):
 class Scene(_Section):
     """A validated scene. Build with ``Scene.from_toml(path)``, ``Scene.from_dict(d)`` or keywords."""
 
-    name: str = Field("scene", pattern=r"^[A-Za-z0-9][A-Za-z0-9._+-]{0,127}$",
+    name: str = Field("scene", pattern=NAME_PATTERN,
                       description="the scene's name (result file out/<name>.h5): letters, digits and . _ + -, "
                                   "starting with a letter or digit (a file name, never a path)")
     description: str = Field("", description="free text")
@@ -313,7 +338,77 @@ class Scene(_Section):
                              "analysis.sensor_frequency > 0 (the sensor is off)")
         if self.analysis.smoothing_s is not None and "smoothing" in self.analysis.model_fields_set:
             raise ValueError("analysis.smoothing and analysis.smoothing_s are both given: give one")
+        self._check_precision()
         return self
+
+    def _check_precision(self):
+        """Refuse, in one line, a scene whose numbers the kernels' precision cannot carry: a lambda/mu
+        whose rounding of J - 1 is felt against mu (an explicit nu, or the nu that 'auto' needs at
+        this speed), or a scale figure (lengths, masses, forces, energies, frequencies, the step)
+        outside the float range less FLOAT_ROOM. Scale invariance holds inside that range."""
+        prec = self.run.precision
+        eps = UNIT_ROUNDOFF[prec]
+        nu = self.ball.poissons_ratio
+        if self.material.model != "spring":
+            if isinstance(nu, float):
+                lm = lambda_over_mu(nu)
+                if lm * eps > MAX_PRESSURE_ROUNDING:
+                    raise ValueError(
+                        f"ball.poissons_ratio = {nu}: lambda/mu = {lm:.3g}, and {prec} rounds J - 1 to {eps:.2g}, a "
+                        f"pressure error of {lm * eps:.2g} mu (above {MAX_PRESSURE_ROUNDING} mu); lower it or use "
+                        "run.precision = 'float64'")
+            else:
+                v = self.velocity_nd
+                P = (v / AUTO_MACH) ** 2
+                nu_a = self.poissons_ratio
+                # lambda/mu from P = rho c_d^2 / E = (lambda + 2 mu) / E, mu = E / (2 (1 + nu)):
+                # exact where 1 - 2 nu has rounded away
+                lm = max(lambda_over_mu(DEFAULT_POISSON_NEO_HOOKEAN), 2.0 * P * (1.0 + min(nu_a, 0.5)) - 2.0)
+                if lm * eps > MAX_PRESSURE_ROUNDING or nu_a >= 0.5:
+                    key = ("impact.velocity = %s m/s" % self.impact.velocity if self.impact.velocity is not None
+                           else f"impact.velocity_ratio = {self.impact.velocity_ratio}")
+                    raise ValueError(
+                        f"{key} (V/Vc = {v:.4g}): ball.poissons_ratio = 'auto' would need lambda/mu = {lm:.3g} to "
+                        f"keep V/c_d <= {AUTO_MACH}, and {prec} rounds J - 1 to {eps:.2g}, a pressure error of "
+                        f"{lm * eps:.2g} mu (above {MAX_PRESSURE_ROUNDING} mu); give ball.poissons_ratio (the gel "
+                        "then compresses) or use run.precision = 'float64'")
+        lo, hi = FLOAT_RANGE[prec]
+        lo, hi = lo * FLOAT_ROOM, hi / FLOAT_ROOM
+        for what, value, unit in self.scale_figures():
+            if not lo <= value <= hi:
+                side = "below" if value < lo else "above"
+                raise ValueError(
+                    f"{what} = {value:.3g} {unit} is {side} what {prec} carries with room for products "
+                    f"({lo:.2g} to {hi:.2g}), from ball.radius = {self.ball.radius} m, E = {self.youngs_modulus:.4g} Pa, "
+                    f"rho = {self.density:.4g} kg/m^3, V = {self.velocity:.4g} m/s and lattice.resolution = "
+                    f"{self.lattice.resolution}; give the ball other units"
+                    + (" or use run.precision = 'float64'" if prec == "float32" else ""))
+
+    def scale_figures(self) -> list[tuple[str, float, str]]:
+        """(name, value, SI unit) of the magnitudes the kernels hold in the run's precision: lengths,
+        a particle's volume, shape tensor K = sum w V xi (x) xi and its inverse, and mass, speeds, a particle's force and energy, the ball's energy,
+        accelerations, the largest frequency^2 and the time step (each to within a factor of order
+        one of what the build computes)."""
+        E, rho, R = self.youngs_modulus, self.density, self.ball.radius
+        h = self.lattice_spacing
+        V = self.velocity
+        nu = self.poissons_ratio          # below 0.5: _check_precision has refused the rest
+        modulus = E * (1.0 - nu) / ((1.0 + nu) * (1.0 - 2.0 * nu))     # lambda + 2 mu [Pa]
+        cd = math.sqrt(modulus / rho)
+        M = 4.0 / 3.0 * math.pi * rho * R ** 3
+        out = [("the radius R", R, "m"), ("the lattice spacing h", h, "m"), ("a particle's volume h^3", h ** 3, "m^3"),
+               ("a particle's shape tensor h^5", h ** 5, "m^5"), ("its inverse h^-5", h ** -5, "m^-5"),
+               ("a particle's mass rho h^3", rho * h ** 3, "kg"), ("the impact speed V", V, "m/s"),
+               ("the dilatational wave speed c_d", cd, "m/s"), ("the P-wave modulus", modulus, "Pa"),
+               ("a particle's force (lambda + 2 mu) h^2", modulus * h ** 2, "N"),
+               ("a particle's energy (lambda + 2 mu) h^3", modulus * h ** 3, "J"),
+               ("the kinetic energy M V^2", M * V ** 2, "J"),
+               ("the acceleration c_d^2 / h", cd ** 2 / h, "m/s^2"),
+               ("the largest frequency^2 (c_d / h)^2", (cd / h) ** 2, "1/s^2"),
+               ("the time step h / c_d", h / cd, "s")]
+        if self.gravity > 0:
+            out.append(("a particle's weight rho h^3 g", rho * h ** 3 * self.gravity, "N"))
+        return out
 
     # ---- construction ---------------------------------------------------------------------
     @classmethod
@@ -505,6 +600,8 @@ def _one_line(err: ValidationError, data: dict) -> str:
         msg = str(e.get("msg", "")).removeprefix("Value error, ")
         return msg
     value = _lookup(data, loc) if loc else e.get("input")
+    if loc == ("name",) and typ == "string_pattern_mismatch":
+        return f"name = {_format_value(value)}: {NAME_RULE}"
     msg = str(e.get("msg", "invalid"))
     if typ == "literal_error":
         msg = msg.replace("Input should be", "allowed:")

@@ -25,9 +25,47 @@ def estimate_size(scene: Scene) -> dict:
             "memory_mb": float(BASE_MEMORY_MB + n * MEMORY_PER_PARTICLE_MB * (hz / 2.0) ** 3)}
 
 
+#: the stable step over h / c_d at rest (dt_critical of the build: 1.339 at resolution 6 and 1.328
+#: at 12 on the fig2c scene, `gelparticles run fig2c --dry-run --build --json`)
+DT_CRITICAL_OVER_H_CD = 1.33
+
+
+def expected_duration(scene: Scene) -> float:
+    """Expected simulated time of a run [s]: run.duration, or the shorter reduced-model contact
+    time +30 % (for the step estimates and the progress bar only)."""
+    from .reduced import affine_impact, hertz_impact
+
+    if scene.run.duration:
+        return float(scene.run.duration)
+    v = scene.velocity_nd
+    tc = min(hertz_impact(v).contact_time_nd, affine_impact(v).contact_time_nd) if v < 5 else 2.5
+    return 1.3 * tc * scene.scales.time
+
+
+def estimate_steps(scene: Scene) -> dict:
+    """The first time step [s] (run.dt, or run.safety x DT_CRITICAL_OVER_H_CD h / c_d) and the step
+    count over the expected duration [s], estimated before anything is built (the adaptive step
+    only shortens later steps, so the count is a lower bound)."""
+    from .materials import wave_speeds
+
+    if scene.run.dt:
+        dt = float(scene.run.dt)
+    else:
+        cd, _ = wave_speeds(scene.youngs_modulus, scene.density, scene.poissons_ratio)
+        dt = scene.run.safety * DT_CRITICAL_OVER_H_CD * scene.lattice_spacing / cd
+    duration = expected_duration(scene)
+    return {"dt": dt, "duration": duration, "steps": int(math.ceil(duration / dt))}
+
+
 def check_size(scene: Scene) -> dict:
-    """``estimate_size``, or a SceneError naming run.max_particles when the estimate exceeds it."""
+    """``estimate_size`` and ``estimate_steps``, or a SceneError naming run.max_particles or
+    run.max_steps when an estimate exceeds it."""
     est = estimate_size(scene)
+    st = estimate_steps(scene)
+    est["steps"], est["dt"] = st["steps"], st["dt"]
+    if st["steps"] > scene.run.max_steps:
+        raise SceneError(f"about {st['steps']:.3g} steps of {st['dt']:.3g} s over the expected {st['duration']:.3g} s, "
+                         f"above run.max_steps = {scene.run.max_steps:,}; raise run.max_steps to run it")
     if est["particles"] > scene.run.max_particles:
         raise SceneError(f"lattice.resolution = {scene.lattice.resolution}: about {est['particles']:,} particles "
                          f"and {est['memory_mb'] / 1024:.3g} GB, above run.max_particles = "

@@ -18,6 +18,7 @@ import numpy as np
 from tqdm import tqdm
 
 from .io import is_complete_result, read_result
+from . import signals
 from .parallel import map_jobs
 from .provenance import provenance, same_provenance
 from .result import SUMMARY_KEYS, Result
@@ -56,13 +57,15 @@ def _physics(scene_dict: dict) -> dict:
 
 
 def run_job(scene_text: str, overrides: list[str], path: str) -> dict:
-    """Run one point, or read it back if its file is complete, was made by the same code and point
+    """Run one point (in a worker process too: SIGTERM there ends the run as SIGINT does,
+    gelparticles.signals), or read it back if its file is complete, was made by the same code and point
     set (gelparticles.provenance) and run from the same scene (the resolved scene, overrides
     applied, stored in the file; a file from another scene or other code is run again and replaced). A file that differs only in the analysis keys (smoothing, peak bar) is
     re-analysed, not re-run. Returns the summary row."""
 
 
 
+    signals.install()
     scene = Scene.from_toml_text(scene_text, overrides)
     want = json.loads(json.dumps(scene.to_dict()))
     summary = None
@@ -86,8 +89,8 @@ def run_job(scene_text: str, overrides: list[str], path: str) -> dict:
         summary.setdefault("late_hill_bar", float(scene.analysis.prominence))   # files older than the key
     else:
         res = simulate(scene, out=path)
-        if res.status == "interrupted":      # Ctrl-C ends the sweep, not only this run (its file is kept)
-            raise KeyboardInterrupt
+        if res.status == "interrupted":      # Ctrl-C or SIGTERM ends the sweep, not only this run (its file is kept)
+            raise signals.Terminated() if "SIGTERM" in res.status_message else KeyboardInterrupt()
         summary = res.summary()
         summary["reused"] = False
     summary["file"] = str(path)
@@ -132,21 +135,44 @@ def folder_identity(scene_text: str, overrides=(), swept=()) -> dict:
     return d
 
 
-def claim_folder(out_dir: Path, scene_text: str, overrides=(), swept=(), overwrite: bool = False):
-    """Make ``out_dir`` this sweep's folder. A folder whose sweep.json names another scene or other
-    overrides is refused (SweepFolderError, one line) unless ``overwrite``; a folder without one
-    (made before it was written) is taken as it is."""
-    out_dir = Path(out_dir)
-    ident = folder_identity(scene_text, overrides, swept)
-    f = out_dir / FOLDER_FILE
+def _differences(have, want, prefix="") -> list[str]:
+    """``key: there -> here`` for every value of two folder identities that differs."""
+    if isinstance(have, dict) and isinstance(want, dict):
+        out = []
+        for k in sorted(set(have) | set(want)):
+            out += _differences(have.get(k), want.get(k), f"{prefix}{k}.")
+        return out
+    if have == want:
+        return []
+    show = lambda v: "unset" if v is None else json.dumps(v)  # noqa: E731
+    return [f"{prefix[:-1]} {show(have)} there, {show(want)} here"]
+
+
+def check_folder(out_dir: Path, scene_text: str, overrides=(), swept=(), overwrite: bool = False):
+    """Refuse (SweepFolderError, one line naming the values that differ) a folder whose sweep.json
+    names another scene or other overrides, unless ``overwrite``. Writes nothing."""
+    f = Path(out_dir) / FOLDER_FILE
     if f.exists() and not overwrite:
+        ident = folder_identity(scene_text, overrides, swept)
         try:
             have = json.loads(f.read_text()).get("scene")
         except (OSError, ValueError):
             have = None
         if have != ident:
-            raise SweepFolderError(f"{out_dir}: holds a sweep of another scene or other --set values; give "
+            what = ("; ".join(_differences(have, ident)) if isinstance(have, dict)
+                    else f"its {FOLDER_FILE} cannot be read")
+            raise SweepFolderError(f"{out_dir}: holds a sweep of another scene or other --set values ({what}); give "
                                    "another --out, or --overwrite to replace its runs")
+
+
+def claim_folder(out_dir: Path, scene_text: str, overrides=(), swept=(), overwrite: bool = False):
+    """Make ``out_dir`` this sweep's folder (``check_folder`` first); a folder without a sweep.json
+    (made before it was written) is taken as it is. Call it once every other check has passed:
+    it makes the folder."""
+    out_dir = Path(out_dir)
+    check_folder(out_dir, scene_text, overrides, swept, overwrite)
+    ident = folder_identity(scene_text, overrides, swept)
+    f = out_dir / FOLDER_FILE
     out_dir.mkdir(parents=True, exist_ok=True)
     tmp = out_dir / f".{FOLDER_FILE}.partial-{os.getpid()}"
     tmp.write_text(json.dumps({"scene": ident, "overrides": list(overrides)}, indent=1, sort_keys=True))
@@ -299,7 +325,8 @@ def find_critical(scene_text: str, velocities, out_dir: Path, scene_name: str, o
         return has_two(r, rule)
 
     def bracket(rs):
-        rs = sorted(rs, key=lambda r: r["velocity_nd"])
+        # a run that did not complete has no verdict: the bracket is drawn between completed runs
+        rs = sorted((r for r in rs if r.get("status", "completed") == "completed"), key=lambda r: r["velocity_nd"])
         for lo, hi in zip(rs[:-1], rs[1:]):
             if not two(lo) and two(hi):
                 return lo["velocity_nd"], hi["velocity_nd"]
@@ -315,7 +342,7 @@ def find_critical(scene_text: str, velocities, out_dir: Path, scene_name: str, o
         rows += execute(scene_text, [dict(base_point, velocity_nd=v) for v in new], out_dir, scene_name,
                         overrides, workers, scheduler, progress, on_row)
         nb = bracket([r for r in rows if lo <= r["velocity_nd"] <= hi])
-        if nb is None:
+        if nb is None or tuple(nb) == tuple(br):     # no new completed run inside: the bracket stays
             break
         br = nb
     rows = sorted(rows, key=lambda r: r["velocity_nd"])
@@ -430,12 +457,16 @@ def run_ladder(scene_text: str, scene, resolutions, folder: Path, overrides=(), 
     rows.sort(key=lambda r: r["resolution"])
     h = [scene.ball.radius / r["resolution"] for r in rows]
     bars = {}
+    absent = [f"resolution {r['resolution']} {r['status']}" for r in rows if r.get("status") != "completed"]
     for q, get in LADDER_QUANTITIES.items():
+        if absent:      # a rung that did not complete has none of these figures (absent, with the reason)
+            bars[q] = {"error": "absent: " + ", ".join(absent)}
+            continue
         try:
             bars[q] = fit(h, [get(r) for r in rows], [r["resolution"] for r in rows])
         except ValueError as err:
             bars[q] = {"error": str(err)}
-    counts = {int(r["resolution"]): int(r["n_peaks"]) for r in rows}
+    counts = {int(r["resolution"]): (int(r["n_peaks"]) if r.get("n_peaks") is not None else None) for r in rows}
     fm = bars["peak_force_nd"]
     agree = len(set(counts.values())) == 1
     complete = all(r["status"] == "completed" for r in rows)

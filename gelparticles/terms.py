@@ -510,6 +510,14 @@ def stable_frequency_sq(model, elastic_terms, iterations: int = 60, seed: int = 
     rng = np.random.default_rng(seed)
     start = rng.choice([-1.0, 1.0], size=n)
     lam = 0.0
+    # the iteration runs on the operator in units of (c_d / h)^2, so that ARPACK's tolerances see
+    # the same numbers at every size of ball (its absolute thresholds fail at ~1e-12 1/s^2)
+    lam_, mu_ = model.lame
+    unit = (lam_ + 2.0 * mu_) / (model.density * model.spacing ** 2)
+    dimensional = matvec
+
+    def matvec(v):  # noqa: F811
+        return dimensional(v) / unit
     try:
         op = LinearOperator((n, n), matvec=matvec, dtype=np.float64)
         lam = float(eigsh(op, k=1, which="LA", v0=start, tol=1e-4, ncv=min(n - 1, 32),
@@ -522,7 +530,7 @@ def stable_frequency_sq(model, elastic_terms, iterations: int = 60, seed: int = 
             Kv = matvec(v)
             lam = max(lam, float((v * Kv).sum()))
             v = Kv
-    return lam
+    return lam * unit
 
 
 def build_terms(scene, model, chunk: int, control: StepControl) -> list[Term]:

@@ -4,7 +4,7 @@ unexpected exception fails the test instead of being printed by a child process.
 from pathlib import Path
 
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 
 from gelparticles import cli
@@ -31,8 +31,8 @@ def _opt(flag, values):
 models = st.tuples(st.just(["models"]), st.one_of(st.just([]), st.sampled_from(PATHS).map(lambda p: [p])),
                    _opt("--velocity-ratio", odd), _opt("--velocity", odd), _opt("--json", st.just(""))
                    .map(lambda a: a[:1]))
-# run: only dry runs at resolution 2 (building is the path under test; no long simulation)
-run = st.tuples(st.just(["run"]), st.sampled_from(PATHS).map(lambda p: [p]), st.just(["--dry-run", "--set",
+# run: only dry runs at resolution 2 that build (building is the path under test; no long simulation)
+run = st.tuples(st.just(["run"]), st.sampled_from(PATHS).map(lambda p: [p]), st.just(["--dry-run", "--build", "--set",
                 "lattice.resolution=2"]), st.lists(override, max_size=3).map(lambda os_: [x for o in os_ for x in ("--set", o)]),
                 _opt("--json", st.just("")).map(lambda a: a[:1]))
 files = st.tuples(st.sampled_from([["info"], ["plot"], ["export", "--csv"], ["export", "--xdmf"], ["compare"]]),
@@ -59,6 +59,11 @@ ARGV = st.one_of(models, run, files, heavy, outputs).map(lambda parts: [x for pa
 @pytest.mark.slow
 @settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
 @given(argv=ARGV)
+# the draws that once gave tracebacks: the 'auto' nu at 0.5 (ZeroDivisionError, then a math domain
+# error) and a ball whose shape tensor overflows float32 (an ArpackError on NaN forces)
+@example(argv=["run", SCENE, "--dry-run", "--build", "--set", "lattice.resolution=2", "--set", "impact.velocity_ratio=1e9"])
+@example(argv=["run", SCENE, "--dry-run", "--build", "--set", "lattice.resolution=2", "--set", "impact.velocity=1e9"])
+@example(argv=["run", SCENE, "--dry-run", "--build", "--set", "lattice.resolution=2", "--set", "ball.radius=1e9"])
 def test_no_traceback_whatever_the_arguments(capsys, tmp_path, monkeypatch, argv):
     monkeypatch.chdir(tmp_path)
     Path("afile").write_text("a file, not a folder")

@@ -1,5 +1,7 @@
 """The resolution-ladder fit (gelparticles.errorbar) on synthetic data of each trend: it recovers a
 known limit and order within its own bar, and its bar never covers less than its inputs."""
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -127,5 +129,10 @@ def test_sweep_find_critical_error_bar_command(tmp_path):
     assert t.returncode == 0 and "resolutions 3, 4" in t.stdout and "resolution 3:" in t.stdout, t.stdout
     assert all(r["reused"] for r in json.loads(subprocess.run([*base, "--json"], capture_output=True,
                                                               text=True).stdout)["runs"])
-    bad = subprocess.run([*CLI, "sweep", "scenes/fig2c_A10B4_3.0ms.toml", "--error-bar"], capture_output=True, text=True)
+    # a refused command leaves nothing behind: no folder, no sweep.json that would refuse the next sweep
+    cwd = tmp_path / "cwd"
+    cwd.mkdir()
+    bad = subprocess.run([*CLI, "sweep", str(Path("scenes/fig2c_A10B4_3.0ms.toml").resolve()), "--error-bar"],
+                         capture_output=True, text=True, cwd=cwd)
     assert bad.returncode == 2 and "--error-bar" in bad.stderr and "\n" not in bad.stderr.strip()
+    assert bad.stdout == "" and not any(cwd.iterdir())

@@ -100,7 +100,9 @@ def test_plot_command_draws_file(tmp_path):
 
 
 @pytest.mark.slow
-def test_sigint_leaves_a_valid_file(tmp_path):
+@pytest.mark.parametrize("sig, status", [(signal.SIGINT, 130), (signal.SIGTERM, 143)])
+def test_a_signal_leaves_a_valid_file(tmp_path, sig, status):
+    # SIGTERM (a batch scheduler's, before its SIGKILL) keeps the file as Ctrl-C does
     from gelparticles.lattice import build_lattice
 
     build_lattice(0.025, 12, 2.0, points="shells")   # the run's patch-test weights, cached: it builds fast
@@ -120,16 +122,23 @@ def test_sigint_leaves_a_valid_file(tmp_path):
         if "running" in line:
             break
     time.sleep(1.0)     # some steps (the first chunk records them even when interrupted)
-    p.send_signal(signal.SIGINT)
+    p.send_signal(sig)
     stdout, stderr = p.communicate(timeout=120)
     stderr = "".join(head) + stderr
     assert "Traceback" not in stderr
     # an interrupted run says so by its exit status, and its truncated record gets no verdict
-    assert p.returncode == 130
+    assert p.returncode == status
     assert "no verdict: interrupted at s = " in stdout and "verdict: " not in stdout.replace("no verdict: ", "")
     rf = read_result(out)
-    assert rf.status == "interrupted"
+    assert rf.status == "interrupted" and sig.name in rf.status_message
     assert rf.summary["reliability"] == "unvalidated"
+    # no figure of the partial record is given as a result: absent, with the reason, in the file,
+    # on the terminal and in `info`
+    for k in ("peak_force_nd", "n_peaks", "restitution", "classification", "contact_time_nd"):
+        assert rf.summary[k] is None and "interrupted at s = " in rf.summary["absent"][k]
+    assert "absent: peak_force_nd" in stdout and "restitution " not in stdout
+    info = subprocess.run([*CLI, "info", str(out)], capture_output=True, text=True)
+    assert info.returncode == 0 and "absent: peak_force_nd" in info.stdout and "restitution " not in info.stdout
     assert len(rf.observables["ground_force"]["time"]) > 0
     assert not list(tmp_path.glob(".*partial*"))
 

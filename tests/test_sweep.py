@@ -145,7 +145,8 @@ def test_a_sweep_never_overwrites_another_sweep(tmp_path):
 
 
 @pytest.mark.slow
-def test_an_interrupted_sweep_keeps_its_rows_and_exits_130(tmp_path):
+@pytest.mark.parametrize("signame, status", [("SIGINT", 130), ("SIGTERM", 143)])
+def test_an_interrupted_sweep_keeps_its_rows(tmp_path, signame, status):
     # rows go to stdout as the runs finish (flushed), so a redirected sweep keeps them; SIGINT ends
     # the sweep with a last line saying so, the finished runs in the summary, and exit status 130
     import signal
@@ -165,12 +166,16 @@ def test_an_interrupted_sweep_keeps_its_rows_and_exits_130(tmp_path):
         assert line, "the sweep ended early: " + p.stderr.read()
         lines.append(line)
     time.sleep(0.5)
-    p.send_signal(signal.SIGINT)
+    p.send_signal(getattr(signal, signame))
     rest, err = p.communicate(timeout=120)
-    assert p.returncode == 130 and "Traceback" not in err
+    assert p.returncode == status and "Traceback" not in err
     last = rest.strip().splitlines()[-1]
-    assert last.startswith("interrupted: ") and "resumes" in last
+    assert last.startswith(f"interrupted by {signame}: ") and "resumes" in last
     assert (out / "summary.csv").exists()
+    # the run the signal cut short keeps its file, marked interrupted
+    from gelparticles.io import read_result
+    cut = [read_result(f) for f in out.glob("*.h5") if f.name != "summary.h5"]
+    assert any(rf.status == "interrupted" and signame in rf.status_message for rf in cut)
 
 
 def test_sweep_rows_carry_their_provenance(tmp_path):

@@ -10,7 +10,7 @@ import argparse
 import os
 import sys
 
-from .. import __version__
+from .. import __version__, signals
 from ..errors import ResultFileError
 from ..scene import SceneError
 from . import bench, compare, convergence, figures, files, models, run, scenes, stability, sweep
@@ -39,15 +39,16 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv=None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
+    signals.install()          # SIGTERM like Ctrl-C: what was computed is kept
 
     try:
         return int(args.func(args) or 0)
     except (SceneError, CLIError, ResultFileError) as err:
         print(f"gelparticles {args.command}: error: {err}", file=sys.stderr)
         return EXIT_USAGE
-    except KeyboardInterrupt:
-        print(f"gelparticles {args.command}: interrupted", file=sys.stderr)
-        return 130
+    except KeyboardInterrupt as err:
+        print(f"gelparticles {args.command}: interrupted by {signals.name(err)}", file=sys.stderr)
+        return signals.exit_status(err)
     except BrokenPipeError:  # e.g. `gelparticles info F.h5 | head`: stop quietly
 
         devnull = os.open(os.devnull, os.O_WRONLY)

@@ -89,7 +89,7 @@ DRY_RUN_UNITS = {"radius": "m", "youngs_modulus": "Pa", "density": "kg/m^3", "sh
                  "lame_lambda": "Pa", "velocity": "m/s", "Vc": "m/s", "Fc": "N", "tau_c": "s", "mass": "kg",
                  "dilatational_wave_speed": "m/s", "shear_wave_speed": "m/s", "lattice_spacing": "m",
                  "smoothing_nd": "tau_c", "ground_stiffness_resolved": "E", "dt_silling_askari": "s", "dt": "s",
-                 "dt_critical": "s", "dt_nd": "tau_c", "horizon": "h"}
+                 "dt_critical": "s", "dt_nd": "tau_c", "horizon": "h", "memory_mb": "MB"}
 
 
 def _with_unit(key: str, value) -> str:
@@ -110,9 +110,10 @@ def scene_hash(scene: Scene) -> str:
 
 
 def writable_path(path, what: str) -> str:
-    """Check, before any work, that a file can be written at ``path`` (its folder made if missing,
-    a probe file written and removed there); a CLIError naming the path and the reason if not.
-    ``what`` names the option (``--out``, ``--plot``)."""
+    """Check, before any work, that a file can be written at ``path``: its nearest existing folder
+    takes a probe file (written and removed at once). Nothing is made: a missing folder is made
+    when the file is written, so a command refused by a later check leaves nothing behind. A
+    CLIError naming the path and the reason if not. ``what`` names the option (``--out``, ``--plot``)."""
     p = Path(path)
     if p.is_dir():
         raise CLIError(f"{what} {path}: is a folder; give a file name")
@@ -122,16 +123,14 @@ def writable_path(path, what: str) -> str:
             if not up.is_dir():
                 raise CLIError(f"{what} {path}: {up} is a file, not a folder")
             break
-    try:
-        parent.mkdir(parents=True, exist_ok=True)
-    except OSError as err:
-        raise CLIError(f"{what} {path}: cannot make its folder {parent} ({err.strerror or err})") from None
-    probe = parent / f".gelparticles-probe-{os.getpid()}"
+    else:
+        up = Path(".")
+    probe = up / f".gelparticles-probe-{os.getpid()}"
     try:
         probe.write_bytes(b"")
         probe.unlink()
     except OSError as err:
-        raise CLIError(f"{what} {path}: cannot write in {parent} ({err.strerror or err})") from None
+        raise CLIError(f"{what} {path}: cannot write in {up} ({err.strerror or err})") from None
     return str(p)
 
 
@@ -170,8 +169,8 @@ def _workers(text: str) -> int:
 
 
 def writable_folder(path, what: str) -> Path:
-    """Check, before any work, that files can be written in the folder ``path`` (made if missing):
-    a CLIError naming it and the reason if not."""
+    """Check, before any work, that files can be written in the folder ``path`` (made only when the
+    first file is written): a CLIError naming it and the reason if not."""
     p = Path(path)
     if p.exists() and not p.is_dir():
         raise CLIError(f"{what} {path}: is a file, not a folder")

@@ -23,6 +23,7 @@ def compare_results(a: Result, b: Result) -> dict:
         side[key] = {k: d[k] for k in ("velocity_nd", "resolution", "points", "n_peaks", "peak_times_nd",
                                        "peak_forces_nd", "classification", "late_hill_prominence",
                                        "contact_time_nd", "restitution", "reliability")}
+        side[key]["absent"] = d.get("absent", {})
     return {"l2_smoothed": analysis.relative_l2(sa, fa, sb, fb),
             "peak_force_ratio": float(fb.max() / fa.max()) if fa.max() > 0 else float("nan"),
             "smoothing_nd": [a.scene.smoothing_nd, b.scene.smoothing_nd], **side}
@@ -30,7 +31,7 @@ def compare_results(a: Result, b: Result) -> dict:
 
 def cmd_compare(args) -> int:
     from ..plotting import plot_compare
-    from ..result import Result
+    from ..result import Result, absent_lines
     a, b = Result.load(args.a), Result.load(args.b)
     out = {"file_a": args.a, "file_b": args.b, **compare_results(a, b)}
     if args.plot:
@@ -43,8 +44,11 @@ def cmd_compare(args) -> int:
     print(f"B against A: relative L2 of the smoothed F(t) {out['l2_smoothed']:.4f}, F_m ratio {out['peak_force_ratio']:.4f}")
     for key in ("a", "b"):
         r = out[key]
-        print(f"  {key.upper()}: {args.a if key == 'a' else args.b}: V/Vc {r['velocity_nd']:.4g}, resolution {r['resolution']}, "
-              f"{r['classification']}, {r['n_peaks']} peaks at s = {', '.join(f'{x:.3g}' for x in r['peak_times_nd'])} "
+        head = f"  {key.upper()}: {args.a if key == 'a' else args.b}: V/Vc {r['velocity_nd']:.4g}, resolution {r['resolution']}, "
+        if r["n_peaks"] is None:      # a run that did not complete: no peaks offered (absent, with the reason)
+            print(head + "; ".join(absent_lines(r)))
+            continue
+        print(head + f"{r['classification']}, {r['n_peaks']} peaks at s = {', '.join(f'{x:.3g}' for x in r['peak_times_nd'])} "
               f"(F/Fc {', '.join(f'{x:.4g}' for x in r['peak_forces_nd'])})")
     if args.plot:
         print(f"  plot {args.plot}")

@@ -46,6 +46,7 @@ def cmd_export(args) -> int:
         path = Path(writable_path(args.out or Path(args.file).with_suffix(".csv"), "--out"))
         s_sm, f_sm = res.smoothed_nd()
         f_on_steps = np.interp(res.s, s_sm, f_sm)
+        path.parent.mkdir(parents=True, exist_ok=True)
         with open(path, "w", newline="") as fh:
             w = csv.writer(fh)
             w.writerow(CSV_COLUMNS)
@@ -56,6 +57,7 @@ def cmd_export(args) -> int:
         return 0
     if args.out:
         writable_path(args.out, "--out")
+        Path(args.out).parent.mkdir(parents=True, exist_ok=True)
     try:
         path = write_xdmf(args.file, args.out)
     except ValueError as err:
@@ -97,8 +99,13 @@ def cmd_info(args) -> int:
         print(f"  observable {k:18s} {v['samples']} samples [{v['unit']}]")
     if res.summary:
         print("  summary:")
+        from ..result import absent_lines
+        absent = res.summary.get("absent") or {}
         for k, v in res.summary.items():
-            print(f"    {k:26s} {v}")
+            if k not in absent and k != "absent":
+                print(f"    {k:26s} {v}")
+        for line in absent_lines(res.summary):
+            print(f"    {line}")
     return 0
 
 

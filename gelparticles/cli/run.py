@@ -5,7 +5,7 @@ import json
 import sys
 from pathlib import Path
 
-from .. import jsonout
+from .. import jsonout, signals
 from ..scene import Scene
 from ..errorbar import DEFAULT_LADDER
 from .common import CLIError, _list, _load_scene, _units_flag, _with_unit, _workers, scene_hash, writable_path
@@ -95,7 +95,7 @@ def cmd_run(args) -> int:
         raise CLIError("--resolution: only with --error-bar (a single run takes lattice.resolution)")
     est = check_size(scene)          # refused here, before the solver is even loaded, if too large
     from ..build import WAVE_SPEED_WARN, build
-    from ..result import SUMMARY_KEYS
+    from ..result import SUMMARY_KEYS, absent_lines
     from ..runner import simulate
     r = scene.resolved()
     if r["velocity_over_wave_speed"] > WAVE_SPEED_WARN:
@@ -107,10 +107,20 @@ def cmd_run(args) -> int:
         if not args.json:
             print(f"{scene.name}: estimate before building: about {est['particles']:,} particles, "
                   f"{est['bonds']:,} bonds, {est['memory_mb']:.0f} MB", file=sys.stderr, flush=True)
+    if args.build and not args.dry_run:
+        raise CLIError("--build: only with --dry-run (a run always builds)")
     if args.dry_run:
         say_estimate()
-        sim = build(scene)
-        d = sim.describe()
+        if args.build:
+            sim = build(scene)
+            d = sim.describe()
+        else:
+            # from the estimates alone, in a moment at every size the guards admit
+            d = {"resolved": scene.resolved(), "resolution": scene.lattice.resolution,
+                 "horizon": scene.lattice.horizon, "points": scene.lattice.points, "seed": scene.lattice.seed,
+                 "dt": est["dt"], "estimated_steps": est["steps"],
+                 "needs_build": "the bond weights, the shape tensors, the stable step of the spectrum, the terms "
+                                "and the exact counts are checked by --dry-run --build"}
         d["estimate"] = est
         if args.json:
             print(jsonout.dumps(d))
@@ -121,6 +131,8 @@ def cmd_run(args) -> int:
                         print(f"  {kk:26s} {_with_unit(kk, vv)}")
                 elif k == "estimated_steps":
                     print(f"{k:28s} {v} (at the first step; the adaptive step shrinks as the ball stiffens)")
+                elif k == "estimate":
+                    print(f"{k:28s} " + ", ".join(f"{kk} {_with_unit(kk, vv)}" for kk, vv in v.items()))
                 else:
                     print(f"{k:28s} {_with_unit(k, v)}")
         return 0
@@ -156,8 +168,9 @@ def cmd_run(args) -> int:
         else:
             # an incomplete record is not an impact: no peak count is offered as a verdict
             print(f"  no verdict: {res.stop_reason()}")
+        absent = summary.get("absent") or {}
         for k in SUMMARY_KEYS[1:]:
-            if k in ("reliability_note", "warnings"):     # in the verdict line and on stderr
+            if k in ("reliability_note", "warnings") or k in absent:     # in the verdict line, on stderr, below
                 continue
             v = summary.get(k)
             if isinstance(v, float):
@@ -165,7 +178,9 @@ def cmd_run(args) -> int:
             elif isinstance(v, list):
                 v = "[" + ", ".join(f"{x:.4g}" if isinstance(x, float) else str(x) for x in v) + "]"
             print(f"  {k:26s} {v}")
-        if "contact_force" in summary:     # with a force sensor: the contact force's own figures
+        for line in absent_lines(summary):
+            print(f"  {line}")
+        if summary.get("contact_force"):     # with a force sensor: the contact force's own figures
             c = summary["contact_force"]
             print(f"  {'contact force (no sensor)':26s} F_m {c['peak_force_nd']:.5g}, {c['n_peaks']} peak"
                   f"{'s' if c['n_peaks'] != 1 else ''} at [" + ", ".join(f"{x:.4g}" for x in c["peak_times_nd"])
@@ -176,7 +191,7 @@ def cmd_run(args) -> int:
     for w in summary["warnings"]:
         print(f"gelparticles run: warning: {w}", file=sys.stderr)
     if res.status == "interrupted":
-        return 130          # as a shell reports SIGINT (sweep does the same)
+        return signals.exit_status_of(res.status_message)      # 130 (SIGINT) or 143 (SIGTERM), as a shell says
     return 0 if res.status in ("completed", "ended_in_contact") else 1
 
 
@@ -190,7 +205,10 @@ def add_parser(sub):
     r.add_argument("--json", action="store_true", help="print the summary as one JSON object")
     r.add_argument("--plot", metavar="FILE.png", help="F(t) with the Hertz and affine predictions")
     _units_flag(r)
-    r.add_argument("--dry-run", action="store_true", help="build only: parameters, counts, time step, terms")
+    r.add_argument("--dry-run", action="store_true", help="check the scene and print the resolved parameters and the "
+                                                          "estimated size, step and step count, without building")
+    r.add_argument("--build", action="store_true", help="with --dry-run: build the scene too (bond weights, spectrum): "
+                                                        "exact counts, time step and terms")
     r.add_argument("--error-bar", action="store_true",
                    help="run a resolution ladder and fit each quantity against h: value +- discretisation error")
     r.add_argument("--resolution", help=f"with --error-bar: the ladder, a comma list (default {DEFAULT_LADDER})")

@@ -7,7 +7,7 @@ import os
 import sys
 from pathlib import Path
 
-from .. import jsonout
+from .. import jsonout, signals
 from ..errorbar import CRITICAL_GRID_ND
 from ..paper import EXPERIMENT_CROSSOVER_ND, EXPERIMENT_SECOND_PEAK_ND
 from ..scene import Scene
@@ -25,7 +25,7 @@ def _sweep_line(r) -> str:
         return f"{float(v):{width}{spec}}" if isinstance(v, (int, float)) else f"{'-':>{width}}"
     reused = str(r.get("reused")) in ("True", "1", "true")
     n = r.get("n_peaks")
-    return (f"{num('velocity_nd', 8, '.4g')} {str(r.get('classification')):>8} {int(n) if n is not None else '-':>5} "
+    return (f"{num('velocity_nd', 8, '.4g')} {str(r.get('classification') or '-'):>8} {int(n) if n is not None else '-':>5} "
             f"{num('peak_force_nd', 8, '.4g')} {num('contact_time_nd', 6, '.3g')} {num('alpha_min', 9, '.3g')} "
             f"{str(r.get('reliability')):>11} {str(r.get('status')):>10} "
             f"{'0' if reused else num('wall_time_s', 7, '.3g'):>7}" + ("  (reused)" if reused else ""))
@@ -79,17 +79,9 @@ def cmd_sweep(args) -> int:
         Scene.from_toml_text(text, (args.set or []) + sweep.point_overrides(
             {"velocity_nd": vels[0], "resolution": r, "nu": n, "gel": g}), origin=origin)
     out_dir = writable_folder(args.out or Path("out") / f"sweep_{scene.name}", "--out")
-    try:
-        swept = [k for k, v in (("resolution", args.resolution), ("nu", args.nu), ("gel", args.gel)) if v]
-        sweep.claim_folder(out_dir, text, args.set or [], swept, overwrite=args.overwrite)
-    except sweep.SweepFolderError as err:
-        raise CLIError(str(err)) from None
-    except OSError as err:
-        raise CLIError(f"--out {out_dir}: cannot write there ({err.strerror or err})") from None
+    swept = [k for k, v in (("resolution", args.resolution), ("nu", args.nu), ("gel", args.gel)) if v]
     workers = args.workers or (os.cpu_count() or 1)
     progress = not args.json and sys.stderr.isatty()
-    if not args.json:
-        print(SWEEP_HEADER, flush=True)
     if args.plot:
         writable_path(args.plot, "--plot")
     if not (args.bracket > 0 and math.isfinite(args.bracket)):
@@ -110,6 +102,15 @@ def cmd_sweep(args) -> int:
                        "(or --error-bar for a resolution ladder)")
     if args.find_critical and (len(nus) > 1 or len(gels) > 1):
         raise CLIError("--find-critical sweeps velocity only: give one --nu/--gel")
+    # every flag is checked: only now is the folder claimed (made, its sweep.json written)
+    try:
+        sweep.claim_folder(out_dir, text, args.set or [], swept, overwrite=args.overwrite)
+    except sweep.SweepFolderError as err:
+        raise CLIError(str(err)) from None
+    except OSError as err:
+        raise CLIError(f"--out {out_dir}: cannot write there ({err.strerror or err})") from None
+    if not args.json:
+        print(SWEEP_HEADER, flush=True)
     done = []
 
     def on_row(r):
@@ -139,16 +140,16 @@ def cmd_sweep(args) -> int:
             rows = sweep.execute(text, sweep.grid(vels, res, nus, gels), out_dir, scene.name, args.set or [],
                                  workers, args.scheduler, progress, on_row)
             out = {"runs": rows}
-    except KeyboardInterrupt:
+    except KeyboardInterrupt as err:      # Ctrl-C or SIGTERM (gelparticles.signals)
         # nothing finished is lost: its files are in the folder, its rows in the summary and on stdout
         if done:
             sweep.write_summary(done, out_dir)
         if args.json:
-            print(jsonout.dumps({"runs": done, "interrupted": True, "out": str(out_dir)}), flush=True)
+            print(jsonout.dumps({"runs": done, "interrupted": True, "signal": signals.name(err), "out": str(out_dir)}), flush=True)
         else:
-            print(f"interrupted: {len(done)} run{'s' if len(done) != 1 else ''} finished (rows above"
+            print(f"interrupted by {signals.name(err)}: {len(done)} run{'s' if len(done) != 1 else ''} finished (rows above"
                   + (f", summary in {out_dir}" if done else "") + "); the same command resumes", flush=True)
-        return 130
+        return signals.exit_status(err)
     sweep.write_summary(rows, out_dir)
     if args.plot:
         cv = out.get("critical_velocity_nd")

@@ -133,7 +133,8 @@ class ResultWriter:
         if exc_type is None:
             self.close("completed")
         elif issubclass(exc_type, KeyboardInterrupt):
-            self.close("interrupted", "interrupted by the user (SIGINT)")
+            from ..signals import message
+            self.close("interrupted", message(exc))
         else:
             self.close("failed", f"{exc_type.__name__}: {exc}")
         return False

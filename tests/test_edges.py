@@ -1,0 +1,87 @@
+"""Extreme inputs: every scene that passes validation runs, or is refused in one line naming the key,
+the figure and its unit; the nondimensional answer stays invariant under the ball's scale inside the
+float range (the bound the precision check draws)."""
+import math
+
+import numpy as np
+import pytest
+
+from gelparticles.runner import simulate
+from gelparticles.scene import (AUTO_MACH, MAX_PRESSURE_ROUNDING, UNIT_ROUNDOFF, Scene, SceneError,
+                                lambda_over_mu, poisson_for_mach)
+from gelparticles.sizing import check_size
+
+
+def _load(*sets):
+    return Scene.from_toml("fig2c", list(sets))
+
+
+@pytest.mark.parametrize("setting, words", [
+    # the 'auto' nu would reach 0.5 in floating point (was a ZeroDivisionError, then a math domain error)
+    ("impact.velocity_ratio=1e9", ["impact.velocity_ratio = 1000000000.0", "lambda/mu", "mu"]),
+    ("impact.velocity=1e9", ["impact.velocity = 1000000000.0 m/s", "lambda/mu"]),
+    # the shape tensor K ~ h^5 overflows float32 (was an ArpackError on NaN forces)
+    ("ball.radius=1e9", ["shape tensor h^5", "m^5", "ball.radius"]),
+    ("ball.radius=1e-12", ["h^3", "m^3", "below"]),
+    ("ball.poissons_ratio=0.4999999", ["ball.poissons_ratio = 0.4999999", "lambda/mu"]),
+])
+def test_extreme_inputs_refused_in_one_line(setting, words):
+    with pytest.raises(SceneError) as e:
+        _load(setting)
+    msg = str(e.value)
+    assert "\n" not in msg
+    for w in words:
+        assert w in msg, msg
+
+
+def test_step_count_guard_names_its_key():
+    # float64 carries lambda/mu = 3e10 (V/Vc = 1e4 with the 'auto' nu); the step count then guards
+    scene = _load("impact.velocity_ratio=1e4", "run.precision=\"float64\"", "run.max_steps=1000")
+    with pytest.raises(SceneError) as e:
+        check_size(scene)
+    assert "run.max_steps = 1,000" in str(e.value) and " s " in str(e.value) and "\n" not in str(e.value)
+
+
+def test_auto_poisson_ratio_never_reaches_half():
+    # root of 2 P nu^2 + (P - 1) nu - (P - 1) = 0, P = (V/Vc / mach)^2 (poisson_for_mach): at large P
+    # nu -> 1/2 from below, and the stable form keeps 1 - 2 nu accurate to rounding
+    for v in (1.0, 10.0, 100.0):
+        nu = poisson_for_mach(v, AUTO_MACH)
+        P = (v / AUTO_MACH) ** 2
+        assert nu < 0.5
+        assert 2 * P * nu ** 2 + (P - 1) * nu - (P - 1) == pytest.approx(0.0, abs=1e-9 * P)
+    # the fastest impact the 'auto' nu carries in float32: lambda/mu eps32 = MAX_PRESSURE_ROUNDING
+    lm = MAX_PRESSURE_ROUNDING / UNIT_ROUNDOFF["float32"]
+    v_max = AUTO_MACH * math.sqrt((lm + 2) / (2 * 1.5))       # lambda/mu ~ 2 P (1 + nu) - 2 with nu ~ 1/2
+    _load(f"impact.velocity_ratio={0.95 * v_max}")            # accepted
+    with pytest.raises(SceneError):
+        _load(f"impact.velocity_ratio={1.05 * v_max}")
+    assert lambda_over_mu(0.499) == pytest.approx(499.0)
+
+
+def test_scene_name_refused_in_words(tmp_path):
+    p = tmp_path / "s.toml"
+    p.write_text('name = "../../escape"\n[ball]\ngel = "A10B4"\n[impact]\nvelocity_ratio = 0.5\n')
+    with pytest.raises(SceneError) as e:
+        Scene.from_toml(p)
+    assert str(e.value) == ("name = '../../escape': a scene name is letters, digits and . _ + -, starting with a "
+                            "letter or digit, at most 128 characters")
+
+
+@pytest.mark.slow
+def test_nondimensional_answer_invariant_under_the_ball_scale():
+    # F/(E R^2) against t/tau_c depends on V/Vc, nu and the lattice alone: balls of 10 um and 10 km
+    # (inside float32's range with its room) give the 2.5 cm ball's curve to float32 rounding, which
+    # the contact's on/off events amplify: F_m within 1e-4, F(t) within 1 % of F_m (seen: 2e-5, 0.19 %)
+    curves = {}
+    for R in (0.025, 1e4, 1e-5):
+        scene = _load(f"ball.radius={R}", "lattice.resolution=3", "analysis.smoothing=0.33")
+        r = simulate(scene)
+        assert r.status == "completed"
+        grid = np.linspace(0.0, 2.0, 400)
+        curves[R] = (r.summary()["peak_force_nd"], np.interp(grid, r.s, r.force_nd))
+    fm0, f0 = curves[0.025]
+    for R in (1e4, 1e-5):
+        fm, f = curves[R]
+        assert fm == pytest.approx(fm0, rel=1e-4)
+        assert np.abs(f - f0).max() < 1e-2 * f0.max()
