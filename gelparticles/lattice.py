@@ -281,6 +281,26 @@ def _cached_patch_weights(X, V, pairs, interior):
     return w, r0, r1
 
 
+def _shell_point_set(radius: float, resolution: int, horizon: float, seed: int):
+    """Shell points sorted along a Morton curve, their volumes, surface flags, lattice indices and
+    bonds within the horizon: (x, vols, surface, ijk, pairs, h)."""
+    h = radius / resolution
+    x, vols, surface = shell_points(radius, resolution, seed)
+    ijk = np.floor(x / h + 0.5).astype(np.int64)
+    order = np.argsort(_morton_key(ijk), kind="stable")
+    x, vols, surface, ijk = x[order], vols[order], surface[order], ijk[order]
+    pairs = cKDTree(x).query_pairs(horizon * h * (1 + 1e-9), output_type="ndarray")
+    return x, vols, surface, ijk, pairs, h
+
+
+def bond_weight_range(radius: float, resolution: int, horizon: float, seed: int = 0) -> tuple[float, float]:
+    """(smallest, largest) patch-test bond weight of the shell points (studies/weights_table.py)."""
+    x, vols, _, _, pairs, h = _shell_point_set(radius, resolution, horizon, seed)
+    interior = np.linalg.norm(x, axis=1) <= radius - horizon * h
+    w, _, _ = _cached_patch_weights(x, vols, pairs, interior)
+    return float(w.min()), float(w.max())
+
+
 def build_lattice(radius: float, resolution: int, horizon: float, project_surface: bool = True,
                   points: str = "cubic", seed: int = 0) -> Lattice:
     """Sphere of radius ``radius`` [m] with ``resolution`` particles per radius (spacing
@@ -288,12 +308,7 @@ def build_lattice(radius: float, resolution: int, horizon: float, project_surfac
     docstring); ``seed`` draws the shells' rotations. For cubic points the bonds are found on the
     lattice indices, before the surface projection."""
     if points == "shells":
-        h = radius / resolution
-        x, vols, surface = shell_points(radius, resolution, seed)
-        ijk = np.floor(x / h + 0.5).astype(np.int64)
-        order = np.argsort(_morton_key(ijk), kind="stable")
-        x, vols, surface, ijk = x[order], vols[order], surface[order], ijk[order]
-        pairs = cKDTree(x).query_pairs(horizon * h * (1 + 1e-9), output_type="ndarray")
+        x, vols, surface, ijk, pairs, h = _shell_point_set(radius, resolution, horizon, seed)
         K = pair_shape_tensors(x, vols, pairs, np.ones(len(pairs)))
         # det K ~ (h^3 delta^2)^3: a relative threshold, the same at every size of ball (the
         # smallest det K / (delta^6 h^9) of non-degenerate shells is 2.3 at horizon 1.5)
@@ -304,7 +319,7 @@ def build_lattice(radius: float, resolution: int, horizon: float, project_surfac
         w, r0, r1 = _cached_patch_weights(x, vols, pairs, interior)
         if w.min() <= 0:
             raise ValueError(f"lattice.points = 'shells': a bond weight {w.min():.3g} <= 0 at resolution "
-                             f"{resolution}; raise lattice.horizon")
+                             f"{resolution}; raise lattice.horizon or change lattice.seed")
         offsets, nbrs, wcsr = _csr(pairs, len(x), w)
         return Lattice(positions=x, volumes=vols, spacing=h, horizon=horizon * h, offsets=offsets,
                        neighbors=nbrs, lattice_index=ijk.astype(np.int32), surface=surface,

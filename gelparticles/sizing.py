@@ -2,7 +2,9 @@
 answers a scene that is too large at once)."""
 from __future__ import annotations
 
+import json
 import math
+from pathlib import Path
 
 from .scene import Scene, SceneError
 
@@ -57,6 +59,26 @@ def estimate_steps(scene: Scene) -> dict:
     return {"dt": dt, "duration": duration, "steps": int(math.ceil(duration / dt))}
 
 
+#: the smallest patch-test bond weight of the shell points measured by (resolution, horizon, seed)
+#: (studies/weights_table.py): a point set whose weights the build would refuse is refused before it
+BOND_WEIGHTS_TABLE = Path(__file__).resolve().parent / "data" / "bond_weights.json"
+
+
+def known_min_weight(scene: Scene) -> float | None:
+    """The smallest bond weight of the scene's shell points where the table has measured it."""
+    if scene.lattice.points != "shells":
+        return None
+    try:
+        entries = json.loads(BOND_WEIGHTS_TABLE.read_text())["entries"]
+    except (OSError, ValueError, KeyError):
+        return None
+    key = (scene.lattice.resolution, float(scene.lattice.horizon), scene.lattice.seed)
+    for e in entries:
+        if (e["resolution"], float(e["horizon"]), e["seed"]) == key:
+            return float(e["min_weight"])
+    return None
+
+
 def check_size(scene: Scene) -> dict:
     """``estimate_size`` and ``estimate_steps``, or a SceneError naming run.max_particles or
     run.max_steps when an estimate exceeds it."""
@@ -66,6 +88,11 @@ def check_size(scene: Scene) -> dict:
     if st["steps"] > scene.run.max_steps:
         raise SceneError(f"about {st['steps']:.3g} steps of {st['dt']:.3g} s over the expected {st['duration']:.3g} s, "
                          f"above run.max_steps = {scene.run.max_steps:,}; raise run.max_steps to run it")
+    w = known_min_weight(scene)
+    if w is not None and w <= 0:
+        raise SceneError(f"lattice.points = 'shells': a bond weight {w:.3g} <= 0 at resolution {scene.lattice.resolution} "
+                         f"(lattice.horizon = {scene.lattice.horizon}, lattice.seed = {scene.lattice.seed}; measured "
+                         "once, gelparticles/data/bond_weights.json); raise lattice.horizon or change lattice.seed")
     if est["particles"] > scene.run.max_particles:
         raise SceneError(f"lattice.resolution = {scene.lattice.resolution}: about {est['particles']:,} particles "
                          f"and {est['memory_mb'] / 1024:.3g} GB, above run.max_particles = "

@@ -85,3 +85,59 @@ def test_nondimensional_answer_invariant_under_the_ball_scale():
         fm, f = curves[R]
         assert fm == pytest.approx(fm0, rel=1e-4)
         assert np.abs(f - f0).max() < 1e-2 * f0.max()
+
+
+def test_a_known_negative_bond_weight_is_refused_before_the_build(tmp_path, monkeypatch):
+    import json
+
+    from gelparticles import sizing
+    table = tmp_path / "w.json"
+    table.write_text(json.dumps({"entries": [{"resolution": 9, "horizon": 2.0, "seed": 0, "min_weight": -0.05,
+                                              "max_weight": 1.7}]}))
+    monkeypatch.setattr(sizing, "BOND_WEIGHTS_TABLE", table)
+    with pytest.raises(SceneError) as e:
+        check_size(_load("lattice.resolution=9"))
+    assert "bond weight -0.05 <= 0 at resolution 9" in str(e.value) and "\n" not in str(e.value)
+    check_size(_load("lattice.resolution=9", "lattice.seed=1"))      # another seed: not in the table
+
+
+def test_the_shipped_weight_table_is_the_solve():
+    # each entry is the build's own patch-weight solve (studies/weights_table.py), which the table
+    # stands in for: recomputed here at the small resolutions
+    import json
+
+    from gelparticles.lattice import bond_weight_range
+    from gelparticles.sizing import BOND_WEIGHTS_TABLE
+    entries = json.loads(BOND_WEIGHTS_TABLE.read_text())["entries"]
+    small = [e for e in entries if e["resolution"] <= 6]
+    assert small
+    for e in small:
+        assert bond_weight_range(1.0, e["resolution"], e["horizon"], e["seed"])[0] == pytest.approx(e["min_weight"], rel=1e-9)
+
+
+def test_dry_run_answers_from_estimates_without_building(monkeypatch, capsys):
+    import json
+
+    from gelparticles import build as build_module
+    from gelparticles import cli
+
+    def no_build(scene):
+        raise AssertionError("--dry-run built the scene")
+    monkeypatch.setattr(build_module, "build", no_build)
+    assert cli.main(["run", "fig2c", "--dry-run", "--json", "--set", "lattice.resolution=60"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert d["estimate"]["particles"] > 900_000 and d["estimated_steps"] > 0 and "--dry-run --build" in d["needs_build"]
+    assert cli.main(["run", "fig2c", "--build"]) == 2
+    assert "--build: only with --dry-run" in capsys.readouterr().err
+
+
+def test_a_second_sweep_into_a_folder_names_what_differs(tmp_path):
+    from gelparticles import sweep
+    text = open("scenes/fig2c_A10B4_3.0ms.toml").read()
+    sweep.claim_folder(tmp_path, text, ["lattice.resolution=3"])
+    sweep.check_folder(tmp_path, text, ["lattice.resolution=3"])          # the same: accepted
+    with pytest.raises(sweep.SweepFolderError) as e:
+        sweep.check_folder(tmp_path, text, ["lattice.resolution=4", "ground.friction=0.5"])
+    msg = str(e.value)
+    assert "lattice.resolution 3 there, 4 here" in msg and "ground.friction 0.0 there, 0.5 here" in msg
+    assert "\n" not in msg
