@@ -1,23 +1,34 @@
 """Discretisation error bars from a resolution ladder: the same impact at several resolutions,
 each quantity fitted against the spacing h = R / resolution.
 
-The estimate follows the least-squares procedure of Eca & Hoekstra (J. Comput. Phys. 262 (2014)
-104) with the safety factors of the grid convergence index (Celik et al., J. Fluids Eng. 130
-(2008) 078001):
+The estimate is the least-squares procedure of Eca & Hoekstra (J. Comput. Phys. 262 (2014) 104):
 
-* the ladder's increments e_i = phi(h_{i+1}) - phi(h_i) (coarser minus finer) set the trend:
-  ``monotone`` (one sign, shrinking towards the finest), ``oscillatory`` (alternating signs) or
-  ``scattered`` (anything else: growing increments, or signs that neither hold nor alternate);
-* ``monotone``: phi = phi_0 + a h^p fitted by least squares (p free, bounded to [0.5, 4]); the
-  uncertainty of the finest value is U = F_s |phi_1 - phi_0| + s, F_s = 1.25 where the observed
-  order lies in [0.5, 2.1] (a well-behaved ladder) and 3 otherwise, s the fit's standard deviation;
-* ``oscillatory`` and ``scattered``: no order is trusted; U = 3 Delta, Delta the range of the
-  values (Eca & Hoekstra's data-range estimate with the larger safety factor), and the
-  extrapolated value is the finest;
-* in every case the bar phi_1 +- U covers all the ladder's values: it is never narrower than its
-  own inputs' spread.
+* fits, each by least squares on all the rungs: phi = phi_0 + a h^p with p free (bounded to
+  ORDER_BOUNDS = [0.1, 8]; a fit whose order sits on a bound has failed and is not used), p = 1,
+  p = 2 and, from four rungs on, the two-term phi_0 + a_1 h + a_2 h^2. Each has a standard
+  deviation sigma = sqrt(sum of squared residuals / (rungs - parameters)) (0 where it is exact);
+  the one with the smallest sigma is chosen (the free fit first on a tie);
+* the error of the finest value is eps = phi_1 - phi_0 of the chosen fit, and the bar
+  U = F_s |eps| + sigma + |phi_1 - fit(h_1)|, centred on the finest value phi_1. F_s = 1.25 where
+  the chosen fit's order lies in GOOD_ORDER = [0.5, 2.1] (the fixed orders 1, 2 and the 1 + 2 form
+  do) and sigma < Delta_M, the data range (max phi - min phi) / (rungs - 1); F_s = 3 where the
+  free order lies outside GOOD_ORDER. Where sigma >= Delta_M the scatter is as large as the trend:
+  U = 3 sigma / Delta_M (|eps| + sigma + |phi_1 - fit(h_1)|);
+* two rungs give no order: Roache's U = 3 |phi_1 - phi_2| / (r^p - 1), r = h_2 / h_1, with an
+  assumed p = 1, centred on the finest value;
+* ``noise`` (a rung's standard deviation measured by replicas at other lattice seeds, or a V*
+  bracket's) is a floor under sigma, and an increment within twice the noise of a difference is
+  not a sign change in the trend;
+* the trend is read from the increments per unit h, the slopes (phi_{i+1} - phi_i) / (h_{i+1} -
+  h_i) between neighbouring rungs: ``monotone`` (one sign), ``oscillatory`` (alternating signs) or
+  ``scattered`` (anything else). It is reported, and the fit is made whatever it is;
+* rungs outside the asymptotic range: where four or more rungs give a free order outside
+  GOOD_ORDER (or a failed free fit) and the ladder without its coarsest rung gives one inside it
+  (at least three rungs left), the coarsest rung is dropped (``dropped``) and the bar is the
+  remaining ladder's.
 
-Two resolutions give only a range: U = 3 |phi_1 - phi_2|, trend from the one increment.
+The estimator's own coverage on synthetic ladders is docs/data/estimator_benchmark.json
+(studies/estimator_benchmark.py, docs/convergence.md).
 """
 from __future__ import annotations
 
@@ -31,74 +42,237 @@ DEFAULT_LADDER = "12,16,20"
 #: the speeds ``sweep --find-critical`` starts from when none are given (V/Vc; the transition of
 #: the continuum lies near 1.1, docs/reproducing.md)
 CRITICAL_GRID_ND = (0.5, 0.8, 1.1, 1.5)
-#: GCI safety factors: a ladder in the asymptotic range, and one that is not
+#: safety factors: a ladder in the asymptotic range, and one that is not
 SAFETY_GOOD = 1.25
 SAFETY_POOR = 3.0
 #: observed orders taken as well-behaved (Eca & Hoekstra 2014)
 GOOD_ORDER = (0.5, 2.1)
-ORDER_BOUNDS = (0.5, 4.0)
+#: the free order's bounds; a fit that ends on one has failed
+ORDER_BOUNDS = (0.1, 8.0)
+#: neighbouring rungs closer than this ratio of resolutions are refused: their difference is the
+#: lattice's noise, not the discretisation error
+MIN_REFINEMENT_RATIO = 1.1
 
 
-def trend(h, phi) -> str:
-    """``monotone``, ``oscillatory`` or ``scattered`` from the increments of phi over h (finest
-    first after sorting)."""
-    h, phi = _sorted(h, phi)
+class LadderError(ValueError):
+    """A ladder the estimator cannot use (one line naming the offending rungs)."""
+
+
+def check_ladder(resolutions) -> list[int]:
+    """The rungs sorted, or LadderError naming the first neighbouring pair closer than
+    MIN_REFINEMENT_RATIO (repeated rungs included)."""
+    res = sorted(int(r) for r in resolutions)
+    for a, b in zip(res[:-1], res[1:]):
+        if b < MIN_REFINEMENT_RATIO * a:
+            raise LadderError(f"resolutions {a} and {b}: a refinement ratio of {b / a:.3g} < {MIN_REFINEMENT_RATIO} "
+                              "between neighbouring rungs (give distinct rungs at least 10 % apart)")
+    return res
+
+
+def _sorted(h, phi, noise=None):
+    h = np.asarray(h, dtype=float)
+    phi = np.asarray(phi, dtype=float)
+    order = np.argsort(h)
+    nz = None
+    if noise is not None:
+        nz = np.broadcast_to(np.asarray(noise, dtype=float), h.shape)[order]
+    return h[order], phi[order], nz
+
+
+def trend(h, phi, noise=None) -> str:
+    """``monotone``, ``oscillatory`` or ``scattered`` from the slopes of phi over h (finest first
+    after sorting). With ``noise`` (per rung, standard deviations), an increment within twice the
+    noise of the difference counts as no change."""
+    h, phi, nz = _sorted(h, phi, noise)
     e = np.diff(phi)
-    if len(e) == 0 or np.all(e == 0):
+    slope = e / np.diff(h)
+    tol = 1e-12 * max(float(np.max(np.abs(phi))), 1e-300)
+    if nz is not None:
+        tol = np.maximum(tol, 2.0 * np.sqrt(nz[:-1] ** 2 + nz[1:] ** 2))
+    s = np.where(np.abs(e) > tol, np.sign(slope), 0.0)
+    s = s[s != 0]
+    if len(s) <= 1 or np.all(s == s[0]):
         return "monotone"
-    s = np.sign(e)
-    if np.all(s == s[0]) and s[0] != 0:
-        if len(e) == 1 or np.all(np.abs(e[:-1]) <= np.abs(e[1:]) * (1 + 1e-12)):
-            return "monotone"      # |increments| grow with h: converging towards the finest
-        return "scattered"
-    if len(e) >= 2 and np.all(s[:-1] * s[1:] < 0):
+    if np.all(s[:-1] * s[1:] < 0):
         return "oscillatory"
     return "scattered"
 
 
-def _sorted(h, phi):
-    h = np.asarray(h, dtype=float)
-    phi = np.asarray(phi, dtype=float)
-    order = np.argsort(h)
-    return h[order], phi[order]
+def _design(x, powers):
+    return np.stack([np.ones_like(x)] + [x ** p for p in powers], axis=1)
 
 
-def fit(h, phi, resolutions=None) -> dict:
-    """The error bar of the finest value of ``phi`` over spacings ``h`` (any order, >= 2 values):
-    {"value" (finest), "extrapolated", "uncertainty" (absolute, phi's unit), "observed_order"
-    (None where not fitted), "trend", "resolutions"}."""
-    from scipy.optimize import least_squares
-    h, phi = _sorted(h, phi)
+def _linear_fit(x, y, powers):
+    """phi_0 + sum a_k x^p_k by least squares: (coefficients, residuals)."""
+    A = _design(x, powers)
+    coef, *_ = np.linalg.lstsq(A, y, rcond=None)
+    return coef, A @ coef - y
+
+
+def _phi0_gain(x, powers) -> float:
+    """sqrt((A^T A)^-1_00): the standard error of the fitted phi_0 per unit standard deviation of
+    the data (the fit's order held)."""
+    A = _design(x, powers)
+    try:
+        return float(math.sqrt(max(np.linalg.inv(A.T @ A)[0, 0], 0.0)))
+    except np.linalg.LinAlgError:
+        return math.inf
+
+
+def _ssr_by_order(x, y, orders):
+    """The squared residuals of phi_0 + a x^p fitted by least squares, for each p of ``orders``
+    (closed form of the two-parameter linear fit)."""
+    X = x[None, :] ** np.asarray(orders, dtype=float)[:, None]
+    Xc = X - X.mean(axis=1, keepdims=True)
+    yc = y - y.mean()
+    sxx = np.sum(Xc * Xc, axis=1)
+    sxy = Xc @ yc
+    with np.errstate(divide="ignore", invalid="ignore"):
+        out = float(yc @ yc) - np.where(sxx > 0, sxy * sxy / sxx, 0.0)
+    return np.maximum(out, 0.0)
+
+
+def _free_fit(x, y):
+    """phi_0 + a x^p with p free in ORDER_BOUNDS: (p, coefficients, residuals, on_bound). For a
+    given p the fit is linear; p minimises the squared residuals on a grid, then by a bounded
+    scalar search between the grid's neighbours of the best point."""
+    from scipy.optimize import minimize_scalar
+
+    lo, hi = ORDER_BOUNDS
+    grid = np.geomspace(lo, hi, 161)
+    vals = _ssr_by_order(x, y, grid)
+    k = int(np.argmin(vals))
+    a, b = grid[max(k - 1, 0)], grid[min(k + 1, len(grid) - 1)]
+    best = minimize_scalar(lambda q: float(_ssr_by_order(x, y, [q])[0]), bounds=(a, b), method="bounded",
+                           options={"xatol": 1e-10 * b})
+    p = float(best.x) if best.fun <= vals[k] else float(grid[k])
+    coef, r = _linear_fit(x, y, [p])
+    on_bound = p <= lo * (1 + 1e-3) or p >= hi * (1 - 1e-3)
+    return p, coef, r, on_bound
+
+
+def _well_behaved(order) -> bool:
+    """A free order that was fitted (not on its bound) and lies in GOOD_ORDER."""
+    return order is not None and GOOD_ORDER[0] <= order <= GOOD_ORDER[1]
+
+
+def _sigma(r, n_par):
+    n = len(r)
+    return float(math.sqrt(np.sum(r ** 2) / (n - n_par))) if n > n_par else 0.0
+
+
+def _estimate(h, phi, nz) -> dict:
+    """Eca & Hoekstra's estimate on >= 3 rungs (sorted finest first)."""
+    n = len(h)
+    value = float(phi[0])
+    scale = float(np.max(np.abs(phi - value))) or 1.0
+    x = h / h[0]
+    y = (phi - value) / scale            # finest h = 1, the spread 1: the fits are well scaled
+    fits = []
+    p, coef, r, on_bound = _free_fit(x, y)
+    if not on_bound:
+        fits.append({"fit": "free", "order": p, "phi0": coef[0], "sigma": _sigma(r, 3), "r1": r[0],
+                     "gain": _phi0_gain(x, [p])})
+    for name, powers in (("p=1", [1.0]), ("p=2", [2.0])):
+        c, rr = _linear_fit(x, y, powers)
+        fits.append({"fit": name, "order": powers[0], "phi0": c[0], "sigma": _sigma(rr, 2), "r1": rr[0],
+                     "gain": _phi0_gain(x, powers)})
+    if n >= 4:
+        c, rr = _linear_fit(x, y, [1.0, 2.0])
+        fits.append({"fit": "1+2", "order": None, "phi0": c[0], "sigma": _sigma(rr, 3), "r1": rr[0],
+                     "gain": _phi0_gain(x, [1.0, 2.0])})
+    floor = float(nz[0]) if nz is not None else 0.0
+    delta_m = float(phi.max() - phi.min()) / (n - 1)
+
+    def bar(f):
+        sigma = max(f["sigma"] * scale, floor)
+        phi0 = value + scale * f["phi0"]
+        eps = abs(value - phi0)
+        resid1 = abs(f["r1"]) * scale
+        order = f["order"]
+        good = (order is None or GOOD_ORDER[0] <= order <= GOOD_ORDER[1]) and not f.get("poor")
+        # the extrapolation's own scatter: twice the standard error of phi_0 (the data's sigma
+        # through the fit; zero for an exact fit without measured noise)
+        se = 2.0 * sigma * f["gain"]
+        if sigma >= delta_m and sigma > 0:
+            fs = 3.0 * sigma / delta_m if delta_m > 0 else math.inf
+            u = fs * (eps + sigma + resid1) + se
+        else:
+            fs = SAFETY_GOOD if good else SAFETY_POOR
+            u = fs * eps + sigma + resid1 + se
+        return {"u": u, "fs": fs, "sigma": sigma, "phi0": phi0, "se": se, "good": good and fs <= SAFETY_GOOD}
+    def best(cands):
+        if nz is None:
+            # the smallest standard deviation; a tie (exact fits) goes to the first listed
+            return min(cands, key=lambda f: (round(f["sigma"], 12), cands.index(f)))
+        # with measured noise, every fit whose scatter the noise explains is as good as the best:
+        # the widest of their bars is taken
+        ok = [f for f in cands if f["sigma"] * scale <= 2.0 * floor] or \
+             [min(cands, key=lambda f: (round(f["sigma"], 12), cands.index(f)))]
+        return max(ok, key=lambda f: bar(f)["u"])
+    chosen = best(fits)
+    free = fits[0] if fits[0]["fit"] == "free" else None
+    if n == 3 and chosen is free and not GOOD_ORDER[0] <= free["order"] <= GOOD_ORDER[1]:
+        # three rungs fit the free order exactly, so nothing in the data backs an order outside
+        # GOOD_ORDER: the fixed-order fit of the smallest standard deviation stands in as well
+        # (Eca & Hoekstra), with the poor safety factor, and the wider of the two bars is kept
+        for f in fits[1:]:
+            f["poor"] = True
+        chosen = max([free, best(fits[1:])], key=lambda f: bar(f)["u"])
+    b = bar(chosen)
+    fs, u, sigma, phi0, se, good = b["fs"], b["u"], b["sigma"], b["phi0"], b["se"], b["good"]
+    order = chosen["order"]
+    return {"extrapolated": float(phi0), "uncertainty": float(u), "fit": chosen["fit"],
+            "observed_order": float(p) if not on_bound else None, "order_on_bound": bool(on_bound),
+            "fit_order": order, "safety_factor": float(fs), "standard_deviation": float(sigma),
+            "data_range": float(delta_m), "extrapolation_error": float(se), "good": bool(good and not (sigma >= delta_m and sigma > 0))}
+
+
+def fit(h, phi, resolutions=None, noise=None) -> dict:
+    """The error bar of the finest value of ``phi`` over spacings ``h`` (any order, >= 2 values).
+    ``noise``: a standard deviation per rung (or one for all), measured by replicas.
+
+    Returns {"value" (the finest rung's, the bar's centre), "centre" ("finest"), "extrapolated"
+    (phi_0 of the chosen fit), "uncertainty" (U, absolute, phi's unit), "observed_order" (the free
+    fit's p; None with two rungs or a failed free fit), "fit" (which fit set the bar: "free",
+    "p=1", "p=2", "1+2" or "two rungs"), "safety_factor", "standard_deviation", "data_range",
+    "trend", "dropped" (resolutions left out as outside the asymptotic range), "resolutions"}."""
+    h, phi, nz = _sorted(h, phi, noise)
     if len(h) < 2:
         raise ValueError("an error bar needs at least two resolutions")
     if not np.all(np.isfinite(phi)):
         raise ValueError("an error bar needs finite values at every resolution")
-    tr = trend(h, phi)
+    if np.any(np.diff(h) <= 0):
+        raise LadderError("an error bar needs distinct resolutions")
+    res_sorted = None
+    if resolutions is not None:
+        res_sorted = sorted((int(r) for r in resolutions), reverse=True)     # finest (largest) first
+    tr = trend(h, phi, nz)
     value = float(phi[0])
-    spread = float(phi.max() - phi.min())
-    p_obs, phi0, sd = None, value, 0.0
-    if tr == "monotone" and len(h) >= 3 and spread > 0:
-        # phi = phi0 + a h^p, scaled so that the finest h is 1 and the range of phi is 1
-        x = h / h[0]
-        y = (phi - value) / spread
-
-        def res(q):
-            return q[0] + q[1] * x ** q[2] - y
-        a0 = (y[1] - y[0]) / (x[1] - x[0])
-        sol = least_squares(res, [0.0, a0 if a0 != 0 else 1.0, 1.0],
-                            bounds=([-np.inf, -np.inf, ORDER_BOUNDS[0]], [np.inf, np.inf, ORDER_BOUNDS[1]]))
-        c0, _, p_obs = (float(v) for v in sol.x)
-        phi0 = value + spread * c0            # y(h = 0) = c0 in the scaled units
-        n_dof = len(h) - 3
-        sd = float(spread * math.sqrt(np.sum(sol.fun ** 2) / n_dof)) if n_dof > 0 else 0.0
-        fs = SAFETY_GOOD if GOOD_ORDER[0] <= p_obs <= GOOD_ORDER[1] else SAFETY_POOR
-        u = fs * abs(value - phi0) + sd
-    else:       # two resolutions (a range, not an order), or increments that oscillate or scatter
-        u = SAFETY_POOR * spread
-    u = max(u, float(np.max(np.abs(phi - value))))   # never narrower than the inputs' spread
-    return {"value": value, "extrapolated": float(phi0), "uncertainty": float(u),
-            "observed_order": p_obs, "trend": tr,
-            "resolutions": [int(r) for r in resolutions] if resolutions is not None else None}
+    dropped = []
+    if len(h) == 2:
+        r = h[1] / h[0]
+        u = SAFETY_POOR * abs(phi[1] - phi[0]) / (r - 1.0)
+        if nz is not None:
+            u += 2.0 * float(np.sqrt(nz[0] ** 2 + nz[1] ** 2))
+        est = {"extrapolated": float(phi[0] + (phi[0] - phi[1]) / (r - 1.0)), "uncertainty": float(u),
+               "fit": "two rungs", "observed_order": None, "order_on_bound": False, "fit_order": 1.0,
+               "safety_factor": SAFETY_POOR, "standard_deviation": 0.0,
+               "data_range": float(abs(phi[1] - phi[0])), "good": False}
+    else:
+        est = _estimate(h, phi, nz)
+        if len(h) >= 4 and not _well_behaved(est["observed_order"]):
+            inner = _estimate(h[:-1], phi[:-1], nz[:-1] if nz is not None else None)
+            if _well_behaved(inner["observed_order"]):
+                est = inner
+                dropped = [res_sorted[-1]] if res_sorted is not None else [float(h[-1])]
+                tr = trend(h[:-1], phi[:-1], nz[:-1] if nz is not None else None)
+    out = {"value": value, "centre": "finest", **{k: v for k, v in est.items() if k != "good"},
+           "trend": tr, "dropped": dropped,
+           "resolutions": sorted(res_sorted) if res_sorted is not None else None}
+    if nz is not None:
+        out["noise"] = [float(v) for v in nz]
+    return out
 
 
 def crossings(velocities, counts) -> list[tuple[float, float]]:

@@ -28,7 +28,8 @@ SUMMARY_KEYS = ("status", "velocity_nd", "peak_force_nd", "peak_force_raw_nd", "
                 "late_hill_bar", "contact_time_nd", "deformation_time_nd", "restitution", "alpha_min", "spreading_radius_max_nd",
                 "velocity_over_wave_speed", "impulse_nd", "energy_error", "energy_dissipated_fraction", "min_J", "max_penetration_nd",
                 "particles", "bonds", "steps", "dt", "dt_initial", "resolution", "points", "poissons_ratio",
-                "touch_time_nd", "reliability", "reliability_note", "warnings", "wall_time_s")
+                "touch_time_nd", "reliability", "reliability_note", "checks_failed", "settings_reliability",
+                "settings_note", "warnings", "wall_time_s")
 #: the figures of a whole impact: a run that did not complete (interrupted, stopped by a guard,
 #: ended in contact) gives none of them as a result. Each is null in the summary, and the summary's
 #: ``absent`` {key: reason} says why: one format for the terminal, --json, the file and ``info``
@@ -53,15 +54,29 @@ DISSIPATED_COLUMN = "ground_dissipated_energy"
 #: plausible ball radii [m]: outside them a run warns (a gel ball of the paper is 1-5 cm)
 RADIUS_RANGE_M = (1e-3, 1.0)
 
-#: keys a run may set freely and keep the studies' backing: they fix the units and the case
-#: (nondimensional results are scale invariant, tests/test_validation.py), the orientation and seed
-#: of the point set (studied: docs/convergence.md, within 2.1 % L2 at resolution 12), the analysis
-#: window, or how the run is carried out without changing F(t) (bond loop, device, output)
+#: keys a run may set freely and keep the studies' backing: the nondimensional answer is invariant
+#: under them (the units and the case: tests/test_edges.py checks the scale invariance), they are
+#: the orientation and seed of the point set (studied: docs/convergence.md, within 2.1 % L2 at
+#: resolution 12), or they do not touch F(t) (how the run is carried out, the size guards, output)
 FREE_KEYS = frozenset({
     "name", "description", "ball.radius", "ball.gel", "ball.youngs_modulus", "ball.density",
     "impact.velocity", "impact.velocity_ratio", "lattice.resolution", "lattice.seed", "lattice.rotation",
-    "analysis.smoothing", "analysis.smoothing_s", "run.duration", "run.max_duration_nd", "run.device",
-    "run.bond_loop", "run.observe_every", "run.save_every", "run.energy_tolerance"})
+    "run.device", "run.bond_loop", "run.threads", "run.save_every", "run.max_particles", "run.max_steps"})
+#: the smoothing keys: compared against the studied range of the window (STUDIED_SMOOTHING_ND), not
+#: against one value
+SMOOTHING_KEYS = ("analysis.smoothing", "analysis.smoothing_s")
+_RANGES = json.loads((Path(__file__).resolve().parent / "data" / "studied_ranges.json").read_text())
+#: the moving-average windows [tau_c] the studies ran with: the default 0.33 and the shipped scenes'
+#: (the Fig. 2 scenes' 2.4 ms), gelparticles/data/studied_ranges.json (studies/studied_ranges.py)
+STUDIED_SMOOTHING_ND = tuple(_RANGES["smoothing_nd"])
+#: the guards (energy growth, penetration, non-finite values) look at the observation rows: a run
+#: whose rows are further apart than this [tau_c] was not watched as the studies' runs were (every
+#: 4 steps, 0.01-0.035 tau_c)
+GUARD_REACH_ND = 0.1
+#: the largest energy_error a run may show and keep the studies' backing: the default settings'
+#: recorded runs stay below 1e-3 (9.4e-4 at most over V/Vc 0.2-2.0 at resolution 12,
+#: docs/data/peaks_res12_sweep.json; 7.9e-4 at V/Vc 3.0, docs/data/pancake_v3_res12.json)
+STUDIED_ENERGY_ERROR = 5e-3
 #: settings studied beside the defaults (docs/contact.md, docs/speed.md), each with what the
 #: studies found: a run with one of them (and the rest as studied) is at best "indicative"
 STUDIED_VARIANTS = {
@@ -102,7 +117,7 @@ def _settings(scene: Scene) -> dict:
         items = val.items() if isinstance(val, dict) else [(None, val)]
         for k, v in items:
             key = f"{sec}.{k}" if k is not None else sec
-            if key not in FREE_KEYS:
+            if key not in FREE_KEYS and key not in SMOOTHING_KEYS:
                 out[key] = v
     out["ball.poissons_ratio"] = round(float(scene.poissons_ratio), 9)
     out["material.stabilization"] = float(scene.stabilization)
@@ -122,7 +137,7 @@ def studied_reference(scene: Scene, contact: str | None = None) -> Scene:
 
 
 def reliability(scene: Scene, classification: str, late_hill: float, status: str = "completed",
-                stop_reason: str = "") -> tuple[str, str]:
+                stop_reason: str = "", checks: list[str] | None = None) -> tuple[str, str]:
     """(reliability, note) of a run's verdict, by the run itself and by what the convergence
     studies show (docs/convergence.md, docs/commands.md):
 
@@ -139,12 +154,16 @@ def reliability(scene: Scene, classification: str, late_hill: float, status: str
       the resolution; a late hill deeper than 5 % of max F is seen at resolutions 12 and 24 alike;
     * ``indicative`` too where a setting of ``STUDIED_VARIANTS`` replaces its default, at
       resolution >= 12 and V/Vc <= 2.0, with what its study found as the note;
-    * ``unvalidated``: a lower resolution, any key off the studied set (compared by resolved
-      value: an "auto" written out is the same setting; the note names the key), or a speed
-      outside the studied range.
+    * ``unvalidated``: a run that fails one of its own ``checks`` (Result.run_checks: the guards
+      watched it, its energy error, finite figures, no warning that voids a figure, a
+      classification), a lower resolution, any key off the studied set (compared by resolved
+      value: an "auto" written out is the same setting; the note names the key), a smoothing
+      window outside STUDIED_SMOOTHING_ND, or a speed outside the studied range.
     """
     if status != "completed":
         return "unvalidated", f"no verdict: the run {stop_reason or status}; its record is not a whole impact"
+    if checks:
+        return "unvalidated", "the run fails its checks: " + "; ".join(checks)
     mine, ref = _settings(scene), _settings(studied_reference(scene))
     if scene.ground.contact == "barrier":      # its own keys, against the barrier's defaults
         barrier = _settings(studied_reference(scene, contact="barrier"))
@@ -162,6 +181,11 @@ def reliability(scene: Scene, classification: str, late_hill: float, status: str
             variants.append(STUDIED_VARIANTS[(key, v)])
         else:
             changed.append(f"{key} = {v}")
+    w = scene.smoothing_nd
+    lo_w, hi_w = STUDIED_SMOOTHING_ND
+    if not lo_w * (1 - 1e-9) <= w <= hi_w * (1 + 1e-9):
+        key = "analysis.smoothing_s" if scene.analysis.smoothing_s is not None else "analysis.smoothing"
+        changed.append(f"{key}: a window of {w:.3g} tau_c, outside the studied {lo_w:.3g}-{hi_w:.3g}")
     v = scene.velocity_nd
     res = scene.lattice.resolution
     if changed:
@@ -185,6 +209,14 @@ def reliability(scene: Scene, classification: str, late_hill: float, status: str
                               "and 24 alike; the peak count still depends on the resolution")
     return "indicative", ("the 5 % rule's peak count and shoulder/double split depend on the resolution here, "
                           f"and the late hill is below the {100 * ROBUST_LATE_HILL:.0f} % that resolutions 12 and 24 agree on")
+
+
+def settings_reliability(scene: Scene, classification: str = "single", late_hill: float = 0.0) -> tuple[str, str]:
+    """(label, note) a scene's settings and speed earn at resolution 12 or more, whatever its own
+    resolution: what a ladder rung below 12 contributes to its ladder's label."""
+    if scene.lattice.resolution < RELIABLE_RESOLUTION:
+        scene = scene.with_overrides([f"lattice.resolution={RELIABLE_RESOLUTION}"])
+    return reliability(scene, classification, late_hill)
 
 
 @dataclass
@@ -369,9 +401,14 @@ class Result:
                                     "peak_forces_nd": [float(x) for x in pc.values],
                                     "classification": analysis.classify(s_c, f_c, prominence=self.scene.analysis.prominence,
                                                                         window=self.scene.smoothing_nd)}
-        out["reliability"], out["reliability_note"] = reliability(self.scene, out["classification"],
-                                                                  float(lh[1]), self.status, self.stop_reason())
         out["warnings"] = self.warnings(out["contact_time_nd"])
+        checks = self.run_checks(out) if self.status == "completed" else []
+        out["checks_failed"] = checks
+        out["reliability"], out["reliability_note"] = reliability(self.scene, out["classification"],
+                                                                  float(lh[1]), self.status, self.stop_reason(),
+                                                                  checks)
+        out["settings_reliability"], out["settings_note"] = settings_reliability(self.scene, out["classification"],
+                                                                                 float(lh[1]))
         out = {k: out[k] for k in SUMMARY_KEYS if k in out} | {k: v for k, v in out.items() if k not in SUMMARY_KEYS}
         if self.status != "completed":
             why = f"{self.stop_reason()}: the record is not a whole impact"
@@ -394,23 +431,58 @@ class Result:
                 "interrupted": "interrupted", "ended_in_contact": "ended in contact"}.get(self.status, self.status)
         return f"{what} at s = {s_end:.3g}"
 
+    def run_checks(self, summary: dict) -> list[str]:
+        """What a completed run fails of its own checks (one line each; [] if none): the guards
+        watched it (observation rows at most GUARD_REACH_ND tau_c apart), its energy_error within
+        STUDIED_ENERGY_ERROR, every reported figure finite, no warning that voids a figure (the
+        smoothing window's), a classification."""
+        out = []
+        tau = self.scene.scales.time
+        if len(self.t_obs) == 0:
+            out.append("no observation rows (run.observe_every above the run's steps): no guard ran")
+        elif len(self.t):
+            edges = np.concatenate([[self.t[0]], self.t_obs, [self.t[-1]]])
+            gap = float(np.max(np.diff(edges))) / tau
+            if gap > GUARD_REACH_ND:
+                out.append(f"the guards looked every {gap:.3g} tau_c (> {GUARD_REACH_ND}: lower run.observe_every)")
+        e = summary.get("energy_error")
+        if e is not None and np.isfinite(e) and e > STUDIED_ENERGY_ERROR:
+            out.append(f"energy_error = {e:.3g} above the {STUDIED_ENERGY_ERROR} the studies ran within")
+        # every float figure finite; the late hill's time is NaN where there is no late hill
+        skip = {"late_hill_time_nd"} if not summary.get("late_hill_prominence") else set()
+        bad = [k for k in SUMMARY_KEYS if k not in skip and isinstance(summary.get(k), float)
+               and not math.isfinite(summary[k])]
+        bad += [k for k in ("peak_times_nd", "peak_forces_nd")
+                if any(not math.isfinite(x) for x in summary.get(k) or [])]
+        if bad:
+            out.append("non-finite figures: " + ", ".join(bad))
+        out += [text for text, voids in self._warning_items(summary.get("contact_time_nd", float("nan"))) if voids]
+        if summary.get("classification") in (None, "none"):
+            out.append("no classification (no ground force)")
+        return out
+
     def warnings(self, contact_time_nd: float) -> list[str]:
         """One line for each plausibility check the run fails (the CLI prints them on stderr)."""
+        return [text for text, _ in self._warning_items(contact_time_nd)]
+
+    def _warning_items(self, contact_time_nd: float) -> list[tuple[str, bool]]:
+        """(warning, whether it voids a figure of the summary)."""
         out = []
         w = self.scene.smoothing_nd
         if self.status == "completed" and np.isfinite(contact_time_nd) and w > 0.5 * contact_time_nd:
             key = "analysis.smoothing_s" if self.scene.analysis.smoothing_s else "analysis.smoothing"
-            out.append(f"{key}: the window ({w:.3g} tau_c) is longer than half the contact time "
-                       f"({contact_time_nd:.3g} tau_c); the smoothed F(t) cannot show its peaks")
+            out.append((f"{key}: the window ({w:.3g} tau_c) is longer than half the contact time "
+                        f"({contact_time_nd:.3g} tau_c); the smoothed F(t) cannot show its peaks", True))
         R = self.scene.ball.radius
         if not RADIUS_RANGE_M[0] <= R <= RADIUS_RANGE_M[1]:
-            out.append(f"ball.radius = {R:g} m is outside {RADIUS_RANGE_M[0] * 1e3:g} mm-{RADIUS_RANGE_M[1]:g} m "
-                       "(the radius is in metres)")
+            out.append((f"ball.radius = {R:g} m is outside {RADIUS_RANGE_M[0] * 1e3:g} mm-{RADIUS_RANGE_M[1]:g} m "
+                        "(the radius is in metres)", False))
         if self.status == "ended_in_contact":
             run = self.scene.run
             fix = ("lengthen run.duration or leave it unset" if run.duration else
                    f"raise run.max_duration_nd (now {run.max_duration_nd:g} tau_c)")
-            out.append(f"the run ended while the ball was still on the ground (status ended_in_contact): {fix}")
+            out.append((f"the run ended while the ball was still on the ground (status ended_in_contact): {fix}",
+                        False))
         return out
 
     # ---- files ------------------------------------------------------------------------------

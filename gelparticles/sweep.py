@@ -10,6 +10,7 @@ from __future__ import annotations
 import csv
 import itertools
 import json
+import math
 import os
 from pathlib import Path
 
@@ -30,8 +31,10 @@ ROW_KEYS = [k for k in SUMMARY_KEYS if k != "velocity_nd"]
 
 
 def run_file_name(scene_name: str, point: dict) -> str:
+    """The run file of a point: the scene name and each swept value (``seed`` for replicas, so
+    replicas never overwrite each other)."""
     parts = [scene_name, f"v{point['velocity_nd']:.6g}"]
-    for k in ("resolution", "nu", "gel"):
+    for k in ("resolution", "nu", "gel", "seed"):
         if point.get(k) is not None:
             parts.append(f"{k}{point[k]}")
     return "_".join(parts) + ".h5"
@@ -45,6 +48,8 @@ def point_overrides(point: dict) -> list[str]:
         ov.append(f"ball.poissons_ratio={float(point['nu'])!r}")
     if point.get("gel") is not None:
         ov.append(f'ball.gel="{point["gel"]}"')
+    if point.get("seed") is not None:
+        ov.append(f"lattice.seed={int(point['seed'])}")
     return ov
 
 
@@ -99,7 +104,7 @@ def run_job(scene_text: str, overrides: list[str], path: str) -> dict:
 
 def _row(point: dict, summary: dict) -> dict:
     row = {"velocity_nd": float(point["velocity_nd"])}
-    for k in ("resolution", "nu", "gel"):
+    for k in ("resolution", "nu", "gel", "seed"):
         if point.get(k) is not None:
             row[f"swept_{k}"] = point[k]
     for k in ROW_KEYS:
@@ -107,6 +112,8 @@ def _row(point: dict, summary: dict) -> dict:
     row["file"] = summary.get("file")
     row["reused"] = bool(summary.get("reused", False))
     row["provenance"] = summary.get("provenance")        # which code and point set made the run
+    if summary.get("absent"):
+        row["absent"] = summary["absent"]
     return row
 
 
@@ -132,6 +139,8 @@ def folder_identity(scene_text: str, overrides=(), swept=()) -> dict:
     if "gel" in swept:
         for k in ("gel", "youngs_modulus", "density"):
             ball.pop(k, None)
+    if "seed" in swept:       # replicas: each run's file name carries its seed
+        d.get("lattice", {}).pop("seed", None)
     return d
 
 
@@ -356,8 +365,10 @@ def find_critical(scene_text: str, velocities, out_dir: Path, scene_name: str, o
     # every change of the verdict between neighbouring speeds: a peak count that is not monotone in
     # V has several, and the bisected one (the lowest single -> two) is then not the only answer
     from .errorbar import crossings
-    out["crossings_nd"] = [list(c) for c in crossings([r["velocity_nd"] for r in rows],
-                                                      [2 if two(r) else 1 for r in rows])]
+    counted = [r for r in rows if r.get("status", "completed") == "completed"]
+    out["crossings_nd"] = [list(c) for c in crossings([r["velocity_nd"] for r in counted],
+                                                      [2 if two(r) else 1 for r in counted])]
+    out["not_counted_nd"] = [r["velocity_nd"] for r in rows if r.get("status", "completed") != "completed"]
     out["rule"] = rule
     out["monotone_in_velocity"] = len(out["crossings_nd"]) <= 1
     return out
@@ -422,12 +433,16 @@ def critical_ladder(scene_text: str, velocities, out_dir: Path, scene_name: str,
         return result
     h = [radius / r for r in res]
     vs = [by[r]["critical_velocity_nd"] for r in res]
-    bar = fit(h, vs, res)
-    half = max(by[r]["critical_velocity_uncertainty_nd"] for r in res)
+    # each rung's V* is a bracket: its half width / sqrt(3) is the standard deviation of a value
+    # anywhere in it, the data's own noise, which decides the trend and floors the fit's scatter
+    halves = [by[r]["critical_velocity_uncertainty_nd"] for r in res]
+    bar = fit(h, vs, res, noise=[w / math.sqrt(3.0) for w in halves])
+    half = max(halves)
     result.update({"critical_velocity_nd": bar["value"], "critical_velocity_uncertainty_nd": bar["uncertainty"] + half,
                    "extrapolated_nd": bar["extrapolated"], "trend": bar["trend"],
                    "observed_order": bar["observed_order"], "discretisation_uncertainty_nd": bar["uncertainty"],
-                   "bracket_half_width_nd": half})
+                   "bracket_half_width_nd": half, "fit": bar["fit"], "centre": bar["centre"],
+                   "dropped": bar["dropped"]})
     return result
 
 
@@ -442,9 +457,62 @@ LADDER_QUANTITIES = {
 }
 #: the F_m bar (a fraction of F_m) within which a ladder whose peak count agrees is "converged"
 CONVERGED_BAR = 0.02
+#: the V* bar [V/Vc] within which a V* ladder whose every rung is monotone in V/Vc is "converged"
+CONVERGED_CRITICAL_BAR = 0.05
 
 
-def run_ladder(scene_text: str, scene, resolutions, folder: Path, overrides=(), workers=1, scheduler=None) -> dict:
+def rung_problems(rows) -> list[str]:
+    """Why the rungs (or the runs of a V* search) cannot back a label: a run that did not complete
+    or fails its own checks, or settings and speed outside what the studies cover at resolution 12
+    or more (``settings_reliability``; files older than the key read as their own label)."""
+    why = []
+    for r in rows:
+        tag = f"resolution {r.get('resolution')} at V/Vc {float(r['velocity_nd']):.4g}"
+        if r.get("status", "completed") != "completed":
+            why.append(f"{tag} {r['status']}")
+            continue
+        if r.get("checks_failed"):
+            why.append(f"{tag} fails its checks ({'; '.join(r['checks_failed'])})")
+        if r.get("settings_reliability", r.get("reliability")) == "unvalidated":
+            why.append(f"{tag}: {r.get('settings_note') or r.get('reliability_note', 'outside the studies')}")
+    return why
+
+
+def ladder_label(rows, fm: dict, counts: dict) -> tuple[str, str]:
+    """(reliability, note) of a ladder: ``unvalidated`` where a rung fails (``rung_problems``);
+    otherwise ``converged`` where the F_m bar is within CONVERGED_BAR and every rung gives the
+    same peak count, ``indicative`` where not."""
+    bad = rung_problems(rows)
+    if bad:
+        return "unvalidated", "a rung cannot back the bar: " + "; ".join(bad)
+    agree = len(set(counts.values())) == 1
+    within = fm.get("uncertainty") is not None and fm["uncertainty"] <= CONVERGED_BAR * abs(fm["value"])
+    if within and agree:
+        return "converged", (f"the F_m bar is within {100 * CONVERGED_BAR:.0f} % and every resolution of the "
+                             "ladder gives the same peak count")
+    why = []
+    if fm.get("uncertainty") is not None and not within:
+        why.append(f"the F_m bar is {100 * fm['uncertainty'] / abs(fm['value']):.1f} % (> {100 * CONVERGED_BAR:.0f} %)")
+    if not agree:
+        why.append("the peak count changes along the ladder")
+    return "indicative", "; ".join(why)
+
+
+def replica_noise(values_by_rung: list[list[float]]) -> tuple[list[float], list[float]]:
+    """The mean of each rung's replicas and its standard deviation (of the mean), from the spread
+    pooled over every rung (the lattice's seed-to-seed scatter, taken as one figure for the
+    ladder): (means, noise). One replica a rung gives no noise (zeros)."""
+    means = [float(np.mean(v)) for v in values_by_rung]
+    k = [len(v) for v in values_by_rung]
+    dof = sum(n - 1 for n in k)
+    if dof <= 0:
+        return means, [0.0] * len(means)
+    pooled = math.sqrt(sum(float(np.sum((np.asarray(v) - m) ** 2)) for v, m in zip(values_by_rung, means)) / dof)
+    return means, [pooled / math.sqrt(n) for n in k]
+
+
+def run_ladder(scene_text: str, scene, resolutions, folder: Path, overrides=(), workers=1, scheduler=None,
+               replicas: int = 1) -> dict:
     """One impact at each resolution of a ladder (in parallel, resumable, every run file in
     ``folder``), each of LADDER_QUANTITIES fitted against h = R / resolution
     (gelparticles.errorbar.fit). Returns {"scene", "velocity_nd", "error_bar" {quantity: fit},
@@ -452,40 +520,43 @@ def run_ladder(scene_text: str, scene, resolutions, folder: Path, overrides=(), 
     where the F_m bar is at most CONVERGED_BAR of F_m and every rung completed with the same peak
     count."""
     from .errorbar import fit
-    points = [{"velocity_nd": scene.velocity_nd, "resolution": int(r)} for r in resolutions]
+    s0 = int(scene.lattice.seed)
+    seeds = [None] if replicas <= 1 else [s0 + k for k in range(replicas)]
+    # finest first: the rung that sets the wall time starts first
+    points = [{"velocity_nd": scene.velocity_nd, "resolution": int(r), "seed": sd}
+              for r in sorted(resolutions, reverse=True) for sd in seeds]
     rows = execute(scene_text, points, folder, scene.name, list(overrides), workers=workers, scheduler=scheduler)
-    rows.sort(key=lambda r: r["resolution"])
-    h = [scene.ball.radius / r["resolution"] for r in rows]
+    rows.sort(key=lambda r: (r["resolution"], r.get("swept_seed") or 0))
+    res = sorted({int(r["resolution"]) for r in rows})
+    by_rung = {q: [[get(r) for r in rows if r["resolution"] == n] for n in res]
+               for q, get in LADDER_QUANTITIES.items()} if all(r.get("status") == "completed" for r in rows) else {}
+    h = [scene.ball.radius / n for n in res]
     bars = {}
     absent = [f"resolution {r['resolution']} {r['status']}" for r in rows if r.get("status") != "completed"]
-    for q, get in LADDER_QUANTITIES.items():
+    for q in LADDER_QUANTITIES:
         if absent:      # a rung that did not complete has none of these figures (absent, with the reason)
             bars[q] = {"error": "absent: " + ", ".join(absent)}
             continue
         try:
-            bars[q] = fit(h, [get(r) for r in rows], [r["resolution"] for r in rows])
+            vals = by_rung[q]
+            if replicas > 1:
+                means, noise = replica_noise(vals)
+                bars[q] = fit(h, means, res, noise=noise)
+                bars[q]["replicas"] = replicas
+                bars[q]["replica_values"] = vals
+            else:
+                bars[q] = fit(h, [v[0] for v in vals], res)
         except ValueError as err:
             bars[q] = {"error": str(err)}
-    counts = {int(r["resolution"]): (int(r["n_peaks"]) if r.get("n_peaks") is not None else None) for r in rows}
+    counts = {}
+    for r in rows:
+        n = int(r["n_peaks"]) if r.get("n_peaks") is not None else None
+        counts.setdefault(int(r["resolution"]), n)
+        if counts[int(r["resolution"])] != n:          # replicas that disagree on the count
+            counts[int(r["resolution"])] = None
     fm = bars["peak_force_nd"]
-    agree = len(set(counts.values())) == 1
-    complete = all(r["status"] == "completed" for r in rows)
-    finest = rows[-1]
-    within = fm.get("uncertainty") is not None and fm["uncertainty"] <= CONVERGED_BAR * abs(fm["value"])
-    if within and agree and complete:
-        rel, note = "converged", (f"the F_m bar is within {100 * CONVERGED_BAR:.0f} % and every resolution of "
-                                  "the ladder gives the same peak count")
-    else:
-        rel = "unvalidated" if (finest["reliability"] == "unvalidated" or not complete) else "indicative"
-        why = []
-        if not complete:
-            why.append("a rung did not complete: " + ", ".join(f"resolution {r['resolution']} {r['status']}"
-                                                              for r in rows if r["status"] != "completed"))
-        if fm.get("uncertainty") is not None and not within:
-            why.append(f"the F_m bar is {100 * fm['uncertainty'] / abs(fm['value']):.1f} % (> {100 * CONVERGED_BAR:.0f} %)")
-        if not agree:
-            why.append("the peak count changes along the ladder")
-        note = "; ".join(why) + (f"; finest run: {finest['reliability_note']}" if finest.get("reliability_note") else "")
+    rel, note = ladder_label(rows, fm, counts)
     return {"scene": scene.name, "velocity_nd": scene.velocity_nd, "error_bar": bars,
             "n_peaks_by_resolution": counts, "reliability": rel, "reliability_note": note,
+            "replicas": int(replicas), "seeds": [sd for sd in seeds if sd is not None] or [s0],
             "runs": rows, "folder": str(folder)}

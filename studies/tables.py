@@ -404,21 +404,51 @@ def ladder_study():
     d = load("ladder_study.json")
     if not d:
         return
-    print("| V/Vc | ladder | F_m by resolution [Fc] | F_m +- U [Fc] | U / F_m | trend (order) | extrapolated | continuum | holds it | finest error | peaks | wall [s] |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+    refit = {r["velocity_nd"]: r for r in (load("ladders_refit.json") or {}).get("peak_force", [])}
+    print("| V/Vc | ladder | F_m by resolution [Fc] | F_m +- U [Fc] (fit) | U / F_m | recorded U / F_m | trend (free order) | extrapolated | continuum | holds it | finest error | peaks | wall [s] |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for r in d["rows"]:
         if "error" in r:
-            print(f"| {r['velocity_nd']:g} | {', '.join(map(str, r['ladder']))} | error: {r['error'][:80]} |" + " |" * 9)
+            print(f"| {r['velocity_nd']:g} | {', '.join(map(str, r['ladder']))} | error: {r['error'][:80]} |" + " |" * 10)
             continue
         vals = " / ".join(f"{v:.3f}" for _, v in sorted(r["values_by_resolution"].items(), key=lambda kv: int(kv[0])))
-        order = f" ({r['observed_order']:.2g})" if r["observed_order"] is not None else ""
+        b = refit.get(r["velocity_nd"])
+        if b is None:
+            continue
+        order = f" ({b['observed_order']:.2g})" if b["observed_order"] is not None else ""
         ref = r.get("reference_nd")
-        print(f"| {r['velocity_nd']:g} | {', '.join(map(str, r['ladder']))} | {vals} | {r['peak_force_nd']:.3f} +- "
-              f"{r['uncertainty_nd']:.3f} | {100 * r['uncertainty_fraction']:.1f} % | {r['trend']}{order} | "
-              f"{r['extrapolated_nd']:.3f} | {f(ref, '{:.3f}')} | {('yes' if r['holds_reference'] else '**no**') if ref else '—'} | "
-              f"{f(r.get('finest_error'), '{:+.1%}')} | "
+        print(f"| {r['velocity_nd']:g} | {', '.join(map(str, r['ladder']))} | {vals} | {b['value']:.3f} +- "
+              f"{b['uncertainty']:.3f} ({b['fit']}) | {100 * b['uncertainty_fraction']:.1f} % | "
+              f"{100 * r['uncertainty_fraction']:.1f} % | {b['trend']}{order} | "
+              f"{b['extrapolated']:.3f} | {f(ref, '{:.3f}')} | {('yes' if b['holds_reference'] else '**no**') if ref else '—'} | "
+              f"{f(b.get('finest_error'), '{:+.1%}')} | "
               + ", ".join(f"{n}" for _, n in sorted(r["n_peaks_by_resolution"].items(), key=lambda kv: int(kv[0])))
               + f" | {r['wall_s']:.0f} |")
+
+
+def estimator_benchmark():
+    """The estimator on synthetic ladders (studies/estimator_benchmark.py): coverage and median U over
+    the true error, by noise class and order, for each number of rungs (even and uneven pooled)."""
+    d = load("estimator_benchmark.json")
+    if not d:
+        return
+    rungs = sorted({r["rungs"] for r in d["classes"]})
+    print(f"{d['classes'][0]['ladders']} ladders a class, seed {d['seed']}; each cell: coverage / median U over the "
+          "true error, the even and uneven ladders' classes side by side (even | uneven).\n")
+    print("| noise | order | " + " | ".join(f"{n} rungs" for n in rungs) + " |")
+    print("|---|---|" + "---|" * len(rungs))
+    for noise in ("none", "replicas", "blind"):
+        for p in sorted({r["order"] for r in d["classes"]}):
+            cells = []
+            for n in rungs:
+                rs = [r for r in d["classes"] if r["noise"] == noise and r["order"] == p and r["rungs"] == n]
+                cells.append(" \\| ".join(f"{r['coverage']:.3f} / {r['median_u_over_error']:.2g}"
+                                           for r in sorted(rs, key=lambda r: r["spacing"])))
+            print(f"| {noise} | {p:g} | " + " | ".join(cells) + " |")
+    print()
+    for k, v in d["targets"].items():
+        print(f"* {k}: coverage {v['min_coverage']:.3f} at least ({v['mean_coverage']:.3f} on average over "
+              f"{v['classes']} classes), median U / error {v['max_median_u_over_error']:.2g} at most")
 
 
 def critical_ladder(name="critical_ladder.json"):
@@ -428,7 +458,15 @@ def critical_ladder(name="critical_ladder.json"):
         return
     print(f"`{name}` (rule: {d.get('rule')}):\n")
     cv = d.get("critical_velocity_nd")
-    if cv is not None:
+    rf = {r["file"]: r for r in (load("ladders_refit.json") or {}).get("critical_velocity", [])}.get(name, {})
+    if cv is not None and rf.get("value") is not None:
+        order = f", free order {rf['observed_order']:.2g}" if rf.get("observed_order") is not None else ""
+        print(f"V*/Vc = **{rf['value']:.3f} +- {rf['uncertainty']:.3f}** (centred on the finest rung's bracket; "
+              f"extrapolated {rf['extrapolated']:.3f}, {rf['trend']}{order}, fit {rf['fit']}; the bar: "
+              f"{rf['discretisation_uncertainty']:.3f} discretisation + {rf['bracket_half_width']:.3f} half-bracket; "
+              f"re-fitted from the recorded rungs with the current estimator, ladders_refit.json; as recorded: "
+              f"{cv:.3f} +- {d['critical_velocity_uncertainty_nd']:.3f}, {d['reliability']})\n")
+    elif cv is not None:
         order = f", observed order {d['observed_order']:.2g}" if d.get("observed_order") is not None else ""
         print(f"V*/Vc = **{cv:.3f} +- {d['critical_velocity_uncertainty_nd']:.3f}** (finest rung; extrapolated "
               f"{d['extrapolated_nd']:.3f}, {d['trend']}{order}; the bar: {d['discretisation_uncertainty_nd']:.3f} "
@@ -517,11 +555,17 @@ def headline():
     ladders = [(n, load(n), cmd) for n, cmd in (("critical_ladder.json", "critical_ladder"),
                                                  ("critical_ladder_late_hill.json", "critical_ladder_late_hill"))]
     ladders = [(n, d, cmd) for n, d, cmd in ladders if d]
+    refit = {r["file"]: r for r in (load("ladders_refit.json") or {}).get("critical_velocity", [])}
     for n, lad, cmd in ladders:
         by = "; ".join(f"{b['critical_velocity_nd']:.3f} at {r}" if b.get("critical_velocity_nd") is not None
                        else f"none at {r}" for r, b in lad["by_resolution"].items())
-        head = (f"{lad['critical_velocity_nd']:.3f} +- {lad['critical_velocity_uncertainty_nd']:.3f}"
-                if lad.get("critical_velocity_nd") is not None else f"not bracketed at resolution {lad.get('open_at')}")
+        rf = refit.get(n, {})
+        if rf.get("value") is not None:      # the recorded rungs, re-fitted with the current estimator
+            head = (f"{rf['value']:.3f} +- {rf['uncertainty']:.3f} (fit {rf['fit']}, re-fitted from the recorded rungs: "
+                    "ladders_refit.json, `python studies/refit_ladders.py`)")
+        else:
+            head = (f"{lad['critical_velocity_nd']:.3f} +- {lad['critical_velocity_uncertainty_nd']:.3f}"
+                    if lad.get("critical_velocity_nd") is not None else f"not bracketed at resolution {lad.get('open_at')}")
         print(f"| transition V*/Vc with its discretisation error (two peaks: {lad['rule']}) | {head} "
               f"({lad['reliability']}; by resolution: {by}); affine model 0.65, experiment "
               f"{EXPERIMENT_CROSSOVER_ND[0]}-{EXPERIMENT_CROSSOVER_ND[1]} | {n}: `bash studies/run_all.sh {cmd}` |")
@@ -761,7 +805,7 @@ if __name__ == "__main__":
                       ("measured_trace", measured_trace), ("ladder_study", ladder_study),
                       ("pancake_v3", pancake_v3), ("shipped", shipped), ("maps", maps),
                       ("physics_facts", physics_facts), ("step_cost", step_cost),
-                      ("physics_ranges", physics_ranges),
+                      ("physics_ranges", physics_ranges), ("estimator_benchmark", estimator_benchmark),
                       ("critical_ladder", lambda: (critical_ladder(), print(), critical_ladder("critical_ladder_late_hill.json")))):
         print(f"\n<!-- {title} -->")
         fn()

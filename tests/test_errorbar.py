@@ -1,5 +1,5 @@
 """The resolution-ladder fit (gelparticles.errorbar) on synthetic data of each trend: it recovers a
-known limit and order within its own bar, and its bar never covers less than its inputs."""
+known limit and order within its own bar; close rungs are refused."""
 from pathlib import Path
 
 import numpy as np
@@ -23,44 +23,93 @@ def test_monotone_ladder_recovers_the_limit_and_order(p):
     assert b["value"] == phi[-1] and b["resolutions"] == RES.tolist()      # the finest, resolution 24
 
 
-def test_noisy_monotone_ladder_keeps_the_limit_in_its_bar():
+def test_noisy_monotone_ladder_with_measured_noise_keeps_the_limit_in_its_bar():
+    # 0.4 % noise on each rung, measured (as replicas at other seeds measure it): the bar holds the
+    # limit in at least 19 of 20 draws (the estimator's benchmark: >= 97 % at p 1-3 from 3 rungs)
     rng = np.random.default_rng(1)
+    held = 0
     for _ in range(20):
         phi = 3.575 + 25.0 * H ** 1.7 + rng.normal(0, 0.004, len(H))
-        b = fit(H, phi)
-        assert abs(b["value"] - 3.575) <= b["uncertainty"]
+        b = fit(H, phi, noise=0.004)
+        held += abs(b["value"] - 3.575) <= b["uncertainty"]
+    assert held >= 19
 
 
-def test_oscillatory_ladder_gets_the_wide_bar():
-    # alternating increments: no order is trusted, U = 3 x the range, which holds the limit
+def test_oscillatory_ladder_is_fitted_and_holds_the_limit():
     phi = 7.0 + 0.3 * (-1.0) ** np.arange(4) * H / H[0] * np.array([1.0, 1.3, 1.7, 2.2])
     b = fit(H, phi)
-    assert b["trend"] == "oscillatory" and b["observed_order"] is None
-    assert b["uncertainty"] == pytest.approx(3.0 * (phi.max() - phi.min()))
+    assert b["trend"] == "oscillatory"
     assert abs(b["value"] - 7.0) <= b["uncertainty"]
 
 
-def test_scattered_ladder_bar_covers_every_input():
-    # the recorded constraint-ground F_m at V/Vc = 1.5, resolutions 8/10/12/16/20/24: increments
-    # that change sign and size irregularly
-    res = np.array([8, 10, 12, 16, 20, 24])
-    phi = np.array([7.76, 7.72, 7.64, 7.36, 7.23, 7.26])
-    b = fit(1.0 / res, phi, res)
-    assert b["trend"] == "scattered"
-    assert np.all(np.abs(phi - b["value"]) <= b["uncertainty"])
+def test_two_resolutions_hold_a_first_order_ladder():
+    # Roache with an assumed p = 1: U = 3 |phi_1 - phi_2| / (r - 1); a p = 1 ladder's finest error is
+    # |phi_1 - phi_2| / (r - 1), a third of the bar, whatever the ratio
+    for r1, r2 in ((12, 16), (16, 20), (20, 24), (12, 24)):
+        h = np.array([1 / r1, 1 / r2])
+        phi = 2.0 + 5.0 * h
+        b = fit(h, phi)
+        assert b["uncertainty"] == pytest.approx(3 * abs(phi[0] - phi[1]) / (r2 / r1 - 1))
+        assert abs(b["value"] - 2.0) <= b["uncertainty"] and b["centre"] == "finest"
 
 
-def test_two_resolutions_give_a_range():
-    b = fit([1 / 12, 1 / 24], [3.92, 3.62])
-    assert b["uncertainty"] == pytest.approx(3 * 0.30) and b["observed_order"] is None
+@pytest.mark.parametrize("p", [1.0, 2.0])
+def test_uneven_ladders_are_monotone(p):
+    res = np.array([12, 14, 16, 18, 20, 24])
+    b = fit(1.0 / res, 1.0 + 30.0 * (1.0 / res) ** p, res)
+    assert b["trend"] == "monotone" and b["observed_order"] == pytest.approx(p, rel=1e-3)
+    assert b["safety_factor"] == 1.25
+
+
+def test_a_fit_on_its_order_bound_is_a_failed_fit():
+    # phi = 1 + c h^12: the free order would leave [0.1, 8]; it is not used, and the bar is the
+    # fixed-order fits' with the poor safety factor, holding the limit
+    res = np.array([12, 16, 20, 24])
+    h = 1.0 / res
+    b = fit(h, 1.0 + 0.05 * (h / h[-1]) ** 12, res)
+    assert b["order_on_bound"] and b["observed_order"] is None and b["fit"] != "free"
+    assert abs(b["value"] - 1.0) <= b["uncertainty"]
+
+
+def test_close_or_repeated_rungs_are_refused():
+    from gelparticles.errorbar import LadderError, check_ladder
+    assert check_ladder([20, 12, 16]) == [12, 16, 20]
+    for bad in ([12, 12, 16], [12, 13, 16]):
+        with pytest.raises(LadderError) as e:
+            check_ladder(bad)
+        assert "resolutions 12 and" in str(e.value)
+
+
+def test_synthetic_coverage_suite():
+    # the estimator's benchmark in small (studies/estimator_benchmark.py runs 2 000 ladders a
+    # class): exact ladders phi = 1 + c h^p, p 0.5-4, finest errors 0.5-8 %: every bar holds the
+    # limit, and from three rungs at p 1-3 the median bar is at most 3x the true error
+    rng = np.random.default_rng(7)
+    ratios = []
+    for p in (0.5, 1.0, 2.0, 3.0, 4.0):
+        for n in (2, 3, 4, 6):
+            for _ in range(10):
+                res = np.array([12, 16, 20, 24, 28, 32][:n]) if rng.random() < 0.5 else \
+                    np.array(sorted(rng.choice([10, 12, 14, 17, 20, 24, 29, 35], n, replace=False)))
+                h = 1.0 / res
+                err = np.exp(rng.uniform(np.log(0.005), np.log(0.08)))
+                phi = 1.0 + err * (h / h.min()) ** p * rng.choice([-1, 1])
+                b = fit(h, phi, res)
+                assert abs(b["value"] - 1.0) <= b["uncertainty"], (p, res, phi)
+                if n >= 3 and 1 <= p <= 3:
+                    ratios.append(b["uncertainty"] / err)
+    assert np.median(ratios) <= 3.0
 
 
 def test_trend_labels():
     assert trend(H, 1 + H ** 2) == "monotone"
     assert trend(H, [1.0, 1.1, 1.05, 1.2]) == "oscillatory"
-    # values listed with RES (coarsest first): increments that grow as h shrinks diverge
+    # one sign of the increments per unit h, whatever their size: monotone
     assert trend(H, [1.0, 1.1, 1.15, 1.17]) == "monotone"
-    assert trend(H, [1.0, 1.02, 1.07, 1.17]) == "scattered"
+    assert trend(H, [1.0, 1.02, 1.07, 1.17]) == "monotone"
+    assert trend(H, [1.0, 1.1, 1.12, 1.05]) == "scattered"
+    # an increment within twice the noise of a difference is not a sign change
+    assert trend(H, [1.0, 1.1, 1.101, 1.2], noise=0.002) == "monotone"
 
 
 def test_a_non_monotone_sweep_reports_every_crossing():
@@ -136,3 +185,53 @@ def test_sweep_find_critical_error_bar_command(tmp_path):
                          capture_output=True, text=True, cwd=cwd)
     assert bad.returncode == 2 and "--error-bar" in bad.stderr and "\n" not in bad.stderr.strip()
     assert bad.stdout == "" and not any(cwd.iterdir())
+
+
+def test_a_repeated_rung_is_refused_in_one_line(tmp_path):
+    from gelparticles import cli
+    for argv in (["run", "hertz_low_speed", "--error-bar", "--resolution", "6,6,6"],
+                 ["sweep", "fig2c", "--find-critical", "--error-bar", "--resolution", "4,4"]):
+        assert cli.main(argv + ["--out", str(tmp_path / ("o.h5" if argv[0] == "run" else "o"))]) == 2
+    assert not any(tmp_path.iterdir())
+
+
+@pytest.mark.slow
+def test_a_ladder_outside_the_studied_settings_is_unvalidated(tmp_path):
+    # nu = 0.45 is not a studied setting: every rung is unvalidated at any resolution, so the
+    # ladder is too, whatever its bar (it was "converged" with a bar of 0 on repeated rungs)
+    import json
+    import subprocess
+    from conftest import CLI
+    p = subprocess.run([*CLI, "run", "scenes/hertz_low_speed.toml", "--error-bar", "--resolution", "4,5",
+                        "--set", "ball.poissons_ratio=0.45", "--out", str(tmp_path / "h.h5"), "--json"],
+                       capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    d = json.loads(p.stdout)
+    assert d["reliability"] == "unvalidated" and "ball.poissons_ratio = 0.45" in d["reliability_note"]
+    assert d["error_bar"]["peak_force_nd"]["fit"] == "two rungs"
+
+
+def test_replica_noise_is_the_pooled_spread_of_the_mean():
+    from gelparticles.sweep import replica_noise
+    means, noise = replica_noise([[1.0, 1.2, 1.1], [2.0, 2.0, 2.3]])
+    assert means == pytest.approx([1.1, 2.1])
+    # pooled variance: (0.02 + 0.06) / (2 + 2) = 0.02; of a mean of 3: sqrt(0.02 / 3)
+    assert noise == pytest.approx([np.sqrt(0.02 / 3)] * 2)
+    assert replica_noise([[1.0], [2.0]])[1] == [0.0, 0.0]
+
+
+@pytest.mark.slow
+def test_replicas_run_each_rung_at_other_seeds(tmp_path, capsys):
+    from gelparticles import cli
+    out = tmp_path / "h.h5"
+    argv = ["run", "hertz_low_speed", "--error-bar", "--resolution", "3,4", "--replicas", "2", "--out", str(out)]
+    assert cli.main(argv) == 0
+    text = capsys.readouterr().out
+    assert "4 runs: resolutions 3, 4 x 2 replicas at lattice.seed 0-1" in text
+    names = sorted(p.name for p in (tmp_path / "h_ladder").glob("*.h5"))
+    assert names == [f"hertz_low_speed_v0.05_resolution{r}_seed{s}.h5" for r in (3, 4) for s in (0, 1)]
+    # the cubic points have no seed; a count of 0 is refused by the parser
+    assert cli.main(argv[:-2] + ["--set", 'lattice.points="cubic"', "--out", str(tmp_path / "c.h5")]) == 2
+    assert "--replicas 2: lattice.points = 'cubic'" in capsys.readouterr().err
+    with pytest.raises(SystemExit):
+        cli.main(["run", "hertz_low_speed", "--error-bar", "--replicas", "0"])

@@ -104,3 +104,52 @@ def test_late_hill_threshold_boundary():
     lo = reliability(sc, "double", 0.0499)[1]
     hi = reliability(sc, "double", 0.05)[1]
     assert "below the 5 %" in lo and "seen at resolutions 12 and 24 alike" in hi
+
+
+@pytest.fixture(scope="module")
+def small_run():
+    from gelparticles.runner import simulate
+    return simulate(make_scene(lattice__resolution=4, impact__velocity_ratio=0.26))
+
+
+def test_a_run_its_guards_never_watched_is_unvalidated():
+    # observation rows further apart than the run: no guard ran, and run.observe_every is compared
+    # like any studied setting
+    from gelparticles.runner import simulate
+    r = simulate(make_scene(lattice__resolution=4, impact__velocity_ratio=0.26, run__observe_every=100000))
+    s = r.summary()
+    assert r.status == "completed" and s["reliability"] == "unvalidated"
+    assert any("no observation rows" in c for c in s["checks_failed"])
+    sc = make_scene(lattice__resolution=12, impact__velocity_ratio=0.26, run__observe_every=8)
+    rel, note = reliability(sc, "single", 0.0)
+    assert rel == "unvalidated" and "run.observe_every = 8" in note
+
+
+def test_run_checks_read_the_run(small_run):
+    s = small_run.summary()
+    assert s["checks_failed"] == [] and s["settings_reliability"] == "converged", s["checks_failed"]
+    assert s["reliability"] == "unvalidated"           # resolution 4: the settings at 12 would be converged
+    # each check can fail: energy error above the studies', a non-finite figure, no classification
+    bad = dict(s, energy_error=0.02, restitution=float("nan"), classification="none")
+    checks = small_run.run_checks(bad)
+    assert any("energy_error = 0.02" in c for c in checks)
+    assert any("non-finite figures: restitution" in c for c in checks)
+    assert any("no classification" in c for c in checks)
+    rel, note = reliability(make_scene(lattice__resolution=12, impact__velocity_ratio=0.26), "single", 0.0,
+                            checks=checks)
+    assert rel == "unvalidated" and "energy_error" in note
+
+
+@pytest.mark.parametrize("over, expected", [
+    (dict(analysis__smoothing=0.33), "converged"),       # the default window
+    (dict(analysis__smoothing=0.7), "converged"),        # inside the studied windows (0.23-0.75 tau_c)
+    (dict(analysis__smoothing=1.5), "unvalidated"),      # outside the studied windows
+    (dict(analysis__smoothing=0.1), "unvalidated"),
+    (dict(run__duration=0.01), "unvalidated"),            # compared like any setting now
+    (dict(run__energy_tolerance=0.5), "unvalidated"),
+    (dict(run__max_duration_nd=5.0), "unvalidated"),
+    (dict(run__max_steps=1000), "converged"),             # a size guard does not touch F(t)
+])
+def test_analysis_and_run_keys_are_compared(over, expected):
+    r, note = reliability(make_scene(lattice__resolution=12, impact__velocity_ratio=0.26, **over), "single", 0.0)
+    assert r == expected, note

@@ -25,7 +25,9 @@ def test_convergence_command_json(tmp_path):
     # the work-precision study at V/Vc = 0.05 (resolutions 4-6): its rows, and the error bar it fits
     # like run --error-bar, which must hold an independent continuum value, the Q2/P1 finite
     # elements' F_m on 6 cells (docs/data/q2p1_study.json, nu = 0.499 as the scene resolves it;
-    # mesh-converged to 0.3 % between 4 and 6 cells); at these resolutions the bar is wide (<= 30 %)
+    # mesh-converged to 0.3 % between 4 and 6 cells); at these resolutions the bar is wide: three
+    # rungs give a free order of 4.9, which three rungs cannot check, so the p = 2 fit stands in with
+    # the safety factor 3 (82 % of F_m where the finest rung is 3.5 % off; at most F_m itself)
     d = cli("convergence", "scenes/hertz_low_speed.toml", "--resolution", "4,5,6", "--json",
             "--plot", str(tmp_path / "wp.png"))
     assert d["reference"] == {"method": "finest", "resolution": 6, "material": "neo-hookean", "horizon": 2.0}
@@ -37,8 +39,11 @@ def test_convergence_command_json(tmp_path):
     ref = next(r["peak_force_nd"] for r in q2p1 if r["velocity_ratio"] == 0.05 and r["cells"] == 6)
     b = d["error_bar"]["peak_force_nd"]
     assert b["resolutions"] == [4, 5, 6]
-    assert abs(b["value"] - ref) <= b["uncertainty"] <= 0.3 * b["value"]
-    assert b["observed_order"] is None or 0.5 <= b["observed_order"] <= 4.0
+    assert abs(b["value"] - ref) <= b["uncertainty"] <= 1.0 * b["value"]
+    # the free order is reported where it was fitted (off its bounds [0.1, 8]); outside [0.5, 2.1]
+    # the bar takes the poor safety factor
+    assert b["observed_order"] is None or 0.1 < b["observed_order"] < 8.0
+    assert b["observed_order"] is None or 0.5 <= b["observed_order"] <= 2.1 or b["safety_factor"] >= 3.0
     assert {m["model"] for m in d["reduced_models"]} == {"hertz", "affine"}
     assert (tmp_path / "wp.png").stat().st_size > 10000
 

@@ -277,3 +277,37 @@ def test_the_late_hill_rule_reads_each_runs_bar(monkeypatch, tmp_path):
     monkeypatch.setattr(sweep, "execute", fake)
     lo, hi = sweep.find_critical("", [0.5, 0.88, 1.0, 1.5], tmp_path, "x", width=0.01, rule="late-hill")["bracket_nd"]
     assert lo <= 1.04 <= hi and hi - lo <= 0.01
+
+
+def test_a_run_that_did_not_complete_never_counts_in_a_bracket(monkeypatch, tmp_path):
+    # the run at 1.1 was stopped by a guard (its classification would have said double): the
+    # bracket is drawn between completed runs, so it stays 0.8-1.5 and says which run did not count
+    def fake(text, pts, *a, **k):
+        out = []
+        for p in pts:
+            v = p["velocity_nd"]
+            if abs(v - 1.1) < 1e-9:
+                out.append({"velocity_nd": v, "classification": "double", "status": "stopped_by_guard"})
+            else:
+                out.append({"velocity_nd": v, "classification": "double" if v > 1.2 else "single", "status": "completed"})
+        return out
+    monkeypatch.setattr(sweep, "execute", fake)
+    out = sweep.find_critical("", [0.5, 0.8, 1.1, 1.5], tmp_path, "x", refine=0)
+    assert out["bracket_nd"] == [0.8, 1.5] and out["not_counted_nd"] == [1.1]
+    from gelparticles.cli.sweep import _single_reliability
+    assert "did not complete" in _single_reliability(out, 12)["reliability_note"]
+
+
+def test_a_ladder_label_is_earned_by_its_rungs():
+    from gelparticles.sweep import ladder_label
+    ok = {"velocity_nd": 0.3, "status": "completed", "checks_failed": [], "settings_reliability": "converged"}
+    fm = {"value": 1.0, "uncertainty": 0.01}
+    rows = [dict(ok, resolution=r) for r in (12, 16, 20)]
+    assert ladder_label(rows, fm, {12: 1, 16: 1, 20: 1})[0] == "converged"
+    assert ladder_label(rows, dict(fm, uncertainty=0.05), {12: 1, 16: 1, 20: 1})[0] == "indicative"
+    # a rung outside the studied settings, or one that fails its checks, voids the ladder's label
+    for bad in (dict(ok, resolution=20, settings_reliability="unvalidated", reliability_note="nu 0.45"),
+                dict(ok, resolution=20, checks_failed=["energy_error = 0.02"]),
+                dict(ok, resolution=20, status="stopped_by_guard")):
+        rel, note = ladder_label(rows[:2] + [bad], fm, {12: 1, 16: 1, 20: 1})
+        assert rel == "unvalidated" and "resolution 20" in note

@@ -53,20 +53,36 @@ def cmd_error_bar(args, scene) -> int:
     from .. import sweep
     from ..sizing import check_size
 
+    from ..errorbar import LadderError, check_ladder
     res = _list(args.resolution or DEFAULT_LADDER, int, "--resolution")
     if len(res) < 2 or any(r < 2 for r in res):
         raise CLIError(f"--resolution {args.resolution!r}: an error bar needs at least two resolutions >= 2")
-    for r in res:     # every rung is checked before any runs
-        check_size(scene.with_overrides([f"lattice.resolution={r}"]))
+    try:
+        res = check_ladder(res)
+    except LadderError as err:
+        raise CLIError(f"--resolution {args.resolution or DEFAULT_LADDER}: {err}") from None
+    k = args.replicas or 1
+    if k > 1 and scene.lattice.points != "shells":
+        raise CLIError(f"--replicas {k}: lattice.points = {scene.lattice.points!r} has no seed (only the shells' "
+                       "rotations are drawn from lattice.seed)")
+    seeds = [scene.lattice.seed + i for i in range(k)]
+    for r in res:     # every rung and replica is checked before any runs
+        for sd in seeds:
+            check_size(scene.with_overrides([f"lattice.resolution={r}", f"lattice.seed={sd}"]))
     main = Path(_run_file(scene, args))
     folder = main.with_name(main.stem + "_ladder")
     text = scene.source_text
+    swept = ["resolution"] + (["seed"] if k > 1 else [])
     try:
-        sweep.claim_folder(folder, text, args.set or [], ["resolution"], overwrite=args.overwrite)
+        sweep.claim_folder(folder, text, args.set or [], swept, overwrite=args.overwrite)
     except sweep.SweepFolderError as err:
         raise CLIError(str(err)) from None
-    extra = [o for o in (args.set or []) if not o.startswith(("impact.velocity", "lattice.resolution"))]
-    out = sweep.run_ladder(text, scene, res, folder, extra, workers=args.workers or 1)
+    extra = [o for o in (args.set or []) if not o.startswith(("impact.velocity", "lattice.resolution"))
+             and not (k > 1 and o.startswith("lattice.seed"))]
+    if not args.json:
+        print(f"{scene.name}: {len(res) * k} runs: resolutions {', '.join(map(str, res))}"
+              + (f" x {k} replicas at lattice.seed {seeds[0]}-{seeds[-1]}" if k > 1 else ""), flush=True)
+    out = sweep.run_ladder(text, scene, res, folder, extra, workers=args.workers or 1, replicas=k)
     bars, counts, fm = out["error_bar"], out["n_peaks_by_resolution"], out["error_bar"]["peak_force_nd"]
     rel, note = out["reliability"], out["reliability_note"]
     if args.json:
@@ -75,15 +91,30 @@ def cmd_error_bar(args, scene) -> int:
     print(f"{scene.name}: error bar from resolutions {', '.join(str(r) for r in res)} ({folder})")
     if "uncertainty" in fm:
         order = f", order {fm['observed_order']:.2g}" if fm["observed_order"] is not None else ""
-        print(f"  verdict: F_m {fm['value']:.4g} +- {fm['uncertainty']:.2g} Fc ({fm['trend']}{order}); peaks "
-              + ", ".join(f"{n} at {r}" for r, n in counts.items()) + f"; {rel}: {note}")
+        print(f"  verdict: F_m {fm['value']:.4g} +- {fm['uncertainty']:.2g} Fc (centred on resolution {max(res)}; "
+              f"{fm['trend']}{order}, fit {fm['fit']}); peaks "
+              + ", ".join(f"{n if n is not None else 'mixed'} at {r}" for r, n in counts.items()) + f"; {rel}: {note}")
+    else:
+        print(f"  no verdict: {fm['error']}; {rel}: {note}")
     for q, b in bars.items():
         if "uncertainty" in b:
-            print(f"  {q:22s} {b['value']:.5g} +- {b['uncertainty']:.2g}  (extrapolated {b['extrapolated']:.5g}, "
-                  f"{b['trend']})")
+            drop = f", resolution {', '.join(map(str, b['dropped']))} dropped" if b.get("dropped") else ""
+            print(f"  {q:22s} {b['value']:.5g} +- {b['uncertainty']:.2g}  (centred on the finest rung; extrapolated "
+                  f"{b['extrapolated']:.5g}, {b['trend']}, fit {b['fit']}{drop})")
         else:
             print(f"  {q:22s} {b['error']}")
     return 0
+
+
+def _replicas(text: str) -> int:
+    import argparse
+    try:
+        n = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r}: expected a whole number of replicas >= 1") from None
+    if n < 1:
+        raise argparse.ArgumentTypeError(f"{n}: must be >= 1")
+    return n
 
 
 def cmd_run(args) -> int:
@@ -93,6 +124,8 @@ def cmd_run(args) -> int:
         return cmd_error_bar(args, scene)
     if args.resolution:
         raise CLIError("--resolution: only with --error-bar (a single run takes lattice.resolution)")
+    if args.replicas:
+        raise CLIError("--replicas: only with --error-bar (a single run takes lattice.seed)")
     est = check_size(scene)          # refused here, before the solver is even loaded, if too large
     from ..build import WAVE_SPEED_WARN, build
     from ..result import SUMMARY_KEYS, absent_lines
@@ -170,7 +203,7 @@ def cmd_run(args) -> int:
             print(f"  no verdict: {res.stop_reason()}")
         absent = summary.get("absent") or {}
         for k in SUMMARY_KEYS[1:]:
-            if k in ("reliability_note", "warnings") or k in absent:     # in the verdict line, on stderr, below
+            if k in ("reliability_note", "warnings", "checks_failed", "settings_note") or k in absent:   # verdict line, stderr, below
                 continue
             v = summary.get(k)
             if isinstance(v, float):
@@ -213,4 +246,7 @@ def add_parser(sub):
                    help="run a resolution ladder and fit each quantity against h: value +- discretisation error")
     r.add_argument("--resolution", help=f"with --error-bar: the ladder, a comma list (default {DEFAULT_LADDER})")
     r.add_argument("--workers", type=_workers, help="with --error-bar: parallel processes (default 1)")
+    r.add_argument("--replicas", type=_replicas, metavar="K",
+                   help="with --error-bar: run each rung at K lattice seeds (the scene's lattice.seed, +1, ...): "
+                        "their spread, the lattice's seed-to-seed noise, enters the bar (default 1)")
     r.set_defaults(func=cmd_run)

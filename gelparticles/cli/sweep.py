@@ -31,37 +31,63 @@ def _sweep_line(r) -> str:
             f"{'0' if reused else num('wall_time_s', 7, '.3g'):>7}" + ("  (reused)" if reused else ""))
 
 
+def _counted_problems(crit: dict) -> tuple[list[str], int]:
+    """The problems of the runs a V* search counted (completed runs: the others never enter a
+    bracket) and how many runs did not complete."""
+    from ..sweep import rung_problems
+    runs = crit.get("runs") or []
+    done = [r for r in runs if r.get("status", "completed") == "completed"]
+    return rung_problems(done), len(runs) - len(done)
+
+
+def _not_counted(n: int) -> str:
+    return (f"; {n} run{'s' if n != 1 else ''} that did not complete do{'es' if n == 1 else ''} not count in "
+            "the brackets") if n else ""
+
+
 def _single_reliability(crit: dict, resolution: int) -> dict:
     """The reliability of one resolution's V*: no discretisation error in its bar, so at best
-    ``indicative``."""
+    ``indicative``; ``unvalidated`` where a counted run fails its checks or lies outside the studies."""
+    bad, skipped = _counted_problems(crit)
     if crit["critical_velocity_nd"] is None:
-        return {"reliability": "unvalidated", "reliability_note": "no bracket: no run below is single and above double"}
+        return {"reliability": "unvalidated", "reliability_note": "no bracket: no run below is single and above double"
+                + _not_counted(skipped)}
+    if bad:
+        return {"reliability": "unvalidated", "reliability_note": "a run cannot back V*: " + "; ".join(bad)}
     if not crit["monotone_in_velocity"]:
         return {"reliability": "unvalidated", "reliability_note": (
             f"the verdict changes {len(crit['crossings_nd'])} times with V/Vc: the bisected one is the "
             "lowest")}
     return {"reliability": "indicative", "reliability_note": (
-        f"the bisection bracket at resolution {resolution} alone; --error-bar adds the discretisation error")}
+        f"the bisection bracket at resolution {resolution} alone; --error-bar adds the discretisation error"
+        + _not_counted(skipped))}
 
 
 def _ladder_reliability(crit: dict) -> dict:
-    """The reliability of a V* ladder: ``converged`` where every rung bisected a peak count that
-    is monotone in V/Vc and V*(h) converges monotonically; ``indicative`` where it is bracketed at
-    every rung otherwise; ``unvalidated`` where a rung finds no bracket."""
+    """The reliability of a V* ladder: ``unvalidated`` where a rung finds no bracket or a counted run
+    fails its checks or lies outside the studies (at resolution 12 or more); otherwise
+    ``converged`` where every rung bisected a peak count monotone in V/Vc and the bar u is within
+    CONVERGED_CRITICAL_BAR, ``indicative`` where not."""
+    from ..sweep import CONVERGED_CRITICAL_BAR
+    bad, skipped = _counted_problems(crit)
     if crit["critical_velocity_nd"] is None:
-        return {"reliability": "unvalidated", "reliability_note": f"no bracket at resolution {crit['open_at']}"}
+        return {"reliability": "unvalidated", "reliability_note": f"no bracket at resolution {crit['open_at']}"
+                + _not_counted(skipped)}
+    if bad:
+        return {"reliability": "unvalidated", "reliability_note": "a run cannot back V*: " + "; ".join(bad)}
     why = []
     if not crit["monotone_in_velocity"]:
-        bad = [str(r) for r, c in crit["crossings_by_resolution"].items() if len(c) > 1]
-        why.append("the verdict is not monotone in V/Vc at resolution " + ", ".join(bad)
+        bad_res = [str(r) for r, c in crit["crossings_by_resolution"].items() if len(c) > 1]
+        why.append("the verdict is not monotone in V/Vc at resolution " + ", ".join(bad_res)
                    + " (every crossing is listed; the bisected one is the lowest)")
-    if crit["trend"] != "monotone":
-        why.append(f"V* is {crit['trend']} along the ladder (its spread, times 3, is the bar)")
+    u = crit["critical_velocity_uncertainty_nd"]
+    if u > CONVERGED_CRITICAL_BAR:
+        why.append(f"the bar is +-{u:.3g} (> {CONVERGED_CRITICAL_BAR}; V* {crit['trend']} along the ladder)")
     if why:
-        return {"reliability": "indicative", "reliability_note": "; ".join(why)}
+        return {"reliability": "indicative", "reliability_note": "; ".join(why) + _not_counted(skipped)}
     return {"reliability": "converged", "reliability_note": (
-        "every rung bisects a count monotone in V/Vc and V* converges monotonically; the bar holds the "
-        "discretisation error and the widest bracket")}
+        f"every rung bisects a count monotone in V/Vc and the bar is within +-{CONVERGED_CRITICAL_BAR} (the "
+        "discretisation error and the widest bracket)" + _not_counted(skipped))}
 
 
 def cmd_sweep(args) -> int:
@@ -91,10 +117,14 @@ def cmd_sweep(args) -> int:
     if args.error_bar and not args.find_critical:
         raise CLIError("--error-bar: needs --find-critical (run SCENE --error-bar gives one impact's error bars)")
     if args.error_bar:
-        from ..errorbar import DEFAULT_LADDER
+        from ..errorbar import DEFAULT_LADDER, LadderError, check_ladder
         res = _list(args.resolution or DEFAULT_LADDER, int, "--resolution")
         if len(res) < 2 or any(r < 2 for r in res):
             raise CLIError(f"--resolution {args.resolution!r}: an error bar needs at least two resolutions >= 2")
+        try:
+            check_ladder(res)
+        except LadderError as err:
+            raise CLIError(f"--resolution {args.resolution or DEFAULT_LADDER}: {err}") from None
         if args.refine is not None:
             raise CLIError("--refine: not used with --error-bar (each rung bisects to --bracket)")
     if args.find_critical and not args.error_bar and (len(res) > 1 or len(nus) > 1 or len(gels) > 1):
@@ -168,8 +198,9 @@ def cmd_sweep(args) -> int:
         if cv is not None:
             order = f", order {out['observed_order']:.2g}" if out["observed_order"] is not None else ""
             print(f"critical V*/Vc (simulation, resolutions {rungs}, {out['rule']}): {cv:.4g} +- "
-                  f"{out['critical_velocity_uncertainty_nd']:.2g} (extrapolated {out['extrapolated_nd']:.4g}, "
-                  f"{out['trend']}{order}); {out['reliability']}: {out['reliability_note']}")
+                  f"{out['critical_velocity_uncertainty_nd']:.2g} (centred on the finest rung's bracket; extrapolated "
+                  f"{out['extrapolated_nd']:.4g}, {out['trend']}{order}, fit {out.get('fit')}); "
+                  f"{out['reliability']}: {out['reliability_note']}")
         else:
             print(f"critical V*/Vc (simulation, resolutions {rungs}): not bracketed at resolution {out['open_at']}; "
                   f"{out['reliability']}: {out['reliability_note']}")

@@ -1,0 +1,67 @@
+"""The recorded ladders re-fitted with the current estimator (gelparticles.errorbar.fit): no run
+is repeated, only the bars are recomputed from each rung's recorded value.
+
+    python studies/refit_ladders.py [--json docs/data/ladders_refit.json]
+
+Inputs: docs/data/ladder_study.json (F_m of run --error-bar at V/Vc 0.26-2.56, resolutions
+12/16/20, with the continuum where it exists) and docs/data/critical_ladder*.json (V* at each rung
+with its bisection bracket, which enters the fit as noise: half width / sqrt(3)).
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from pathlib import Path
+
+D = Path(__file__).resolve().parent.parent / "docs" / "data"
+RADIUS = 0.025
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--json", default=str(D / "ladders_refit.json"))
+    a = ap.parse_args(argv)
+    from gelparticles.errorbar import fit
+    out = {"command": "python studies/refit_ladders.py", "peak_force": [], "critical_velocity": []}
+    for r in json.loads((D / "ladder_study.json").read_text())["rows"]:
+        if "values_by_resolution" not in r:
+            continue
+        res = sorted(int(k) for k in r["values_by_resolution"])
+        vals = [r["values_by_resolution"][str(k)] for k in res]
+        b = fit([RADIUS / k for k in res], vals, res)
+        ref = r.get("reference_nd")
+        out["peak_force"].append({
+            "velocity_nd": r["velocity_nd"], "ladder": res, "values": vals, "value": b["value"],
+            "uncertainty": b["uncertainty"], "uncertainty_fraction": b["uncertainty"] / abs(b["value"]),
+            "fit": b["fit"], "trend": b["trend"], "observed_order": b["observed_order"],
+            "safety_factor": b["safety_factor"], "extrapolated": b["extrapolated"],
+            "old_uncertainty": r["uncertainty_nd"], "reference_nd": ref,
+            "holds_reference": (abs(b["value"] - ref) <= b["uncertainty"]) if ref else None,
+            "finest_error": (b["value"] - ref) / ref if ref else None})
+    for name in ("critical_ladder.json", "critical_ladder_late_hill.json"):
+        d = json.loads((D / name).read_text())
+        by = d["by_resolution"]
+        res = sorted(int(k) for k in by)
+        row = {"file": name, "rule": d.get("rule"), "ladder": res,
+               "values": [by[str(k)]["critical_velocity_nd"] for k in res],
+               "half_brackets": [by[str(k)]["critical_velocity_uncertainty_nd"] for k in res],
+               "old_value": d.get("critical_velocity_nd"), "old_uncertainty": d.get("critical_velocity_uncertainty_nd")}
+        if any(v is None for v in row["values"]):
+            row["open_at"] = d.get("open_at")
+        else:
+            b = fit([RADIUS / k for k in res], row["values"], res,
+                    noise=[w / math.sqrt(3.0) for w in row["half_brackets"]])
+            half = max(row["half_brackets"])
+            row.update({"value": b["value"], "uncertainty": b["uncertainty"] + half,
+                        "discretisation_uncertainty": b["uncertainty"], "bracket_half_width": half,
+                        "fit": b["fit"], "trend": b["trend"], "observed_order": b["observed_order"],
+                        "extrapolated": b["extrapolated"]})
+        out["critical_velocity"].append(row)
+    Path(a.json).write_text(json.dumps(out, indent=1) + "\n")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
