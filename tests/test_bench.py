@@ -18,3 +18,14 @@ def test_profile_accounts_for_the_step():
     assert "term neo-hookean: apply" in names and "term ground: apply" in names
     assert p["step_ms"] > 0 and 0.0 <= p["outside_share"] <= 1.0
     assert all(r["ms_per_step"] >= 0 for r in p["pieces"])
+
+
+def test_bench_vs_lammps_runs_or_says_why(capsys):
+    # the comparison is optional: without LAMMPS (PyPI `lammps` with PERI) it is skipped with the
+    # reason, never a traceback (it once failed on a moved import)
+    import json
+
+    from gelparticles import cli
+    assert cli.main(["bench", "--particles", "500", "--repeats", "1", "--vs-lammps", "--json"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert "skipped" in d["lammps"] or all("resolution" in r for r in d["lammps"].get("rows", []))

@@ -57,7 +57,7 @@ def cmd_bench(args) -> int:
                   f"{c['step_particle_steps_per_s']:.3g} particle-steps/s, peak {c['peak_memory_mb']:.0f} MB", flush=True)
     out = {"cases": cases}
     if args.vs_lammps:
-        from .lammps_bench import compare
+        from ..lammps_bench import compare
 
         out["lammps"] = compare(cases, quiet=args.json)
     if args.json:

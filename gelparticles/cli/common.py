@@ -158,14 +158,21 @@ def _units_flag(p):
                    help="plot units: nd (t/tau_c, F/(E R^2), the default) or si (ms, N)")
 
 
-def _workers(text: str) -> int:
-    try:
-        n = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r}: expected a whole number of processes >= 1") from None
-    if n < 1:
-        raise argparse.ArgumentTypeError(f"{n}: must be >= 1")
-    return n
+def _count(what: str):
+    """An argparse type: a whole number >= 1 of ``what`` (processes, replicas)."""
+    def parse(text: str) -> int:
+        try:
+            n = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{text!r}: expected a whole number of {what} >= 1") from None
+        if n < 1:
+            raise argparse.ArgumentTypeError(f"{n}: must be >= 1")
+        return n
+    return parse
+
+
+_workers = _count("processes")
+_replicas = _count("replicas")
 
 
 def writable_folder(path, what: str) -> Path:

@@ -8,7 +8,7 @@ from pathlib import Path
 from .. import jsonout, signals
 from ..scene import Scene
 from ..errorbar import DEFAULT_LADDER
-from .common import CLIError, _list, _load_scene, _units_flag, _with_unit, _workers, scene_hash, writable_path
+from .common import CLIError, _list, _load_scene, _replicas, _units_flag, _with_unit, _workers, scene_hash, writable_path
 
 
 def _run_file(scene: Scene, args) -> str:
@@ -104,17 +104,6 @@ def cmd_error_bar(args, scene) -> int:
         else:
             print(f"  {q:22s} {b['error']}")
     return 0
-
-
-def _replicas(text: str) -> int:
-    import argparse
-    try:
-        n = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r}: expected a whole number of replicas >= 1") from None
-    if n < 1:
-        raise argparse.ArgumentTypeError(f"{n}: must be >= 1")
-    return n
 
 
 def cmd_run(args) -> int:
