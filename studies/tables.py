@@ -628,11 +628,14 @@ def headline():
                   "reference at 1.5 and 2.56 | pancake_round.json, fe_first_peak.json |")
     ori = load("orientation_constraint_res12.json")
     if ori:
-        w = [max(v["sets"]["orientation"]["worst_l2_to_mean"], v["sets"]["seed"]["worst_l2_to_mean"])
-             for v in ori["velocities"]]
+        w = [v["sets"][k]["worst_l2_to_mean"] for v in ori["velocities"] for k in ("orientation", "seed")]
+        flips = [f"{sum(1 for n in v['sets']['orientation']['n_peaks'] if n != min(v['sets']['orientation']['n_peaks']))} "
+                 f"of {v['sets']['orientation']['count']} orientations count {max(v['sets']['orientation']['n_peaks'])} "
+                 f"peaks at V/Vc = {v['velocity_nd']:g}" for v in ori["velocities"]
+                 if len(set(v["sets"]["orientation"]["n_peaks"])) > 1]
         print(f"| dependence on orientation and seed (resolution 12, worst of 8 / 4 against the mean, V/Vc = "
-              + ", ".join(f"{v['velocity_nd']:g}" for v in ori["velocities"]) + f") | {100 * min(w):.1f}-{100 * max(w):.1f} % L2 "
-              "| orientation_constraint_res12.json |")
+              + ", ".join(f"{v['velocity_nd']:g}" for v in ori["velocities"]) + f") | {100 * min(w):.2f}-{100 * max(w):.2f} % L2"
+              + (f"; {'; '.join(flips)}" if flips else "") + " | orientation_constraint_res12.json |")
     b = load("bench.json")
     if b:
         mid = sorted(b["cases"], key=lambda r: r["particles"])[len(b["cases"]) // 2]
@@ -664,7 +667,7 @@ def headline():
         print(f"| fewer steps: `run.step_bound = \"measured\"` (the deformed ball's largest frequency, measured "
               f"during the run) | {100 * mb['step_reduction']:.0f} % fewer steps at V/Vc = {mb['velocity_ratio']}, "
               f"resolution {mb['resolution']} ({m['steps']} against {g['steps']}), F(t) within "
-              f"{100 * m['l2_to_global']:.1f} % L2{extra} | measured_bound_c16_v1.5.json, measured_bound_c14_v0.88.json |")
+              f"{100 * m['l2_to_global']:.2f} % L2{extra} | measured_bound_c16_v1.5.json, measured_bound_c14_v0.88.json |")
 
 
 #: the transition maps of docs/physics.md, in the page's order: (file, what the factor is)
