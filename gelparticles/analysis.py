@@ -114,6 +114,33 @@ def find_force_peaks(t: np.ndarray, f: np.ndarray, prominence: float = PEAK_PROM
     return Peaks(t[idx], f[idx])
 
 
+def final_first_peak(t_u: np.ndarray, f_u: np.ndarray, window: float,
+                     prominence: float = PEAK_PROMINENCE) -> tuple[float, float] | None:
+    """(time, value) of the first peak of a smoothed record still being written, once it is final:
+    on the part whose centred window is full (t <= t_end - window / 2), the first local maximum from
+    which the curve has fallen by at least ``prominence`` of the largest value so far before
+    rising above it again. None while no peak is final. Before it the curve starts from zero (no
+    contact), so the drop after the maximum is its prominence; a later maximum higher than
+    1 / prominence times that drop would raise the bar past it, which a record still being
+    written cannot rule out (the figure is the first peak by the bar of the record so far)."""
+    t_u = np.asarray(t_u, dtype=float)
+    f_u = np.asarray(f_u, dtype=float)
+    if len(t_u) < 3:
+        return None
+    keep = t_u <= t_u[-1] - 0.5 * window
+    f = f_u[keep]
+    if len(f) < 3 or not np.all(np.isfinite(f)) or f.max() <= 0:
+        return None
+    bar = prominence * f.max()
+    local = np.nonzero((f[1:-1] >= f[:-2]) & (f[1:-1] > f[2:]))[0] + 1
+    for i in local:
+        higher = np.nonzero(f[i + 1:] > f[i])[0]
+        end = i + 1 + (higher[0] if len(higher) else len(f) - i - 1)
+        if f[i] - f[i:end].min() >= bar:
+            return float(t_u[keep][i]), float(f[i])
+    return None
+
+
 def relative_l2(t_ref: np.ndarray, f_ref: np.ndarray, t: np.ndarray, f: np.ndarray) -> float:
     """||f - f_ref||_2 / ||f_ref||_2 on the reference grid t_ref (trapezoid rule; f interpolated
     onto it, 0 outside its record)."""

@@ -23,7 +23,8 @@ from .scene import Scene
 CONTACT_THRESHOLD = 0.01
 #: keys of ``Result.summary()`` that are per-run figures (the CLI's table and the sweep's rows), in
 #: the summary's order; the summary adds ``provenance`` and, when set, ``status_message`` and ``guard``
-SUMMARY_KEYS = ("status", "velocity_nd", "peak_force_nd", "peak_force_raw_nd", "n_peaks", "peak_times_nd",
+SUMMARY_KEYS = ("status", "until", "velocity_nd", "first_peak_force_nd", "first_peak_time_nd", "peak_force_nd",
+                "peak_force_raw_nd", "n_peaks", "peak_times_nd",
                 "peak_forces_nd", "classification", "late_hill_time_nd", "late_hill_prominence",
                 "late_hill_bar", "contact_time_nd", "deformation_time_nd", "restitution", "alpha_min", "spreading_radius_max_nd",
                 "velocity_over_wave_speed", "impulse_nd", "energy_error", "energy_dissipated_fraction", "min_J", "max_penetration_nd",
@@ -37,6 +38,31 @@ WHOLE_IMPACT_KEYS = ("peak_force_nd", "peak_force_raw_nd", "n_peaks", "peak_time
                      "classification", "late_hill_time_nd", "late_hill_prominence", "contact_time_nd",
                      "deformation_time_nd", "restitution", "alpha_min", "spreading_radius_max_nd", "impulse_nd",
                      "energy_dissipated_fraction", "contact_force")
+
+
+#: what a run is asked to give (``simulate(until=...)``, ``--until``): ``rebound``, the whole impact
+#: until take-off (the default), or ``first-peak``, which stops once the first peak is final and
+#: gives ``first_peak_force_nd`` and ``first_peak_time_nd`` alone (the whole-impact figures absent)
+UNTIL = ("rebound", "first-peak")
+#: the steps between the runner's looks at its record (gelparticles.build.CHUNK): the first-peak
+#: stop is decided at these, so a full run finds the same record prefix for its first peak
+STOP_CHECK_STEPS = 256
+
+
+def first_peak_of_prefix(scene: Scene, t: np.ndarray, force: np.ndarray) -> tuple[float, float] | None:
+    """(s, F/Fc) of the first peak of a record [t (n,) s from the run's start, force (n,) N] once it
+    is final (analysis.final_first_peak on what the sensor reads, smoothed by the scene's window);
+    None while it is not."""
+    on = np.nonzero(force > 0)[0]
+    if len(on) == 0:
+        return None
+    sc = scene.scales
+    s = (t - t[on[0]]) / sc.time
+    f = force / sc.force
+    if scene.analysis.sensor_frequency > 0:
+        s, f = analysis.sensor(s, f, scene.sensor_omega_nd, scene.analysis.sensor_damping)
+    s_u, f_u = analysis.smooth(s, f, scene.smoothing_nd)
+    return analysis.final_first_peak(s_u, f_u, scene.smoothing_nd, scene.analysis.prominence)
 
 
 def absent_lines(summary: dict) -> list[str]:
@@ -258,6 +284,28 @@ class Result:
     save_error: str = ""
     """Why ``simulate`` could not write its ``out`` (the result then went to ``saved_to``)."""
 
+    @property
+    def until(self) -> str:
+        """What the run was asked to give (UNTIL): recorded in its parameters."""
+        return str(self.params.get("until", "rebound"))
+
+    def first_peak(self) -> tuple[float, float] | None:
+        """(s, F/Fc) of the first peak, found as the run's first-peak stop finds it: at the first
+        look (every STOP_CHECK_STEPS steps, and at the record's end) at which it is final, on the
+        record up to that look. A run stopped by ``until = "first-peak"`` and the same run taken to
+        its rebound give the same figure."""
+        if getattr(self, "_first_peak", "unset") != "unset":
+            return self._first_peak
+        t_abs = self.t        # the clock's origin cancels: the prefix is measured from its first contact
+        ends = [int(i) + 1 for i in np.nonzero(self.steps % STOP_CHECK_STEPS == 0)[0]] + [len(self.t)]
+        out = None
+        for n in ends:
+            out = first_peak_of_prefix(self.scene, t_abs[:n], self.force[:n])
+            if out is not None:
+                break
+        self._first_peak = out
+        return out
+
     # ---- nondimensional views --------------------------------------------------------------
     @property
     def s(self) -> np.ndarray:
@@ -352,9 +400,13 @@ class Result:
         e_start = float(self.params.get("initial_energy", float("nan")))
         if not np.isfinite(e_start) or e_start <= 0:
             e_start = e_ref
+        fp = self.first_peak()
         out = {
             "status": self.status,
+            "until": self.until,
             "velocity_nd": self.scene.velocity_nd,
+            "first_peak_force_nd": fp[1] if fp else None,
+            "first_peak_time_nd": fp[0] if fp else None,
             "peak_force_nd": float(peaks.values.max()) if peaks.count else (float(f_sm.max()) if len(f_sm) else 0.0),
             "peak_force_raw_nd": float(self.force_nd.max()) if has else 0.0,
             "n_peaks": int(peaks.count),
@@ -413,8 +465,16 @@ class Result:
         if self.status != "completed":
             why = f"{self.stop_reason()}: the record is not a whole impact"
             out["absent"] = {k: why for k in WHOLE_IMPACT_KEYS if k in out}
-            for k in out["absent"]:
-                out[k] = None
+        elif self.until == "first-peak":
+            why = "the run stopped at its first peak (until = first-peak): the record is not a whole impact"
+            out["absent"] = {k: why for k in WHOLE_IMPACT_KEYS if k in out}
+        if fp is None and len(self.t):
+            out.setdefault("absent", {})
+            why = ("no first peak is final in the record" if self.status == "completed"
+                   else f"{self.stop_reason()}: no first peak is final in the record")
+            out["absent"].update({"first_peak_force_nd": why, "first_peak_time_nd": why})
+        for k in out.get("absent", {}):
+            out[k] = None
         if self.status_message:
             out["status_message"] = self.status_message
         if self.guard:
@@ -457,8 +517,10 @@ class Result:
         if bad:
             out.append("non-finite figures: " + ", ".join(bad))
         out += [text for text, voids in self._warning_items(summary.get("contact_time_nd", float("nan"))) if voids]
-        if summary.get("classification") in (None, "none"):
+        if self.until == "rebound" and summary.get("classification") in (None, "none"):
             out.append("no classification (no ground force)")
+        if self.until == "first-peak" and summary.get("first_peak_force_nd") is None:
+            out.append("no first peak is final in the record")
         return out
 
     def warnings(self, contact_time_nd: float) -> list[str]:
@@ -469,7 +531,9 @@ class Result:
         """(warning, whether it voids a figure of the summary)."""
         out = []
         w = self.scene.smoothing_nd
-        if self.status == "completed" and np.isfinite(contact_time_nd) and w > 0.5 * contact_time_nd:
+        # the whole contact's time (a run stopped at its first peak has none to compare with)
+        if self.status == "completed" and self.until == "rebound" and np.isfinite(contact_time_nd) \
+                and w > 0.5 * contact_time_nd:
             key = "analysis.smoothing_s" if self.scene.analysis.smoothing_s else "analysis.smoothing"
             out.append((f"{key}: the window ({w:.3g} tau_c) is longer than half the contact time "
                         f"({contact_time_nd:.3g} tau_c); the smoothed F(t) cannot show its peaks", True))

@@ -21,8 +21,8 @@ from . import signals
 from .build import CHUNK, Simulation, build, expected_duration
 from .observables import KINETIC_COLUMNS
 from .provenance import provenance
-from .result import Result
-from .scene import Scene
+from .result import UNTIL, Result, first_peak_of_prefix
+from .scene import Scene, SceneError
 from .stepper import Stepper
 
 #: stop rule: no ground force for this long [tau_c] while the mass centre rises ...
@@ -75,12 +75,15 @@ def _guard(obs: np.ndarray, rec: RawRecord, e0: float, h: float, tol: float, t_n
     return None
 
 
-def run_loop(sim: Simulation, record: RawRecord, progress=None) -> tuple[str, str]:
+def run_loop(sim: Simulation, record: RawRecord, progress=None, until: str = "rebound") -> tuple[str, str]:
     """Step until the ball has left the ground (or the duration / the cap is reached).
 
     Left the ground: no ground force for TAKEOFF_QUIET_ND tau_c while the mass centre moves up and
     is back above TAKEOFF_HEIGHT of its height at first contact (a pancake lifting off mid-impact
     is not a take-off).
+
+    ``until = "first-peak"``: stop at the first look (every chunk) at which the first peak is final
+    (gelparticles.result.first_peak_of_prefix), status "completed" with the message saying so.
 
     Returns (status, message): "completed", "ended_in_contact" (the duration or the cap ran out while
     the ball was still on the ground) or "stopped_by_guard" (record.guard names the guard).
@@ -147,6 +150,11 @@ def run_loop(sim: Simulation, record: RawRecord, progress=None) -> tuple[str, st
             msg = _guard(obs, record, e0, m.spacing, run.energy_tolerance, t_now)
             if msg:
                 return "stopped_by_guard", msg
+        if until == "first-peak":
+            fp = first_peak_of_prefix(scene, np.concatenate(record.t), np.concatenate(record.force))
+            if fp is not None:
+                return "completed", (f"stopped at the first peak (until = first-peak): F/Fc = {fp[1]:.5g} at "
+                                     f"s = {fp[0]:.4g}, the run's look at s = {(t_now - _first_contact(record)) / tau:.4g}")
         on = np.nonzero(record.force[-1] > 0)[0]
         if len(on):
             last_contact_t = float(t_chunk[on[-1]])
@@ -170,7 +178,17 @@ def run_loop(sim: Simulation, record: RawRecord, progress=None) -> tuple[str, st
     return "completed", ""
 
 
-def from_record(sim: Simulation, record: RawRecord, status: str, message: str, wall: float) -> Result:
+def _first_contact(record: RawRecord) -> float:
+    """The time [s] of the record's first step with a ground force."""
+    for t, f in zip(record.t, record.force):
+        on = np.nonzero(f > 0)[0]
+        if len(on):
+            return float(t[on[0]])
+    return 0.0
+
+
+def from_record(sim: Simulation, record: RawRecord, status: str, message: str, wall: float,
+                until: str = "rebound") -> Result:
     """Assemble a Result from the host records of a run (time 0 at first contact)."""
     scene = sim.scene
     M = scene.scales.mass
@@ -193,7 +211,7 @@ def from_record(sim: Simulation, record: RawRecord, status: str, message: str, w
                    "horizon": scene.lattice.horizon, "material": scene.material.model,
                    "active_terms": ",".join(sim.active_terms), "precision": scene.run.precision,
                    "device": sim.model.device, "ground_kappa": g.kappa, "ground_activation_distance": g.g_hat,
-                   "contact_radius": g.contact_radius, "initial_energy": record.initial_energy,
+                   "contact_radius": g.contact_radius, "initial_energy": record.initial_energy, "until": until,
                    "energy_columns": ",".join(n for n in record.energy_columns if n not in KINETIC_COLUMNS)})
     traj = None
     if record.frame_pos:
@@ -214,10 +232,17 @@ def from_record(sim: Simulation, record: RawRecord, status: str, message: str, w
     )
 
 
-def simulate(scene: Scene, progress: bool = False, out=None, on_start=None) -> Result:
+def simulate(scene: Scene, progress: bool = False, out=None, on_start=None, until: str = "rebound") -> Result:
     """Build and run ``scene``; optionally write the H5MD result to ``out``. Ctrl-C or a guard ends
     the run early with everything computed so far (status ``interrupted`` / ``stopped_by_guard``).
-    ``on_start(sim)`` is called once the scene is built, just before the first step."""
+    ``on_start(sim)`` is called once the scene is built, just before the first step. ``until``:
+    ``"rebound"`` (the whole impact) or ``"first-peak"`` (stop once the first peak is final;
+    gelparticles.result.UNTIL)."""
+    if until not in UNTIL:
+        raise ValueError(f"until = {until!r}: one of {', '.join(UNTIL)}")
+    if until != "rebound" and scene.run.duration:
+        raise SceneError(f"run.duration = {scene.run.duration}: a fixed duration and until = {until!r} both say "
+                         "when to stop; give one")
     t0 = time.perf_counter()
     sim = build(scene)
     if on_start is not None:
@@ -233,13 +258,13 @@ def simulate(scene: Scene, progress: bool = False, out=None, on_start=None) -> R
             bar.refresh()
     status, message = "completed", ""
     try:
-        status, message = run_loop(sim, record, progress=cb)
+        status, message = run_loop(sim, record, progress=cb, until=until)
     except KeyboardInterrupt as err:        # Ctrl-C, or SIGTERM (gelparticles.signals)
         status, message = "interrupted", signals.message(err)
     finally:
         if bar is not None:
             bar.close()
-    res = from_record(sim, record, status, message, time.perf_counter() - t0)
+    res = from_record(sim, record, status, message, time.perf_counter() - t0, until)
     if out is not None:
         try:
             res.saved_to = str(res.save(out))

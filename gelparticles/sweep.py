@@ -61,11 +61,17 @@ def _physics(scene_dict: dict) -> dict:
     return {k: v for k, v in scene_dict.items() if k not in ANALYSIS_ONLY}
 
 
-def run_job(scene_text: str, overrides: list[str], path: str) -> dict:
+#: what each ``until`` needs of a stored run: a file made to a later stop serves an earlier one
+UNTIL_SERVES = {"rebound": ("rebound",), "first-peak": ("rebound", "first-peak")}
+
+
+def run_job(scene_text: str, overrides: list[str], path: str, until: str = "rebound") -> dict:
     """Run one point (in a worker process too: SIGTERM there ends the run as SIGINT does,
     gelparticles.signals), or read it back if its file is complete, was made by the same code and point
     set (gelparticles.provenance) and run from the same scene (the resolved scene, overrides
-    applied, stored in the file; a file from another scene or other code is run again and replaced). A file that differs only in the analysis keys (smoothing, peak bar) is
+    applied, stored in the file; a file from another scene or other code is run again and replaced),
+    and to a stop that serves ``until`` (a run stopped at its first peak never serves a request for
+    the rebound: UNTIL_SERVES). A file that differs only in the analysis keys (smoothing, peak bar) is
     re-analysed, not re-run. Returns the summary row."""
 
 
@@ -74,7 +80,7 @@ def run_job(scene_text: str, overrides: list[str], path: str) -> dict:
     scene = Scene.from_toml_text(scene_text, overrides)
     want = json.loads(json.dumps(scene.to_dict()))
     summary = None
-    if is_complete_result(path):
+    if is_complete_result(path) and str(read_result(path).parameters.get("until", "rebound")) in UNTIL_SERVES[until]:
         rf = read_result(path)
         stored = {k[len("provenance_"):]: v for k, v in rf.parameters.items() if k.startswith("provenance_")}
         have = json.loads(rf.scene_json) if rf.scene_json and same_provenance(stored, provenance(scene)) else None
@@ -93,7 +99,7 @@ def run_job(scene_text: str, overrides: list[str], path: str) -> dict:
         summary["reused"] = True
         summary.setdefault("late_hill_bar", float(scene.analysis.prominence))   # files older than the key
     else:
-        res = simulate(scene, out=path)
+        res = simulate(scene, out=path, until=until)
         if res.status == "interrupted":      # Ctrl-C or SIGTERM ends the sweep, not only this run (its file is kept)
             raise signals.Terminated() if "SIGTERM" in res.status_message else KeyboardInterrupt()
         summary = res.summary()
@@ -190,10 +196,11 @@ def claim_folder(out_dir: Path, scene_text: str, overrides=(), swept=(), overwri
 
 def execute(scene_text: str, points: list[dict], out_dir: Path, scene_name: str, overrides=(),
             workers: int | None = None, scheduler: str | None = None, progress: bool = False,
-            on_row=None) -> list[dict]:
-    """Run every point; returns the rows in the order of ``points``."""
+            on_row=None, until: str = "rebound") -> list[dict]:
+    """Run every point (to ``until``: gelparticles.result.UNTIL); returns the rows in the order of
+    ``points``."""
     out_dir.mkdir(parents=True, exist_ok=True)
-    jobs = [(scene_text, list(overrides) + point_overrides(p), str(out_dir / run_file_name(scene_name, p)))
+    jobs = [(scene_text, list(overrides) + point_overrides(p), str(out_dir / run_file_name(scene_name, p)), until)
             for p in points]
     results: list[dict | None] = [None] * len(jobs)
     bar = None
@@ -511,8 +518,15 @@ def replica_noise(values_by_rung: list[list[float]]) -> tuple[list[float], list[
     return means, [pooled / math.sqrt(n) for n in k]
 
 
+#: what a ladder stopped at each rung's first peak fits (``--until first-peak``)
+FIRST_PEAK_QUANTITIES = {
+    "first_peak_force_nd": lambda s: s["first_peak_force_nd"],
+    "first_peak_time_nd": lambda s: s["first_peak_time_nd"],
+}
+
+
 def run_ladder(scene_text: str, scene, resolutions, folder: Path, overrides=(), workers=1, scheduler=None,
-               replicas: int = 1) -> dict:
+               replicas: int = 1, until: str = "rebound") -> dict:
     """One impact at each resolution of a ladder (in parallel, resumable, every run file in
     ``folder``), each of LADDER_QUANTITIES fitted against h = R / resolution
     (gelparticles.errorbar.fit). Returns {"scene", "velocity_nd", "error_bar" {quantity: fit},
@@ -525,15 +539,19 @@ def run_ladder(scene_text: str, scene, resolutions, folder: Path, overrides=(), 
     # finest first: the rung that sets the wall time starts first
     points = [{"velocity_nd": scene.velocity_nd, "resolution": int(r), "seed": sd}
               for r in sorted(resolutions, reverse=True) for sd in seeds]
-    rows = execute(scene_text, points, folder, scene.name, list(overrides), workers=workers, scheduler=scheduler)
+    rows = execute(scene_text, points, folder, scene.name, list(overrides), workers=workers, scheduler=scheduler,
+                   until=until)
     rows.sort(key=lambda r: (r["resolution"], r.get("swept_seed") or 0))
     res = sorted({int(r["resolution"]) for r in rows})
+    quantities = FIRST_PEAK_QUANTITIES if until == "first-peak" else LADDER_QUANTITIES
+    absent = [f"resolution {r['resolution']} {r['status']}" for r in rows if r.get("status") != "completed"]
+    absent += [f"resolution {r['resolution']}: {why}" for r in rows if r.get("status") == "completed"
+               for q, why in (r.get("absent") or {}).items() if q == next(iter(quantities))]
     by_rung = {q: [[get(r) for r in rows if r["resolution"] == n] for n in res]
-               for q, get in LADDER_QUANTITIES.items()} if all(r.get("status") == "completed" for r in rows) else {}
+               for q, get in quantities.items()} if not absent else {}
     h = [scene.ball.radius / n for n in res]
     bars = {}
-    absent = [f"resolution {r['resolution']} {r['status']}" for r in rows if r.get("status") != "completed"]
-    for q in LADDER_QUANTITIES:
+    for q in quantities:
         if absent:      # a rung that did not complete has none of these figures (absent, with the reason)
             bars[q] = {"error": "absent: " + ", ".join(absent)}
             continue
@@ -554,9 +572,9 @@ def run_ladder(scene_text: str, scene, resolutions, folder: Path, overrides=(), 
         counts.setdefault(int(r["resolution"]), n)
         if counts[int(r["resolution"])] != n:          # replicas that disagree on the count
             counts[int(r["resolution"])] = None
-    fm = bars["peak_force_nd"]
+    fm = bars[next(iter(quantities))]
     rel, note = ladder_label(rows, fm, counts)
     return {"scene": scene.name, "velocity_nd": scene.velocity_nd, "error_bar": bars,
             "n_peaks_by_resolution": counts, "reliability": rel, "reliability_note": note,
-            "replicas": int(replicas), "seeds": [sd for sd in seeds if sd is not None] or [s0],
+            "replicas": int(replicas), "seeds": [sd for sd in seeds if sd is not None] or [s0], "until": until,
             "runs": rows, "folder": str(folder)}

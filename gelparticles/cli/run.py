@@ -8,6 +8,7 @@ from pathlib import Path
 from .. import jsonout, signals
 from ..scene import Scene
 from ..errorbar import DEFAULT_LADDER
+from ..result import UNTIL
 from .common import CLIError, _list, _load_scene, _replicas, _units_flag, _with_unit, _workers, scene_hash, writable_path
 
 
@@ -82,8 +83,9 @@ def cmd_error_bar(args, scene) -> int:
     if not args.json:
         print(f"{scene.name}: {len(res) * k} runs: resolutions {', '.join(map(str, res))}"
               + (f" x {k} replicas at lattice.seed {seeds[0]}-{seeds[-1]}" if k > 1 else ""), flush=True)
-    out = sweep.run_ladder(text, scene, res, folder, extra, workers=args.workers or 1, replicas=k)
-    bars, counts, fm = out["error_bar"], out["n_peaks_by_resolution"], out["error_bar"]["peak_force_nd"]
+    out = sweep.run_ladder(text, scene, res, folder, extra, workers=args.workers or 1, replicas=k, until=args.until)
+    main_q = "first_peak_force_nd" if args.until == "first-peak" else "peak_force_nd"
+    bars, counts, fm = out["error_bar"], out["n_peaks_by_resolution"], out["error_bar"][main_q]
     rel, note = out["reliability"], out["reliability_note"]
     if args.json:
         print(jsonout.dumps(out))
@@ -91,9 +93,11 @@ def cmd_error_bar(args, scene) -> int:
     print(f"{scene.name}: error bar from resolutions {', '.join(str(r) for r in res)} ({folder})")
     if "uncertainty" in fm:
         order = f", order {fm['observed_order']:.2g}" if fm["observed_order"] is not None else ""
-        print(f"  verdict: F_m {fm['value']:.4g} +- {fm['uncertainty']:.2g} Fc (centred on resolution {max(res)}; "
-              f"{fm['trend']}{order}, fit {fm['fit']}); peaks "
-              + ", ".join(f"{n if n is not None else 'mixed'} at {r}" for r, n in counts.items()) + f"; {rel}: {note}")
+        what = "first peak" if args.until == "first-peak" else "F_m"
+        peaks = ("" if args.until == "first-peak" else "; peaks "
+                 + ", ".join(f"{n if n is not None else 'mixed'} at {r}" for r, n in counts.items()))
+        print(f"  verdict: {what} {fm['value']:.4g} +- {fm['uncertainty']:.2g} Fc (centred on resolution {max(res)}; "
+              f"{fm['trend']}{order}, fit {fm['fit']}){peaks}; {rel}: {note}")
     else:
         print(f"  no verdict: {fm['error']}; {rel}: {note}")
     for q, b in bars.items():
@@ -109,6 +113,8 @@ def cmd_error_bar(args, scene) -> int:
 def cmd_run(args) -> int:
     from ..sizing import check_size
     scene = _load_scene(args.scene, args.set)
+    if args.until != "rebound" and scene.run.duration:
+        raise CLIError(f"--until {args.until}: the scene sets run.duration = {scene.run.duration} s; give one of the two")
     if args.error_bar:
         return cmd_error_bar(args, scene)
     if args.resolution:
@@ -169,7 +175,7 @@ def cmd_run(args) -> int:
               "(Ctrl-C stops and keeps what was computed)", file=sys.stderr, flush=True)
 
     res = simulate(scene, progress=not args.json and sys.stderr.isatty(), out=out,
-                   on_start=None if args.json else started)
+                   on_start=None if args.json else started, until=args.until)
     summary = res.summary()
     summary["file"] = res.saved_to or out
     if res.save_error:
@@ -183,7 +189,12 @@ def cmd_run(args) -> int:
         print(f"{scene.name}: {summary['status']}" + (f" ({res.status_message})" if res.status_message else ""))
         # the verdict is the peak count: `classification`'s shoulder is not resolution-independent
         # (docs/reproducing.md), so it stays a label of the summary, not part of the verdict
-        if res.status == "completed":
+        if res.status == "completed" and res.until == "first-peak":
+            fp = summary["first_peak_force_nd"]
+            print(f"  verdict: first peak " + (f"F/Fc {fp:.5g} at s = {summary['first_peak_time_nd']:.4g}" if fp is not None
+                                               else "not final in the record")
+                  + f" (--until first-peak); {summary['reliability']}: {summary['reliability_note']}")
+        elif res.status == "completed":
             print(f"  verdict: {summary['n_peaks']} peak"
                   f"{'s' if summary['n_peaks'] != 1 else ''}, late hill {100 * summary['late_hill_prominence']:.1f} % "
                   f"of max F; {summary['reliability']}: {summary['reliability_note']}")
@@ -235,6 +246,9 @@ def add_parser(sub):
                    help="run a resolution ladder and fit each quantity against h: value +- discretisation error")
     r.add_argument("--resolution", help=f"with --error-bar: the ladder, a comma list (default {DEFAULT_LADDER})")
     r.add_argument("--workers", type=_workers, help="with --error-bar: parallel processes (default 1)")
+    r.add_argument("--until", choices=UNTIL, default="rebound",
+                   help="stop once the answer is known: 'rebound' (the whole impact, the default) or 'first-peak' "
+                        "(once the first peak is final: first_peak_force_nd; the whole-impact figures absent)")
     r.add_argument("--replicas", type=_replicas, metavar="K",
                    help="with --error-bar: run each rung at K lattice seeds (the scene's lattice.seed, +1, ...): "
                         "their spread, the lattice's seed-to-seed noise, enters the bar (default 1)")

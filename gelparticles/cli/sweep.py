@@ -132,6 +132,10 @@ def cmd_sweep(args) -> int:
                        "(or --error-bar for a resolution ladder)")
     if args.find_critical and (len(nus) > 1 or len(gels) > 1):
         raise CLIError("--find-critical sweeps velocity only: give one --nu/--gel")
+    if args.until != "rebound" and (args.find_critical or scene.run.duration):
+        raise CLIError(f"--until {args.until}: " + ("--find-critical needs each run's whole rebound (its rules read "
+                                                   "the second hill)" if args.find_critical
+                                                   else f"the scene sets run.duration = {scene.run.duration} s; give one"))
     # every flag is checked: only now is the folder claimed (made, its sweep.json written)
     try:
         sweep.claim_folder(out_dir, text, args.set or [], swept, overwrite=args.overwrite)
@@ -168,7 +172,7 @@ def cmd_sweep(args) -> int:
             out.update(_single_reliability(crit, res[0] or scene.lattice.resolution))
         else:
             rows = sweep.execute(text, sweep.grid(vels, res, nus, gels), out_dir, scene.name, args.set or [],
-                                 workers, args.scheduler, progress, on_row)
+                                 workers, args.scheduler, progress, on_row, until=args.until)
             out = {"runs": rows}
     except KeyboardInterrupt as err:      # Ctrl-C or SIGTERM (gelparticles.signals)
         # nothing finished is lost: its files are in the folder, its rows in the summary and on stdout
@@ -247,6 +251,9 @@ def add_parser(sub):
                    help="--find-critical bisects until the bracket is at most this wide (full width, V/Vc; "
                         "default 0.04, i.e. +-0.02), whatever the number of workers")
     w.add_argument("--refine", type=int, help="--find-critical: a fixed number of bisection rounds instead of --bracket")
+    w.add_argument("--until", choices=["rebound", "first-peak"], default="rebound",
+                   help="stop each run once the answer is known: 'rebound' (the default) or 'first-peak' "
+                        "(first_peak_force_nd; not with --find-critical)")
     w.add_argument("--rule", choices=["peaks", "late-hill"], default="peaks",
                    help="--find-critical: what counts as two peaks: 'peaks', the 5 %% rule's double class "
                         "(default), or 'late-hill', a late hill >= 5 %% of max F, whatever maxima the first hill has")
