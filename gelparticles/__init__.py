@@ -9,7 +9,11 @@ from .scene import Scene, SceneError  # noqa: E402
 
 
 def load(path):
-    """Read a result file written by ``simulate(..., out=...)`` or ``Result.save``."""
+    """Read a result file written by ``simulate(..., out=...)`` or ``Result.save`` into a Result:
+    SI arrays (``t`` (n,) [s] from first contact and ``force`` (n,) [N], one value a step; ``t_obs``
+    (m,) [s] and the energies [J], z_cm [m], vz_cm [m/s], spreading_radius [m], min_J, one value
+    an observation row), with nondimensional views (``s`` = t / tau_c, ``force_nd`` = F / (E R^2) on
+    the step grid; ``smoothed_nd()`` on a uniform grid of its own). docs/commands.md, "Python API"."""
     from .result import Result
     return Result.load(path)
 
@@ -25,3 +29,8 @@ def __getattr__(name):
 
 
 __all__ = ["Scene", "SceneError", "Result", "simulate", "load", "__version__"]
+
+
+def __dir__():
+    """The module's names with the ones it loads on first use (``Result``, ``simulate``)."""
+    return sorted(set(globals()) | set(__all__))

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import os
 import time
+import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -21,7 +22,7 @@ from . import signals
 from .build import CHUNK, Simulation, build, expected_duration
 from .observables import KINETIC_COLUMNS
 from .provenance import provenance
-from .result import UNTIL, Result, first_peak_of_prefix
+from .result import RELIABLE_RESOLUTION, UNTIL, Result, first_peak_of_prefix
 from .scene import Scene, SceneError
 from .stepper import Stepper
 
@@ -232,6 +233,10 @@ def from_record(sim: Simulation, record: RawRecord, status: str, message: str, w
     )
 
 
+class ResolutionWarning(UserWarning):
+    """A run below the resolution the studies validate (gelparticles.result.RELIABLE_RESOLUTION)."""
+
+
 def simulate(scene: Scene, progress: bool = False, out=None, on_start=None, until: str = "rebound") -> Result:
     """Build and run ``scene``; optionally write the H5MD result to ``out``. Ctrl-C or a guard ends
     the run early with everything computed so far (status ``interrupted`` / ``stopped_by_guard``).
@@ -240,6 +245,11 @@ def simulate(scene: Scene, progress: bool = False, out=None, on_start=None, unti
     gelparticles.result.UNTIL)."""
     if until not in UNTIL:
         raise ValueError(f"until = {until!r}: one of {', '.join(UNTIL)}")
+    if scene.lattice.resolution < RELIABLE_RESOLUTION:
+        # once a place in the caller's code (Python's warning filter); the command line reports
+        # the reliability itself and does not show it
+        warnings.warn(f"lattice.resolution = {scene.lattice.resolution} < {RELIABLE_RESOLUTION}, the validated "
+                      "resolution: the result's reliability is unvalidated", ResolutionWarning, stacklevel=2)
     if until != "rebound" and scene.run.duration:
         raise SceneError(f"run.duration = {scene.run.duration}: a fixed duration and until = {until!r} both say "
                          "when to stop; give one")

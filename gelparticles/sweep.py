@@ -12,6 +12,7 @@ import itertools
 import json
 import math
 import os
+import warnings
 from pathlib import Path
 
 import h5py
@@ -77,6 +78,8 @@ def run_job(scene_text: str, overrides: list[str], path: str, until: str = "rebo
 
 
     signals.install()
+    # each row carries its reliability: the API's low-resolution warning is not shown (a worker's too)
+    warnings.filterwarnings("ignore", message=r"lattice\.resolution = \d+ < \d+, the validated resolution")
     scene = Scene.from_toml_text(scene_text, overrides)
     want = json.loads(json.dumps(scene.to_dict()))
     summary = None

@@ -550,7 +550,7 @@ def _near(rows, v, key="velocity_nd"):
 
 def headline():
     """The README's headline table: every figure read from docs/data, each row with its source."""
-    print("| result | figure | source (docs/data, command) |")
+    print("| result | value | source (docs/data, command) |")
     print("|---|---|---|")
     ladders = [(n, load(n), cmd) for n, cmd in (("critical_ladder.json", "critical_ladder"),
                                                  ("critical_ladder_late_hill.json", "critical_ladder_late_hill"))]
@@ -567,8 +567,9 @@ def headline():
             head = (f"{lad['critical_velocity_nd']:.3f} +- {lad['critical_velocity_uncertainty_nd']:.3f}"
                     if lad.get("critical_velocity_nd") is not None else f"not bracketed at resolution {lad.get('open_at')}")
         print(f"| transition V*/Vc with its discretisation error (two peaks: {lad['rule']}) | {head} "
-              f"({lad['reliability']}; by resolution: {by}); affine model 0.65, experiment "
-              f"{EXPERIMENT_CROSSOVER_ND[0]}-{EXPERIMENT_CROSSOVER_ND[1]} | {n}: `bash studies/run_all.sh {cmd}` |")
+              f"({lad['reliability']}; by resolution: {by}); affine model 0.65; experiment: a shoulder from "
+              f"{EXPERIMENT_CROSSOVER_ND[0]}, distinct at {EXPERIMENT_CROSSOVER_ND[1]}, a secondary peak at "
+              f"{EXPERIMENT_SECOND_PEAK_ND} | {n}: `bash studies/run_all.sh {cmd}` |")
     cause_maps = [(n, load(n)) for n in ("map_friction.json", "map_adhesion.json", "map_gent.json", "map_loss.json",
                                           "map_sensor.json")]
     cause_maps = [(n, d) for n, d in cause_maps if d]

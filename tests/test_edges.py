@@ -141,3 +141,16 @@ def test_a_second_sweep_into_a_folder_names_what_differs(tmp_path):
     msg = str(e.value)
     assert "lattice.resolution 3 there, 4 here" in msg and "ground.friction 0.0 there, 0.5 here" in msg
     assert "\n" not in msg
+
+
+def test_the_api_names_its_entry_points_and_warns_below_the_validated_resolution():
+    import warnings
+
+    import gelparticles
+    from gelparticles.runner import ResolutionWarning
+    assert {"simulate", "load", "Scene", "Result"} <= set(dir(gelparticles))
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        gelparticles.simulate(_load("lattice.resolution=3", "run.max_duration_nd=0.01"))
+    assert any(issubclass(w.category, ResolutionWarning) and "lattice.resolution = 3 < 12" in str(w.message)
+               for w in caught)

@@ -9,6 +9,7 @@ from __future__ import annotations
 import argparse
 import os
 import sys
+import warnings
 
 from .. import __version__, signals
 from ..errors import ResultFileError
@@ -18,6 +19,10 @@ from .common import EXIT_USAGE, CLIError
 
 #: the order of the commands in --help
 COMMANDS = (models, scenes, run, convergence, sweep, files, compare, figures, stability, bench)
+
+
+#: the message of the API's low-resolution warning (gelparticles.runner.ResolutionWarning)
+LOW_RESOLUTION_MESSAGE = r"lattice\.resolution = \d+ < \d+, the validated resolution"
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -40,6 +45,8 @@ def main(argv=None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     signals.install()          # SIGTERM like Ctrl-C: what was computed is kept
+    # the command line says each run's reliability itself: the API's low-resolution warning is not shown
+    warnings.filterwarnings("ignore", message=LOW_RESOLUTION_MESSAGE)
 
     try:
         return int(args.func(args) or 0)
