@@ -25,6 +25,18 @@ def main(argv=None):
     a = ap.parse_args(argv)
     from gelparticles.errorbar import fit
     out = {"command": "python studies/refit_ladders.py", "peak_force": [], "critical_velocity": []}
+    # the FE solutions at V/Vc = 0.8 and 1.0 inverted an element before their first peaks
+    # (pancake_round.json first_peak_valid, fe_first_peak.json first_peak_before_inversion): the
+    # comparison is made, with that caveat
+    fe08 = json.loads((D / "pancake_round.json").read_text())["fe_reference_v0.8"]
+    invalid = {} if fe08.get("first_peak_valid", True) else {
+        0.8: f"the FE solution inverted an element at s = {fe08['s_inverted']:.3g}, before its first peak"}
+    # the same test at V/Vc = 1.0: the finest FE run's first peak against its first inversion
+    fp = json.loads((D / "fe_first_peak.json").read_text())["rows"]
+    r10 = max((r for r in fp if r["velocity_ratio"] == 1.0), key=lambda r: r["cells"])
+    if not r10.get("first_peak_before_inversion", True):
+        invalid[1.0] = (f"the FE solution inverted an element at s = {r10['s_inverted']:.3g}, before its first peak "
+                        f"at {r10['first_peak_time_nd']:.3g}")
     for r in json.loads((D / "ladder_study.json").read_text())["rows"]:
         if "values_by_resolution" not in r:
             continue
@@ -32,12 +44,13 @@ def main(argv=None):
         vals = [r["values_by_resolution"][str(k)] for k in res]
         b = fit([RADIUS / k for k in res], vals, res)
         ref = r.get("reference_nd")
+        why = invalid.get(r["velocity_nd"])
         out["peak_force"].append({
             "velocity_nd": r["velocity_nd"], "ladder": res, "values": vals, "value": b["value"],
             "uncertainty": b["uncertainty"], "uncertainty_fraction": b["uncertainty"] / abs(b["value"]),
             "fit": b["fit"], "trend": b["trend"], "observed_order": b["observed_order"],
             "safety_factor": b["safety_factor"], "extrapolated": b["extrapolated"],
-            "old_uncertainty": r["uncertainty_nd"], "reference_nd": ref,
+            "old_uncertainty": r["uncertainty_nd"], "reference_nd": ref, "reference_caveat": why,
             "holds_reference": (abs(b["value"] - ref) <= b["uncertainty"]) if ref else None,
             "finest_error": (b["value"] - ref) / ref if ref else None})
     for name in ("critical_ladder.json", "critical_ladder_late_hill.json"):

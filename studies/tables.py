@@ -3,6 +3,7 @@
 Usage: python studies/tables.py > docs/tables.md
 """
 import json
+import math
 import os
 
 from gelparticles.paper import EXPERIMENT_CROSSOVER_ND, EXPERIMENT_SECOND_PEAK_ND
@@ -387,8 +388,16 @@ def pancake_round():
         return
     fe = d.get("fe_reference_v0.8")
     if fe:
-        print(f"FE reference at V/Vc = 0.8: 32 cells, first peak {fe['first_peak_force_nd']:.4g} Fc, "
-              f"energy error {fe['energy_error']:.1e}; at 1.0: 3.575 Fc (`docs/data/fe_first_peak.json`).\n")
+        fp = [r for r in (load("fe_first_peak.json") or {}).get("rows", []) if r["velocity_ratio"] == 1.0]
+        f10 = max(fp, key=lambda r: r["cells"]) if fp else None
+        inv = (f", an element inverted at s = {fe['s_inverted']:.3g} before it" if not fe.get("first_peak_valid", True)
+               else "")
+        print(f"FE reference at V/Vc = 0.8: {fe['cells']} cells, first peak {fe['first_peak_force_nd']:.4g} Fc{inv}, "
+              f"energy error {fe['energy_error']:.1e}"
+              + (f"; at 1.0: {f10['first_peak_force_nd']:.4g} Fc, {f10['cells']} cells"
+                 + (f", an element inverted at s = {f10['s_inverted']:.3g} before it"
+                    if not f10.get("first_peak_before_inversion", True) else "")
+                 + " (`docs/data/fe_first_peak.json`)" if f10 else "") + ".\n")
     print("| V/Vc | ground | resolution | F_m/Fc | F_m error | L2 to FE | ripple rms | peaks | energy error | energy taken | impulse - (1 + e) | steps | wall [s] |")
     print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for r in d["rows"]:
@@ -420,7 +429,9 @@ def ladder_study():
         print(f"| {r['velocity_nd']:g} | {', '.join(map(str, r['ladder']))} | {vals} | {b['value']:.3f} +- "
               f"{b['uncertainty']:.3f} ({b['fit']}) | {100 * b['uncertainty_fraction']:.1f} % | "
               f"{100 * r['uncertainty_fraction']:.1f} % | {b['trend']}{order} | "
-              f"{b['extrapolated']:.3f} | {f(ref, '{:.3f}')} | {('yes' if b['holds_reference'] else '**no**') if ref else '—'} | "
+              f"{b['extrapolated']:.3f} | {f(ref, '{:.3f}')}"
+              + (f" (caveat: {b['reference_caveat']})" if b.get("reference_caveat") else "")
+              + f" | {('yes' if b['holds_reference'] else '**no**') if b.get('holds_reference') is not None else '—'} | "
               f"{f(b.get('finest_error'), '{:+.1%}')} | "
               + ", ".join(f"{n}" for _, n in sorted(r["n_peaks_by_resolution"].items(), key=lambda kv: int(kv[0])))
               + f" | {r['wall_s']:.0f} |")
@@ -620,8 +631,21 @@ def headline():
                   "pancake_round.json: `python studies/pancake_round.py --workers 2 --json docs/data/pancake_round.json` |")
             bar = {r["resolution"]: r for r in pr["rows"] if r["ground"] == "barrier" and r["velocity_nd"] == 1.0}
             ref10 = at10[min(at10)].get("reference_first_peak_nd")
+            fp = (load("fe_first_peak.json") or {}).get("rows", [])
+            at1 = [r for r in fp if r["velocity_ratio"] == 1.0]
+            fine = max(at1, key=lambda r: r["cells"]) if at1 else None
+            caveat = ""
+            if fine:
+                prev = [r for r in at1 if r["cells"] < fine["cells"] and math.isfinite(r["first_peak_force_nd"])]
+                coarse = max(r["cells"] for r in prev) if prev else None
+                conv = min(abs(r["first_peak_force_nd"] - fine["first_peak_force_nd"]) for r in prev
+                           if r["cells"] == coarse) / fine["first_peak_force_nd"] if prev else float("nan")
+                caveat = f", {coarse} to {fine['cells']} cells within {100 * conv:.1f} %"
+                if not fine.get("first_peak_before_inversion", True):
+                    caveat += (f"; an element inverts at s = {fine['s_inverted']:.3g}, before that peak at "
+                               f"{fine['first_peak_time_nd']:.3g}, so it is the mesh's, not a clean continuum value")
             print(f"| first peak at V/Vc = 1.0 against the continuum (FE, {ref10:.3f} Fc "
-                  "at V/Vc = 1.0, mesh-converged to 0.3 %) | resolution " + " / ".join(map(str, sorted(at10))) + ": "
+                  f"at V/Vc = 1.0{caveat}) | resolution " + " / ".join(map(str, sorted(at10))) + ": "
                   + " / ".join(f"{100 * at10[r]['first_peak_error']:+.1f}" for r in sorted(at10)) + " % (barrier "
                   + " / ".join(f"{100 * bar[r]['first_peak_error']:+.1f}" for r in sorted(bar)) + " %), the "
                   f"landings taking {100 * min(r['energy_dissipated_fraction'] for r in rows):.1f}-"

@@ -50,6 +50,10 @@ def main(argv=None):
                 table["entries"].append(e)
                 table["entries"].sort(key=lambda e: (e["horizon"], e["seed"], e["resolution"]))
                 path.write_text(json.dumps(table, indent=1) + "\n")     # after each: an interruption keeps them
+    # the pages cite their figures from docs/data: a copy of the table there
+    docs = Path(__file__).resolve().parent.parent / "docs" / "data" / "bond_weights.json"
+    if docs.parent.is_dir():
+        docs.write_text(path.read_text())
     return 0
 
 
