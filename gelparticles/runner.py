@@ -9,6 +9,8 @@ once, the guards are checked and the stop rule (the ball has left the ground) is
 from __future__ import annotations
 
 import os
+import signal
+import threading
 import time
 import warnings
 from dataclasses import dataclass, field
@@ -76,6 +78,30 @@ def _guard(obs: np.ndarray, rec: RawRecord, e0: float, h: float, tol: float, t_n
     return None
 
 
+class _signals_held:
+    """Hold SIGINT and SIGTERM while a block runs (POSIX; elsewhere a no-op): a signal that arrives
+    is taken when the block ends."""
+
+    SIGNALS = {signal.SIGINT, signal.SIGTERM}
+
+    def __enter__(self):
+        self.old = None
+        if hasattr(signal, "pthread_sigmask") and threading.current_thread() is threading.main_thread():
+            self.old = signal.pthread_sigmask(signal.SIG_BLOCK, self.SIGNALS)
+        return self
+
+    def __exit__(self, *exc):
+        if self.old is not None:
+            signal.pthread_sigmask(signal.SIG_SETMASK, self.old)
+        return False
+
+
+def capture_chunks() -> bool:
+    """Whether the runner replays a captured graph for each chunk: on unless GELPARTICLES_NO_GRAPH
+    is set (warp captures CPU and CUDA launches alike)."""
+    return not os.environ.get("GELPARTICLES_NO_GRAPH")
+
+
 def run_loop(sim: Simulation, record: RawRecord, progress=None, until: str = "rebound") -> tuple[str, str]:
     """Step until the ball has left the ground (or the duration / the cap is reached).
 
@@ -107,26 +133,70 @@ def run_loop(sim: Simulation, record: RawRecord, progress=None, until: str = "re
     step = 0
     last_contact_t = None
     stepper = Stepper(sim)
+    # a chunk's launches are the same from the second chunk on wherever the observation and frame
+    # intervals divide CHUNK: they are captured once as a graph and replayed (warp's CPU graphs),
+    # which saves the Python and launch overhead of every step; F(t) is the same bit for bit
+    replay = capture_chunks() and CHUNK % every == 0 and (sim.frames is None or CHUNK % run.save_every == 0)
+    graph = None
+
+    def chunk_launches(step0):
+        """The launches of one chunk from step ``step0`` (what a captured graph replays)."""
+        rows, nfr = 0, 0
+        for slot in range(CHUNK):
+            stepper.step(slot, step0 + slot)
+            s_i = step0 + slot + 1
+            if s_i % every == 0:
+                ob.record(st, rows)
+                rows += 1
+            if sim.frames is not None and s_i % run.save_every == 0:
+                fr = sim.frames
+                wp.launch(k.save_frame, m.count, device=m.device, inputs=[st.x, st.v, sim.elastic.J, nfr],
+                          outputs=[fr["pos"], fr["vel"], fr["J"]])
+                nfr += 1
+
     while True:
         reaction.zero_()
         ob.reset()
         rows, obs_slots, frame_slots, done = 0, [], [], 0
         try:
-            for slot in range(CHUNK):
-                stepper.step(slot, step)
-                step += 1
-                done = slot + 1
-                if step % every == 0:
-                    ob.record(st, rows)
-                    record.step_obs.append(step)
-                    obs_slots.append(slot)
-                    rows += 1
-                if sim.frames is not None and step % run.save_every == 0:
-                    fr = sim.frames
-                    wp.launch(k.save_frame, m.count, device=m.device,
-                              inputs=[st.x, st.v, sim.elastic.J, len(frame_slots)],
-                              outputs=[fr["pos"], fr["vel"], fr["J"]])
-                    frame_slots.append((slot, step))
+            if replay and step > 0 and graph is None:
+                try:
+                    with wp.ScopedCapture(device=m.device) as cap:
+                        chunk_launches(step)
+                    graph = cap.graph
+                except Exception:       # a warp without graphs on this device: launch by launch
+                    replay = False
+            if replay and step > 0:
+                # a signal during the replay is taken once the chunk's bookkeeping is done, so the
+                # record matches the state the replay left
+                with _signals_held():
+                    wp.capture_launch(graph)
+                    for slot in range(CHUNK):
+                        s_i = step + slot + 1
+                        if s_i % every == 0:
+                            record.step_obs.append(s_i)
+                            obs_slots.append(slot)
+                            rows += 1
+                        if sim.frames is not None and s_i % run.save_every == 0:
+                            frame_slots.append((slot, s_i))
+                    step += CHUNK
+                    done = CHUNK
+            else:
+                for slot in range(CHUNK):
+                    stepper.step(slot, step)
+                    step += 1
+                    done = slot + 1
+                    if step % every == 0:
+                        ob.record(st, rows)
+                        record.step_obs.append(step)
+                        obs_slots.append(slot)
+                        rows += 1
+                    if sim.frames is not None and step % run.save_every == 0:
+                        fr = sim.frames
+                        wp.launch(k.save_frame, m.count, device=m.device,
+                                  inputs=[st.x, st.v, sim.elastic.J, len(frame_slots)],
+                                  outputs=[fr["pos"], fr["vel"], fr["J"]])
+                        frame_slots.append((slot, step))
         finally:
             n = done
             t_chunk = sim.t_buf.numpy()[:n].copy()

@@ -437,6 +437,19 @@ def ladder_study():
               + f" | {r['wall_s']:.0f} |")
 
 
+def graph_chunks():
+    """Chunks replayed as graphs against launch by launch (studies/graph_chunks.py)."""
+    d = load("graph_chunks.json")
+    if not d:
+        return
+    print("| resolution | particles | steps | launch by launch: wall min / median [s] | graph: wall min / median [s] | ratio of the minima |")
+    print("|---|---|---|---|---|---|")
+    for r in d["rows"]:
+        a, b = r["launches"], r["graph"]
+        print(f"| {r['resolution']} | {r['particles']} | {r['steps']} | {a['wall_min_s']:.2f} / {a['wall_median_s']:.2f} | "
+              f"{b['wall_min_s']:.2f} / {b['wall_median_s']:.2f} | {r['speedup_wall_min']:.2f} |")
+
+
 def estimator_benchmark():
     """The estimator on synthetic ladders (studies/estimator_benchmark.py): coverage and median U over
     the true error, by noise class and order, for each number of rungs (even and uneven pooled)."""
@@ -834,6 +847,7 @@ if __name__ == "__main__":
                       ("pancake_v3", pancake_v3), ("shipped", shipped), ("maps", maps),
                       ("physics_facts", physics_facts), ("step_cost", step_cost),
                       ("physics_ranges", physics_ranges), ("estimator_benchmark", estimator_benchmark),
+                      ("graph_chunks", graph_chunks),
                       ("critical_ladder", lambda: (critical_ladder(), print(), critical_ladder("critical_ladder_late_hill.json")))):
         print(f"\n<!-- {title} -->")
         fn()

@@ -309,3 +309,20 @@ def test_summary_steps_are_the_run_s_own():
     assert s["dt"] <= s["dt_initial"] == r.dt[0]
     if s["status"] == "ended_in_contact":
         assert any("run.max_duration_nd" in w for w in s["warnings"])
+
+
+@pytest.mark.parametrize("extra", [{}, {"ground__contact": "barrier"}, {"run__step_bound": "measured"},
+                                   {"run__save_every": 64}, {"material__loss_tangent": 0.07, "ball__gel": "A10B4"}])
+def test_a_replayed_chunk_is_the_launch_by_launch_chunk(monkeypatch, extra):
+    # from the second chunk on the runner replays a captured graph of a chunk's launches: the
+    # record is the launch-by-launch loop's, bit for bit (the same kernels in the same order)
+    from gelparticles import runner
+    scene = make_scene(lattice__resolution=4, impact__velocity_ratio=1.2, **extra)
+    monkeypatch.setenv("GELPARTICLES_NO_GRAPH", "1")
+    a = runner.simulate(scene)
+    monkeypatch.delenv("GELPARTICLES_NO_GRAPH")
+    b = runner.simulate(scene)
+    assert len(a.t) >= 2 * 256 and np.array_equal(a.force, b.force) and np.array_equal(a.t, b.t)
+    assert np.array_equal(a.t_obs, b.t_obs) and all(np.array_equal(a.energies[k], b.energies[k]) for k in a.energies)
+    if a.trajectory is not None:
+        assert np.array_equal(a.trajectory["position"], b.trajectory["position"])
