@@ -17,7 +17,8 @@ import numpy as np
 
 from . import sweep
 from .paper import EXPERIMENT_CROSSOVER_ND, FIG2_SCENES
-from .plotting import (E_ND, F_ND, FM_ND, T_ND, V_ND, axes_scale, outside_legend, plt, save_figure, side_view,
+from .plotting import (E_ND, F_ND, FM_ND, T_ND, V_ND, axes_scale, model_line, outside_legend, plt, save_figure,
+                       side_view,
                        snapshot_frames)
 from .reduced import affine_impact, critical_state, hertz_impact, hertz_peak_force_printed
 from .result import Result
@@ -52,7 +53,7 @@ def plot_fig2(rows, path, units: str = "nd"):
         on = s >= 0.0                        # drawn from first contact (docs/commands.md)
         ax.plot(kt * s[on], kf * f[on], lw=2, label="smoothed (2.4 ms)")
         a = affine_impact(res.scene.velocity_nd)
-        ax.plot(kt * a.s, kf * a.force_nd, "k--", label="affine")
+        model_line(ax, kt * a.s, kf * a.force_nd, "affine")
         ax.set_title(f"{res.scene.ball.gel}, $V$ = {res.scene.velocity:g} m/s, $V/V_c$ = {res.scene.velocity_nd:.2f}",
                      fontsize=9)
         ax.set_xlabel(xl)
@@ -82,16 +83,16 @@ def plot_fig3(rows, path):
     """F_m/Fc against V/Vc (first and second peaks) with Hertz, the printed Eq. 4, the affine model,
     both V* markers and the experiment's band; the title states the resolution."""
     v = np.array([r["velocity_nd"] for r in rows])
-    first = np.array([r["peak_forces_nd"][0] if r["peak_forces_nd"] else np.nan for r in rows])
-    second = np.array([r["peak_forces_nd"][1] if r["n_peaks"] >= 2 else np.nan for r in rows])
+    first = np.array([r["peak_forces_nd"][0] if r.get("peak_forces_nd") else np.nan for r in rows])
+    second = np.array([r["peak_forces_nd"][1] if (r.get("n_peaks") or 0) >= 2 else np.nan for r in rows])
     vv = np.geomspace(0.01, 5, 200)
     fig, ax = plt.subplots(figsize=(6.5, 5))
     ax.loglog(v, first, "o", label="simulation, first peak")
     ax.loglog(v, second, "s", mfc="none", label="simulation, second peak")
-    ax.loglog(vv, [hertz_impact(x).peak_force_nd for x in vv], "k-", label="Hertz, Eq. (1) at Eq. (3)")
-    ax.loglog(vv, [hertz_peak_force_printed(x) for x in vv], "k:", label="Hertz, Eq. (4) as printed")
+    model_line(ax, vv, [hertz_impact(x).peak_force_nd for x in vv], "hertz")
+    model_line(ax, vv, [hertz_peak_force_printed(x) for x in vv], "hertz_printed")
     va = np.geomspace(0.02, 5, 80)
-    ax.loglog(va, [affine_impact(x, n=1001).peak_force_nd for x in va], "k--", label="affine")
+    model_line(ax, va, [affine_impact(x, n=1001).peak_force_nd for x in va], "affine")
     c = critical_state()
     ax.annotate("$V^*/V_c$ (affine)", xy=(c.velocity_nd, 0.5), xytext=(c.velocity_nd, 0.08),
                 arrowprops={"arrowstyle": "->"}, ha="center", fontsize=8)
@@ -119,14 +120,14 @@ def plot_fig5(files, path):
         a = affine_impact(res.scene.velocity_nd)
         so = res.t_obs / res.scene.scales.time
         axes[0, k].plot(so, res.alpha, label=r"simulation $\alpha = z_{cm}/R$")
-        axes[0, k].plot(a.s, a.alpha, "k--", label="affine")
+        model_line(axes[0, k], a.s, a.alpha, "affine")
         axes[0, k].set_title(f"$V/V_c$ = {res.scene.velocity_nd:.3g}", fontsize=9)
         axes[0, k].set_xlabel(T_ND)
         axes[0, k].set_ylabel(r"$\alpha = z_{cm}/R$")
         s, f = res.smoothed_nd()
         on = s >= 0.0
         axes[1, k].plot(s[on], f[on], label="simulation (smoothed)")
-        axes[1, k].plot(a.s, a.force_nd, "k--", label=r"affine $(4\pi/3)\,\alpha''$")
+        model_line(axes[1, k], a.s, a.force_nd, "affine", r", $(4\pi/3)\,\alpha''$")
         axes[1, k].set_xlabel(T_ND)
         axes[1, k].set_ylabel(F_ND)
     outside_legend(axes[0, -1])

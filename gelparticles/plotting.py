@@ -21,6 +21,23 @@ V_ND = r"$V/V_c$"
 E_ND = r"energy $/\,(M V^2/2)$"
 #: one marker and colour per shape class, in every plot that shows classes
 CLASS_STYLE = {"single": ("o", "C0"), "shoulder": ("s", "C2"), "double": ("^", "C3"), "none": ("x", "0.5")}
+#: one name, colour and line style for each model on every figure (docs/commands.md lists them)
+MODEL_STYLE = {
+    "hertz": {"label": "Hertz (Eq. 1 at Eq. 3)", "color": "k", "ls": ":", "lw": 1.5},
+    "hertz_printed": {"label": "Hertz, Eq. (4) as printed", "color": "0.55", "ls": "-.", "lw": 1.2},
+    "affine": {"label": "affine model (Eqs. 6-12)", "color": "k", "ls": "--", "lw": 1.5},
+    "raw": {"label": "simulation, raw", "color": "0.6", "ls": "-", "lw": 0.6},
+    "smoothed": {"label": "simulation, smoothed", "color": "C0", "ls": "-", "lw": 2.0},
+}
+#: what the legend adds to Hertz where its contact is no longer small against R
+HERTZ_LARGE_STRAIN = " (its strain is not small here)"
+
+
+def model_line(ax, x, y, model: str, note: str = "", **extra):
+    """Plot a model's curve in its one style (MODEL_STYLE) with its one name (plus ``note``)."""
+    st = MODEL_STYLE[model]
+    return ax.plot(x, y, color=st["color"], ls=st["ls"], lw=st["lw"], label=st["label"] + note,
+                   **extra)
 
 
 def outside_legend(ax, below: bool = False, **kw):
@@ -55,8 +72,8 @@ def plot_models(velocities, path):
     for ax, v in zip(axes[0], velocities):
         h = hertz_impact(v)
         a = affine_impact(v)
-        ax.plot(h.s, h.force_nd, label=r"Hertz (Eq. 1, $\nu = 1/2$)" + ("" if h.valid else " [outside small strain]"))
-        ax.plot(a.s, a.force_nd, label="affine (Eqs. 9-11)")
+        model_line(ax, h.s, h.force_nd, "hertz", "" if h.valid else HERTZ_LARGE_STRAIN)
+        model_line(ax, a.s, a.force_nd, "affine")
         ax.set_title(f"$V/V_c$ = {v:g}")
         ax.set_xlabel(T_ND)
         ax.set_ylabel(F_ND)
@@ -93,8 +110,8 @@ def plot_result(res, path=None, ax=None, units: str = "nd"):
     ax.plot(kt * s[on], kf * f[on], lw=2, color="C0", label=rf"simulation, smoothed ({w:.2g} $\tau_c$)")
     h = hertz_impact(v)
     a = affine_impact(v)
-    ax.plot(kt * h.s, kf * h.force_nd, "k:", label="Hertz" + ("" if h.valid else " (outside small strain)"))
-    ax.plot(kt * a.s, kf * a.force_nd, "k--", label="affine")
+    model_line(ax, kt * h.s, kf * h.force_nd, "hertz", "" if h.valid else HERTZ_LARGE_STRAIN)
+    model_line(ax, kt * a.s, kf * a.force_nd, "affine")
     p = res.peaks_nd()
     ax.plot(kt * p.times, kf * p.values, "rv", label=f"peaks ({p.count})")
     ax.set_xlabel(xl)
@@ -174,8 +191,8 @@ def plot_file(res, path, snapshots=False, times=None, units: str = "nd"):
     ax3.plot(kt * s_obs, res.alpha, label=r"$\alpha = z_{cm}/R$")
     ax3.plot(kt * s_obs, res.spreading_radius / res.scene.ball.radius, label="$R_m/R$")
     a = affine_impact(res.scene.velocity_nd)
-    ax3.plot(kt * a.s, a.alpha, "k--", label=r"affine $\alpha$")
-    ax3.plot(kt * a.s, a.alpha ** -0.5, "k:", label=r"affine $\beta$")
+    model_line(ax3, kt * a.s, a.alpha, "affine", r", $\alpha$")
+    model_line(ax3, kt * a.s, a.alpha ** -0.5, "affine", r", $\beta$", alpha=0.5)
     ax3.set_xlabel(xl)
     ax3.set_ylabel(r"$\alpha$, $R_m/R$ (lengths / R)")
     outside_legend(ax3, below=True)
@@ -226,8 +243,10 @@ def plot_sweep(rows, path, title="", critical=None):
     v = np.array([r["velocity_nd"] for r in rows], dtype=float)
     fm = np.array([r["peak_force_nd"] if r["peak_force_nd"] is not None else np.nan for r in rows], dtype=float)
     grid = np.geomspace(max(min(v.min(), 0.05), 1e-3), max(v.max(), 0.1), 60) if len(v) else np.geomspace(0.05, 3, 60)
-    ax.loglog(grid, [hertz_impact(x).peak_force_nd for x in grid], "k:", label="Hertz (Eq. 1 at Eq. 3)")
-    ax.loglog(grid, [affine_impact(x).peak_force_nd for x in grid], "k--", label="affine")
+    model_line(ax, grid, [hertz_impact(x).peak_force_nd for x in grid], "hertz")
+    model_line(ax, grid, [affine_impact(x).peak_force_nd for x in grid], "affine")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
     for cls, (marker, color) in CLASS_STYLE.items():
         sel = np.array([r.get("classification") == cls for r in rows], dtype=bool)
         if sel.any():

@@ -109,3 +109,33 @@ def test_paper_figures(runs, tmp_path):
     check(plotting.last_figure)
     figures.plot_energy(d / "a.h5", tmp_path / "e.png")
     check(plotting.last_figure)
+
+
+def test_one_style_and_one_name_per_model_on_every_figure(runs, tmp_path):
+    # every curve of a reduced model carries the model's one name (MODEL_STYLE, plus a note) and
+    # its one colour and line style, whichever command drew it
+    from gelparticles.sweep import execute
+    d, a, b = runs
+    figs = []
+    a.plot(tmp_path / "r.png")
+    figs.append(plotting.last_figure)
+    plotting.plot_models([0.3, 1.5], tmp_path / "m.png")
+    figs.append(plotting.last_figure)
+    rows = [dict(a.summary(), velocity_nd=0.5), dict(b.summary(), velocity_nd=1.5)]
+    plotting.plot_sweep(rows, tmp_path / "s.png", "sweep")
+    figs.append(plotting.last_figure)
+    seen = 0
+    for fig in figs:
+        for ax in fig.axes:
+            for line in ax.get_lines():
+                label = line.get_label()
+                for model, st in plotting.MODEL_STYLE.items():
+                    if model in ("raw", "smoothed"):
+                        continue
+                    if label.startswith(st["label"]):
+                        seen += 1
+                        assert line.get_linestyle() == {":": ":", "--": "--", "-.": "-."}[st["ls"]], label
+                        assert line.get_color() == st["color"], label
+                if label.lower().startswith(("hertz", "affine")):
+                    assert any(label.startswith(st["label"]) for st in plotting.MODEL_STYLE.values()), label
+    assert seen >= 6
