@@ -18,7 +18,7 @@ import numpy as np
 from . import sweep
 from .paper import EXPERIMENT_CROSSOVER_ND, FIG2_SCENES
 from .plotting import (E_ND, F_ND, FM_ND, T_ND, V_ND, axes_scale, model_line, outside_legend, plt, save_figure,
-                       side_view,
+                       side_view, validity_tag,
                        snapshot_frames)
 from .reduced import affine_impact, critical_state, hertz_impact, hertz_peak_force_printed
 from .result import Result
@@ -74,7 +74,8 @@ def plot_fig2(rows, path, units: str = "nd"):
     if sc is not None:
         fig.colorbar(sc, ax=snap_axes, label="J (volume ratio)", shrink=0.8, pad=0.01)
     fig.suptitle("Fig. 2 conditions (bonded-particle simulation; resolution "
-                 f"{rows[0].get('resolution')}; side views coloured by $J$). A6B6 at 6.0 m/s is $V/V_c$ = 2.50 with "
+                 f"{rows[0].get('resolution')}{validity_tag(rows[0].get('resolution'), [r.get('velocity_nd') for r in rows])}; "
+                 "side views coloured by $J$). A6B6 at 6.0 m/s is $V/V_c$ = 2.50 with "
                  "Table I's $V_c$ (caption: 2.56)", fontsize=10, y=1.02)
     save_figure(fig, path, dpi=100, tight=False)
 
@@ -108,7 +109,8 @@ def plot_fig3(rows, path):
     ax.set_ylabel(FM_ND)
     res = sorted({r.get("resolution") for r in rows if r.get("resolution") is not None})
     ax.set_title("Fig. 3: peak force against impact speed (simulation at resolution "
-                 f"{', '.join(str(x) for x in res) or '?'})", fontsize=9)
+                 f"{', '.join(str(x) for x in res) or '?'})" + validity_tag(res, [r.get("velocity_nd") for r in rows]),
+                 fontsize=9)
     outside_legend(ax)
     save_figure(fig, path)
 
@@ -121,7 +123,9 @@ def plot_fig5(files, path):
         so = res.t_obs / res.scene.scales.time
         axes[0, k].plot(so, res.alpha, label=r"simulation $\alpha = z_{cm}/R$")
         model_line(axes[0, k], a.s, a.alpha, "affine")
-        axes[0, k].set_title(f"$V/V_c$ = {res.scene.velocity_nd:.3g}", fontsize=9)
+        axes[0, k].set_title(f"({'abcdefgh'[k]}) $V/V_c$ = {res.scene.velocity_nd:.3g}, resolution "
+                             f"{res.scene.lattice.resolution}"
+                             + validity_tag(res.scene.lattice.resolution, [res.scene.velocity_nd]), fontsize=9)
         axes[0, k].set_xlabel(T_ND)
         axes[0, k].set_ylabel(r"$\alpha = z_{cm}/R$")
         s, f = res.smoothed_nd()
@@ -148,9 +152,13 @@ def plot_energy(fpath, path):
     ax.plot(a.s, a.k_alpha / e0, "C0--", label=r"$K_\alpha$ (affine)")
     ax.plot(a.s, a.k_beta / e0, "C1--", label=r"$K_\beta$ (affine)")
     ax.plot(a.s, a.potential / e0, "C2--", label="potential (affine)")
+    taken = res.energies.get("ground_dissipated_energy")
+    if taken is not None and len(taken):
+        ax.plot(so, taken / E0, color="0.4", label="taken by the ground (the landings)")
     ax.set_xlabel(T_ND)
     ax.set_ylabel(E_ND)
-    ax.set_title(f"energy exchange, $V/V_c$ = {res.scene.velocity_nd:.3g}", fontsize=9)
+    ax.set_title(f"energy exchange, $V/V_c$ = {res.scene.velocity_nd:.3g}, resolution {res.scene.lattice.resolution}"
+                 + validity_tag(res.scene.lattice.resolution, [res.scene.velocity_nd]), fontsize=9)
     outside_legend(ax)
     save_figure(fig, path)
 

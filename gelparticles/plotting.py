@@ -33,6 +33,20 @@ MODEL_STYLE = {
 HERTZ_LARGE_STRAIN = " (its strain is not small here)"
 
 
+def validity_tag(resolution, velocities=()) -> str:
+    """What a figure's title says where its runs lie outside what the studies validate: a
+    resolution below RELIABLE_RESOLUTION, or speeds above STUDIED_VELOCITY_ND ("" where none)."""
+    from .result import RELIABLE_RESOLUTION, STUDIED_VELOCITY_ND
+    why = []
+    res = [r for r in (resolution if isinstance(resolution, (list, tuple, set)) else [resolution]) if r is not None]
+    if res and min(res) < RELIABLE_RESOLUTION:
+        why.append(f"resolution {min(res)} < {RELIABLE_RESOLUTION}")
+    fast = [v for v in velocities if v is not None and v > STUDIED_VELOCITY_ND]
+    if fast:
+        why.append(f"V/Vc {max(fast):.3g} above the studied {STUDIED_VELOCITY_ND:g}")
+    return f" [unvalidated: {'; '.join(why)}]" if why else ""
+
+
 def model_line(ax, x, y, model: str, note: str = "", **extra):
     """Plot a model's curve in its one style (MODEL_STYLE) with its one name (plus ``note``)."""
     st = MODEL_STYLE[model]
