@@ -437,6 +437,33 @@ def ladder_study():
               + f" | {r['wall_s']:.0f} |")
 
 
+def seed_spread():
+    """The lattice's seed-to-seed noise (bash studies/seed_spread.sh)."""
+    d = load("seed_spread_v1.0.json")
+    if not d:
+        return
+    b = d["error_bar"]["peak_force_nd"]
+    print("| resolution | F_m at lattice.seed 0-3 [Fc] | mean | standard deviation | of the mean | peaks |")
+    print("|---|---|---|---|---|---|")
+    sd = []
+    for r, vals in zip(b["resolutions"], b["replica_values"]):
+        m = sum(vals) / len(vals)
+        s = math.sqrt(sum((x - m) ** 2 for x in vals) / (len(vals) - 1))
+        sd.append(s)
+        print(f"| {r} | {' / '.join(f'{x:.4f}' for x in vals)} | {m:.4f} | {s:.4f} ({100 * s / m:.2f} %) | "
+              f"{s / math.sqrt(len(vals)):.4f} | {d['n_peaks_by_resolution'].get(str(r))} |")
+    print(f"\nThe ladder with the measured noise (pooled over the rungs: {b['noise'][0]:.4f} Fc for a mean of "
+          f"{b['replicas']}): F_m = **{b['value']:.3f} +- {b['uncertainty']:.3f}** Fc ({100 * b['uncertainty'] / b['value']:.1f} %; "
+          f"fit {b['fit']}, free order {b['observed_order']:.2g}, safety factor {b['safety_factor']:g}); "
+          f"{d['reliability']}: {d['reliability_note']}.")
+    c = load("seed_spread_critical_res12.json")
+    if c:
+        vs = ", ".join(f"{r['critical_velocity_nd']:.3f} (seed {r['seed']}, bracket {r['bracket_nd'][0]:.3f}-{r['bracket_nd'][1]:.3f})"
+                       if r["critical_velocity_nd"] is not None else f"not bracketed (seed {r['seed']})" for r in c["rows"])
+        print(f"\nV*/Vc at resolution 12 ({c['rule']} rule) by seed: {vs}; mean {c['mean']:.3f}, standard deviation "
+              + (f"{c['stdev']:.3f}" if c.get("stdev") is not None else "—") + ".")
+
+
 def graph_chunks():
     """Chunks replayed as graphs against launch by launch (studies/graph_chunks.py)."""
     d = load("graph_chunks.json")
@@ -847,7 +874,7 @@ if __name__ == "__main__":
                       ("pancake_v3", pancake_v3), ("shipped", shipped), ("maps", maps),
                       ("physics_facts", physics_facts), ("step_cost", step_cost),
                       ("physics_ranges", physics_ranges), ("estimator_benchmark", estimator_benchmark),
-                      ("graph_chunks", graph_chunks),
+                      ("graph_chunks", graph_chunks), ("seed_spread", seed_spread),
                       ("critical_ladder", lambda: (critical_ladder(), print(), critical_ladder("critical_ladder_late_hill.json")))):
         print(f"\n<!-- {title} -->")
         fn()
