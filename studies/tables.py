@@ -691,6 +691,15 @@ def headline():
                   f"landings taking {100 * min(r['energy_dissipated_fraction'] for r in rows):.1f}-"
                   f"{100 * max(r['energy_dissipated_fraction'] for r in rows):.1f} % of the impact energy; no "
                   "reference at 1.5 and 2.56 | pancake_round.json, fe_first_peak.json |")
+    ss = load("seed_spread_v1.0.json")
+    if ss:
+        b = ss["error_bar"]["peak_force_nd"]
+        fp = [r for r in (load("fe_first_peak.json") or {}).get("rows", []) if r["velocity_ratio"] == 1.0]
+        ref = max(fp, key=lambda r: r["cells"])["first_peak_force_nd"] if fp else float("nan")
+        print(f"| F_m at V/Vc = 1.0 with its error bar: `run --error-bar --resolution 12,16,20,24 --replicas 4` "
+              f"(the lattice's seed-to-seed noise measured) | {b['value']:.3f} +- {b['uncertainty']:.3f} Fc "
+              f"({100 * b['uncertainty'] / b['value']:.1f} %, {ss['reliability']}: {ss['reliability_note']}); the FE "
+              f"first peak {ref:.3f} Fc | seed_spread_v1.0.json, fe_first_peak.json: `bash studies/seed_spread.sh` |")
     ori = load("orientation_constraint_res12.json")
     if ori:
         w = [v["sets"][k]["worst_l2_to_mean"] for v in ori["velocities"] for k in ("orientation", "seed")]
