@@ -41,42 +41,58 @@ def fig2_runs(scenes_dir, out_dir, resolution, workers, save_every=25, extra=())
 
 
 def plot_fig2(rows, path, units: str = "nd"):
-    fig = plt.figure(figsize=(16, 7.5))
-    gs = fig.add_gridspec(2, 12, height_ratios=[2.2, 1.4], hspace=0.35, wspace=0.15)
+    fig = plt.figure(figsize=(16, 8))
+    gs = fig.add_gridspec(2, 12, height_ratios=[2.2, 1.7], hspace=0.35, wspace=0.25)
     snap_axes, sc = [], None
-    for k, row in enumerate(rows):
-        res = Result.load(row["file"])
+    results = [Result.load(row["file"]) for row in rows]
+    # one box for every side view: the widest spread and the highest frame of all four impacts
+    frames = [(res, lab, i) for res in results if res.trajectory is not None for lab, i in snapshot_frames(res)]
+    limits = None
+    if frames:
+        R = results[0].scene.ball.radius
+        xs = [np.abs(res.trajectory["position"][i][:, 0]).max() / res.scene.ball.radius for res, _, i in frames]
+        zs = [res.trajectory["position"][i][:, 2].max() / res.scene.ball.radius for res, _, i in frames]
+        limits = (max(1.2, max(xs) + 0.1), max(2.2, max(zs) + 0.1))
+        del R
+    handles = None
+    for k, (row, res) in enumerate(zip(rows, results)):
         ax = fig.add_subplot(gs[0, 3 * k:3 * k + 3])
         kt, kf, xl, yl = axes_scale(res, units)
-        ax.plot(kt * res.s, kf * res.force_nd, lw=0.5, color="0.6", label="raw")
+        keep = res.s >= 0.0                  # both curves from first contact (docs/commands.md)
+        model_line(ax, kt * res.s[keep], kf * res.force_nd[keep], "raw")
         s, f = res.smoothed_nd()
-        on = s >= 0.0                        # drawn from first contact (docs/commands.md)
-        ax.plot(kt * s[on], kf * f[on], lw=2, label="smoothed (2.4 ms)")
+        on = s >= 0.0
+        model_line(ax, kt * s[on], kf * f[on], "smoothed", " (2.4 ms)")
         a = affine_impact(res.scene.velocity_nd)
         model_line(ax, kt * a.s, kf * a.force_nd, "affine")
-        ax.set_title(f"{res.scene.ball.gel}, $V$ = {res.scene.velocity:g} m/s, $V/V_c$ = {res.scene.velocity_nd:.2f}",
-                     fontsize=9)
+        letter = "abcd"[k]
+        ax.set_title(f"({letter}) {res.scene.ball.gel}, $V$ = {res.scene.velocity:g} m/s, $V/V_c$ = "
+                     f"{res.scene.velocity_nd:.2f}\n{row.get('reliability', '')}", fontsize=9)
         ax.set_xlabel(xl)
         ax.set_ylabel(yl)
-        if k == 0:
-            ax.legend(fontsize=7, loc="lower center", bbox_to_anchor=(0.5, 1.12), ncol=3, borderaxespad=0)
+        handles = ax.get_legend_handles_labels()
         if res.trajectory is not None:
             short = {"initial contact": "contact", "maximal deformation": "max. deform.", "take-off": "take-off"}
             for j, (lab, i) in enumerate(snapshot_frames(res)):
                 axs = fig.add_subplot(gs[1, 3 * k + j])
-                sc = side_view(axs, res.trajectory["position"][i], res.scene.ball.radius, short.get(lab, lab),
-                               res.trajectory["J"][i])
+                sc = side_view(axs, res.trajectory["position"][i], res.scene.ball.radius,
+                               f"({letter}) {short.get(lab, lab)}", res.trajectory["J"][i], limits=limits)
                 snap_axes.append(axs)
-                axs.set_xticks([])
-                axs.set_yticks([])
+                axs.tick_params(labelsize=6)
                 axs.set_xlabel("$x/R$", fontsize=7)
-                axs.set_ylabel("$z/R$", fontsize=7)
+                if j == 0:
+                    axs.set_ylabel("$z/R$", fontsize=7)
+                else:
+                    axs.set_ylabel("")
+                    axs.set_yticklabels([])
+    if handles is not None:
+        fig.legend(*handles, loc="upper center", bbox_to_anchor=(0.5, 0.97), ncol=3, fontsize=9, frameon=False)
     if sc is not None:
         fig.colorbar(sc, ax=snap_axes, label="J (volume ratio)", shrink=0.8, pad=0.01)
     fig.suptitle("Fig. 2 conditions (bonded-particle simulation; resolution "
                  f"{rows[0].get('resolution')}{validity_tag(rows[0].get('resolution'), [r.get('velocity_nd') for r in rows])}; "
                  "side views coloured by $J$). A6B6 at 6.0 m/s is $V/V_c$ = 2.50 with "
-                 "Table I's $V_c$ (caption: 2.56)", fontsize=10, y=1.02)
+                 "Table I's $V_c$ (caption: 2.56)", fontsize=10, y=1.0)
     save_figure(fig, path, dpi=100, tight=False)
 
 

@@ -144,8 +144,9 @@ def plot_result(res, path=None, ax=None, units: str = "nd"):
     return path
 
 
-def side_view(ax, pos, R, title="", J=None):
-    """Side view (x-z projection) of particle positions (N, 3) [m], coloured by J if given."""
+def side_view(ax, pos, R, title="", J=None, limits=None):
+    """Side view (x-z projection) of particle positions (N, 3) [m], coloured by J if given;
+    ``limits`` (x_extent, z_top) in R gives every view of a figure the same box."""
     # a slab |y| < R/8 around the symmetry plane
     sl = np.abs(pos[:, 1]) < R / 8
     sel = pos[sl] if sl.sum() > 10 else pos
@@ -153,9 +154,10 @@ def side_view(ax, pos, R, title="", J=None):
     sc = ax.scatter(sel[:, 0] / R, sel[:, 2] / R, s=3, c=c, cmap="coolwarm", vmin=0.9, vmax=1.1)
     ax.axhline(0, color="k", lw=1)
     ax.set_aspect("equal")
-    ext = max(1.2, float(np.abs(sel[:, 0]).max() / R) + 0.1)
-    ax.set_xlim(-ext, ext)
-    ax.set_ylim(-0.1, max(2.2, float(sel[:, 2].max() / R) + 0.1))
+    if limits is None:
+        limits = (max(1.2, float(np.abs(sel[:, 0]).max() / R) + 0.1), max(2.2, float(sel[:, 2].max() / R) + 0.1))
+    ax.set_xlim(-limits[0], limits[0])
+    ax.set_ylim(-0.1, limits[1])
     ax.set_title(title, fontsize=8)
     ax.set_xlabel("$x/R$")
     ax.set_ylabel("$z/R$")

@@ -139,3 +139,22 @@ def test_one_style_and_one_name_per_model_on_every_figure(runs, tmp_path):
                 if label.lower().startswith(("hertz", "affine")):
                     assert any(label.startswith(st["label"]) for st in plotting.MODEL_STYLE.values()), label
     assert seen >= 6
+
+
+def test_fig2_side_views_share_one_box_and_the_panels_are_lettered(runs, tmp_path):
+    from gelparticles.figures import plot_fig2
+    d, a, b = runs
+    rows = [dict(a.summary(), file=str(d / "a.h5")), dict(b.summary(), file=str(d / "b.h5"))]
+    plot_fig2(rows, tmp_path / "f2.png")
+    fig = plotting.last_figure
+    views = [ax for ax in panels(fig) if ax.get_xlabel() == "$x/R$"]
+    assert len(views) == 3                                  # the run with a trajectory
+    assert len({ax.get_xlim() for ax in views}) == 1 and len({ax.get_ylim() for ax in views}) == 1
+    curves = [ax for ax in panels(fig) if ax not in views]
+    assert [ax.get_title()[:3] for ax in curves] == ["(a)", "(b)"]
+    assert "unvalidated" in fig._suptitle.get_text() and all("unvalidated" in ax.get_title() for ax in curves)
+    # the raw curve starts at first contact, as the smoothed one does
+    for ax in curves:
+        for line in ax.get_lines():
+            if line.get_label() == plotting.MODEL_STYLE["raw"]["label"]:
+                assert line.get_xdata().min() >= 0.0
