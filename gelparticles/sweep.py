@@ -392,7 +392,7 @@ SEED_TRIES = 4
 
 def critical_ladder(scene_text: str, velocities, out_dir: Path, scene_name: str, resolutions, radius: float,
                     overrides=(), workers=1, scheduler=None, width: float = 0.04, progress=False,
-                    base_point=None, on_row=None, rule: str = "peaks") -> dict:
+                    base_point=None, on_row=None, rule: str = "peaks", replicas: int = 1, seed: int = 0) -> dict:
     """V*/Vc with its discretisation error: ``find_critical`` at each resolution of the ladder
     (coarsest first, in ``out_dir/res<N>``; the coarsest from ``velocities``, each finer one from
     SEED_HALF_WIDTH either side of the coarser V*, widened until it brackets), every bracket at most
@@ -403,33 +403,55 @@ def critical_ladder(scene_text: str, velocities, out_dir: Path, scene_name: str,
     bisection are in it), "extrapolated_nd", "trend", "observed_order", "by_resolution" ({N:
     find_critical's result without its runs}), "monotone_in_velocity" (at every rung),
     "crossings_by_resolution", "runs" (all, each with its resolution), "resolutions", "rule"}.
-    Where a rung finds no bracket, the V* entries are None and ``open_at`` names the rung."""
+    Where a rung finds no bracket, the V* entries are None and ``open_at`` names the rung.
+
+    ``replicas`` > 1: each rung is bisected at lattice seeds ``seed``, +1, ... (in
+    ``out_dir/res<N>_seed<S>``); the rung's V* is their mean, its noise their spread pooled over the
+    rungs (for a mean of ``replicas``) with each bracket's half width / sqrt(3), and
+    ``by_resolution`` carries each seed's V* (``replica_values``)."""
     from .errorbar import fit
     base_point = dict(base_point or {})
     res = sorted(int(r) for r in resolutions)
+    seeds_k = [None] if replicas <= 1 else [seed + i for i in range(replicas)]
     by, runs, v_prev = {}, [], None
     for r in res:
-        sub = Path(out_dir) / f"res{r}"
-        sub.mkdir(parents=True, exist_ok=True)
-        point = dict(base_point, resolution=r)
-        if v_prev is None:
-            out = find_critical(scene_text, velocities, sub, scene_name, overrides, workers, scheduler,
-                                progress=progress, base_point=point, width=width, on_row=on_row, rule=rule)
-        else:
-            out = None
-            for k in range(1, SEED_TRIES + 1):
-                half = SEED_HALF_WIDTH * k
-                seeds = sorted({round(v_prev - half, 6), round(v_prev + half, 6)}
-                               | {round(r0["velocity_nd"], 6) for r0 in (out or {}).get("runs", [])})
-                out = find_critical(scene_text, seeds, sub, scene_name, overrides, workers, scheduler,
+        outs = []
+        for sd in seeds_k:
+            sub = Path(out_dir) / (f"res{r}" if sd is None else f"res{r}_seed{sd}")
+            sub.mkdir(parents=True, exist_ok=True)
+            point = dict(base_point, resolution=r) | ({"seed": sd} if sd is not None else {})
+            if v_prev is None:
+                out = find_critical(scene_text, velocities, sub, scene_name, overrides, workers, scheduler,
                                     progress=progress, base_point=point, width=width, on_row=on_row, rule=rule)
-                if out["critical_velocity_nd"] is not None:
-                    break
-        runs += [dict(x, resolution=r) for x in out["runs"]]
-        by[r] = {k: v for k, v in out.items() if k != "runs"}
-        if out["critical_velocity_nd"] is None:
+            else:
+                out = None
+                for k in range(1, SEED_TRIES + 1):
+                    half = SEED_HALF_WIDTH * k
+                    starts = sorted({round(v_prev - half, 6), round(v_prev + half, 6)}
+                                    | {round(r0["velocity_nd"], 6) for r0 in (out or {}).get("runs", [])})
+                    out = find_critical(scene_text, starts, sub, scene_name, overrides, workers, scheduler,
+                                        progress=progress, base_point=point, width=width, on_row=on_row, rule=rule)
+                    if out["critical_velocity_nd"] is not None:
+                        break
+            runs += [dict(x, resolution=r) for x in out["runs"]]
+            outs.append(out)
+            if out["critical_velocity_nd"] is None:
+                break
+        if len(outs) == 1:
+            by[r] = {k: v for k, v in outs[0].items() if k != "runs"}
+        else:
+            vals = [o["critical_velocity_nd"] for o in outs]
+            ok = all(v is not None for v in vals) and len(vals) == len(seeds_k)
+            by[r] = {"critical_velocity_nd": float(np.mean(vals)) if ok else None,
+                     "critical_velocity_uncertainty_nd": max(o["critical_velocity_uncertainty_nd"] or 0.0 for o in outs),
+                     "replica_values": vals, "seeds": seeds_k[:len(outs)],
+                     "bracket_nd": [min(o["bracket_nd"][0] for o in outs if o["bracket_nd"]),
+                                    max(o["bracket_nd"][1] for o in outs if o["bracket_nd"])] if ok else None,
+                     "monotone_in_velocity": all(o["monotone_in_velocity"] for o in outs),
+                     "crossings_nd": [c for o in outs for c in o["crossings_nd"]]}
+        if by[r]["critical_velocity_nd"] is None:
             break
-        v_prev = out["critical_velocity_nd"]
+        v_prev = by[r]["critical_velocity_nd"]
     what = ("a double classification (5 % rule)" if rule == "peaks"
             else "a late hill >= the bar (analysis.prominence) of max F")
     result = {"resolutions": res, "by_resolution": by, "runs": runs, "rule": "the lowest change to " + what,
@@ -446,13 +468,17 @@ def critical_ladder(scene_text: str, velocities, out_dir: Path, scene_name: str,
     # each rung's V* is a bracket: its half width / sqrt(3) is the standard deviation of a value
     # anywhere in it, the data's own noise, which decides the trend and floors the fit's scatter
     halves = [by[r]["critical_velocity_uncertainty_nd"] for r in res]
-    bar = fit(h, vs, res, noise=[w / math.sqrt(3.0) for w in halves])
+    noise = [w / math.sqrt(3.0) for w in halves]
+    if replicas > 1:       # the seeds' spread, pooled over the rungs, for a mean of `replicas`
+        _, seed_noise = replica_noise([by[r]["replica_values"] for r in res])
+        noise = [math.hypot(a, b / math.sqrt(replicas)) for a, b in zip(seed_noise, noise)]
+    bar = fit(h, vs, res, noise=noise)
     half = max(halves)
     result.update({"critical_velocity_nd": bar["value"], "critical_velocity_uncertainty_nd": bar["uncertainty"] + half,
                    "extrapolated_nd": bar["extrapolated"], "trend": bar["trend"],
                    "observed_order": bar["observed_order"], "discretisation_uncertainty_nd": bar["uncertainty"],
                    "bracket_half_width_nd": half, "fit": bar["fit"], "centre": bar["centre"],
-                   "dropped": bar["dropped"]})
+                   "dropped": bar["dropped"], "replicas": int(replicas), "noise_nd": bar.get("noise")})
     return result
 
 

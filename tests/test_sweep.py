@@ -311,3 +311,25 @@ def test_a_ladder_label_is_earned_by_its_rungs():
                 dict(ok, resolution=20, status="stopped_by_guard")):
         rel, note = ladder_label(rows[:2] + [bad], fm, {12: 1, 16: 1, 20: 1})
         assert rel == "unvalidated" and "resolution 20" in note
+
+
+def test_critical_ladder_with_replicas_takes_the_seeds_spread(monkeypatch, tmp_path):
+    # V*(h, seed) = 1.10 + 0.4 (h/R)^2 + 0.02 (-1)^seed: two seeds a rung; the rung's V* is their
+    # mean, and the bar carries their spread (it holds 1.10 and is wider than without replicas)
+    R = 0.025
+
+    def vstar(res, seed):
+        return 1.10 + 0.4 / res ** 2 + 0.02 * (-1) ** seed
+
+    def fake(text, pts, *a, **k):
+        return [{"velocity_nd": p["velocity_nd"], "resolution": p["resolution"], "status": "completed",
+                 "classification": "double" if p["velocity_nd"] > vstar(p["resolution"], p.get("seed", 0)) else "single"}
+                for p in pts]
+    monkeypatch.setattr(sweep, "execute", fake)
+    out = sweep.critical_ladder("", [0.5, 0.8, 1.1, 1.5], tmp_path, "x", [6, 8, 12], R, width=0.01, replicas=2)
+    assert out["replicas"] == 2 and out["open_at"] is None
+    for r, b in out["by_resolution"].items():
+        assert len(b["replica_values"]) == 2 and b["replica_values"][0] > b["replica_values"][1]
+        assert (tmp_path / f"res{r}_seed0").is_dir() and (tmp_path / f"res{r}_seed1").is_dir()
+    assert abs(out["critical_velocity_nd"] - 1.10) <= out["critical_velocity_uncertainty_nd"]
+    assert min(out["noise_nd"]) > 0.01          # the seeds' spread (0.02 either side), of a mean of 2

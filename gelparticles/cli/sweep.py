@@ -11,7 +11,7 @@ from .. import jsonout, signals
 from ..errorbar import CRITICAL_GRID_ND
 from ..paper import EXPERIMENT_CROSSOVER_ND, EXPERIMENT_SECOND_PEAK_ND
 from ..scene import Scene
-from .common import CLIError, _list, _scene_text, _speed_flags, _speeds, _workers, writable_folder, writable_path
+from .common import CLIError, _list, _replicas, _scene_text, _speed_flags, _speeds, _workers, writable_folder, writable_path
 
 
 SWEEP_HEADER = (f"{'V/Vc':>8} {'class':>8} {'peaks':>5} {'F_m/Fc':>8} {'t_c':>6} {'alpha_min':>9} "
@@ -105,7 +105,14 @@ def cmd_sweep(args) -> int:
         Scene.from_toml_text(text, (args.set or []) + sweep.point_overrides(
             {"velocity_nd": vels[0], "resolution": r, "nu": n, "gel": g}), origin=origin)
     out_dir = writable_folder(args.out or Path("out") / f"sweep_{scene.name}", "--out")
+    replicas = args.replicas or 1
+    if replicas > 1 and not (args.find_critical and args.error_bar):
+        raise CLIError(f"--replicas {replicas}: only with --find-critical --error-bar (each rung bisected at K seeds)")
+    if replicas > 1 and scene.lattice.points != "shells":
+        raise CLIError(f"--replicas {replicas}: lattice.points = {scene.lattice.points!r} has no seed")
     swept = [k for k, v in (("resolution", args.resolution), ("nu", args.nu), ("gel", args.gel)) if v]
+    if replicas > 1:
+        swept.append("seed")
     workers = args.workers or (os.cpu_count() or 1)
     progress = not args.json and sys.stderr.isatty()
     if args.plot:
@@ -154,10 +161,11 @@ def cmd_sweep(args) -> int:
             print(_sweep_line(r), flush=True)
     try:
         if args.error_bar:
-            crit = sweep.critical_ladder(text, vels, out_dir, scene.name, res, scene.ball.radius, args.set or [],
+            crit = sweep.critical_ladder(text, vels, out_dir, scene.name, res, scene.ball.radius,
+                                         [o for o in (args.set or []) if not (replicas > 1 and o.startswith("lattice.seed"))],
                                          workers, args.scheduler, width=args.bracket, progress=progress,
                                          base_point={"nu": nus[0], "gel": gels[0]}, on_row=on_row,
-                                         rule=args.rule)
+                                         rule=args.rule, replicas=replicas, seed=scene.lattice.seed)
             rows = crit["runs"]
             out = dict(crit)
             out.update(_ladder_reliability(crit))
@@ -251,6 +259,9 @@ def add_parser(sub):
                    help="--find-critical bisects until the bracket is at most this wide (full width, V/Vc; "
                         "default 0.04, i.e. +-0.02), whatever the number of workers")
     w.add_argument("--refine", type=int, help="--find-critical: a fixed number of bisection rounds instead of --bracket")
+    w.add_argument("--replicas", type=_replicas, metavar="K",
+                   help="with --find-critical --error-bar: bisect each rung at K lattice seeds (the scene's "
+                        "lattice.seed, +1, ...); their spread enters V*'s bar")
     w.add_argument("--until", choices=["rebound", "first-peak"], default="rebound",
                    help="stop each run once the answer is known: 'rebound' (the default) or 'first-peak' "
                         "(first_peak_force_nd; not with --find-critical)")
