@@ -233,18 +233,31 @@ def plot_file(res, path, snapshots=False, times=None, units: str = "nd"):
 
 
 def plot_compare(a, b, path):
-    """F(t)/Fc of two runs (raw thin, smoothed thick) on the clock of the undeformed sphere's touch."""
+    """F(t)/Fc of two runs (raw thin, smoothed thick) on the clock of the undeformed sphere's touch,
+    with the relative L2 of the smoothed curves and the F_m ratio in the title; the y range is the
+    smoothed curves' (a raw spike does not set it)."""
+    from . import analysis
     fig, ax = plt.subplots(figsize=(7, 4))
+    top = 0.0
+    curves = []
     for res, name, c in ((a, "A", "C0"), (b, "B", "C3")):
         s0 = res.touch_time_nd
-        ax.plot(res.s - s0, res.force_nd, lw=0.5, color=c, alpha=0.4)
+        ax.plot(res.s - s0, res.force_nd, lw=0.5, color=c, alpha=0.4, label=f"{name}, raw")
         s, f = res.smoothed_nd()
         on = s >= 0.0
         d = res.summary()
         n = d["n_peaks"]
         count = f"{n} peak{'s' if n != 1 else ''}" if n is not None else f"no verdict: {res.stop_reason()}"
-        ax.plot(s[on] - s0, f[on], lw=2, color=c, label=f"{name}: $V/V_c$ {d['velocity_nd']:.3g}, resolution {d['resolution']}, "
-                                                      f"{count}")
+        ax.plot(s[on] - s0, f[on], lw=2, color=c, label=f"{name}, smoothed: $V/V_c$ {d['velocity_nd']:.3g}, resolution "
+                                                      f"{d['resolution']}, {count}, {d['reliability']}")
+        top = max(top, float(f[on].max()) if on.any() else 0.0)
+        curves.append((s - s0, f))
+    (sa, fa), (sb, fb) = curves
+    l2 = analysis.relative_l2(sa, fa, sb, fb)
+    ratio = float(fb.max() / fa.max()) if fa.max() > 0 else float("nan")
+    ax.set_title(f"B against A: L2 of the smoothed F(t) {100 * l2:.1f} %, F_m ratio {ratio:.3f}", fontsize=9)
+    if top > 0:
+        ax.set_ylim(-0.05 * top, 1.35 * top)
     ax.set_xlabel(T_ND + " (0: the undeformed sphere touches)")
     ax.set_ylabel(F_ND)
     outside_legend(ax)

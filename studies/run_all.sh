@@ -30,6 +30,9 @@ critical_res16() { crit critical_res16 16 0.5,0.8,1.1,1.5; }
 critical_ladder() { log "critical ladder"  # V* with its discretisation error, the default ladder
   gelparticles sweep $S --find-critical --error-bar --workers 2 --out out/critical_ladder --json \
       > docs/data/critical_ladder.json; }
+critical_ladder_late_hill_replicas() { log "critical ladder, late-hill rule, 2 seeds a rung"  # V* with the seeds' noise
+  gelparticles sweep $S --find-critical --error-bar --rule late-hill --replicas 2 --workers 2 \
+      --out out/critical_ladder_lh_rep2 --json > docs/data/critical_ladder_late_hill_replicas2.json; }
 critical_ladder_late_hill() { log "critical ladder, late-hill rule"  # the same, two peaks = a late hill >= 5 %
   gelparticles sweep $S --find-critical --error-bar --rule late-hill --workers 1 --out out/critical_ladder_lh --json \
       > docs/data/critical_ladder_late_hill.json; }

@@ -80,6 +80,12 @@ def test_compare_models_and_sweep_plots(runs, tmp_path):
     from gelparticles.result import Result
     plotting.plot_compare(Result.load(d / "a.h5"), Result.load(d / "b.h5"), tmp_path / "c.png")
     check(plotting.last_figure)
+    ax = panels(plotting.last_figure)[0]
+    labels = [ln.get_label() for ln in ax.get_lines()]
+    assert "A, raw" in labels and "B, raw" in labels           # the raw traces are in the legend
+    assert "L2" in ax.get_title() and "F_m ratio" in ax.get_title()
+    top = max(ln.get_ydata().max() for ln in ax.get_lines() if "smoothed" in ln.get_label())
+    assert ax.get_ylim()[1] <= 1.36 * top                       # the smoothed curves set the range
     plotting.plot_models([0.3, 1.5], tmp_path / "m.png")
     check(plotting.last_figure)
     rows = [r.summary() for r in (a, b)]

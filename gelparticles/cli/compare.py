@@ -48,7 +48,8 @@ def cmd_compare(args) -> int:
         if r["n_peaks"] is None:      # a run that did not complete: no peaks offered (absent, with the reason)
             print(head + "; ".join(absent_lines(r)))
             continue
-        print(head + f"{r['classification']}, {r['n_peaks']} peaks at s = {', '.join(f'{x:.3g}' for x in r['peak_times_nd'])} "
+        n = r["n_peaks"]
+        print(head + f"{r['classification']}, {n} peak{'s' if n != 1 else ''} at s = {', '.join(f'{x:.3g}' for x in r['peak_times_nd'])} "
               f"(F/Fc {', '.join(f'{x:.4g}' for x in r['peak_forces_nd'])})")
     if args.plot:
         print(f"  plot {args.plot}")
