@@ -83,15 +83,17 @@ def plot_models(velocities, path):
     """F(s) of the Hertz and affine models for each V/Vc, one panel each; written to ``path``."""
     n = len(velocities)
     fig, axes = plt.subplots(1, n, figsize=(4.2 * n, 3.4), squeeze=False)
-    for ax, v in zip(axes[0], velocities):
+    for k, (ax, v) in enumerate(zip(axes[0], velocities)):
         h = hertz_impact(v)
         a = affine_impact(v)
-        model_line(ax, h.s, h.force_nd, "hertz", "" if h.valid else HERTZ_LARGE_STRAIN)
+        model_line(ax, h.s, h.force_nd, "hertz")
         model_line(ax, a.s, a.force_nd, "affine")
-        ax.set_title(f"$V/V_c$ = {v:g}")
+        # one legend serves every panel: where Hertz's strain is not small, the panel's title says so
+        ax.set_title(f"({chr(ord('a') + k)}) $V/V_c$ = {v:g}" + ("" if h.valid else "\nHertz: its strain is not small here"),
+                     fontsize=10)
         ax.set_xlabel(T_ND)
         ax.set_ylabel(F_ND)
-        outside_legend(ax, below=True)
+    outside_legend(axes[0][-1])            # one legend for the figure, right of the last panel
     save_figure(fig, path)
     return path
 
