@@ -530,7 +530,9 @@ def critical_ladder(name="critical_ladder.json"):
     for r, b in d["by_resolution"].items():
         n = sum(1 for x in d["runs"] if int(x["resolution"]) == int(r))
         br = b.get("bracket_nd")
-        print(f"| {r} | {f(b.get('critical_velocity_nd'), '{:.3f}')} | "
+        seeds = (" (seeds: " + ", ".join(f"{v:.3f}" if v is not None else "—" for v in b["replica_values"]) + ")"
+                 if b.get("replica_values") else "")
+        print(f"| {r} | {f(b.get('critical_velocity_nd'), '{:.3f}')}{seeds} | "
               + (f"{br[0]:.3f}-{br[1]:.3f}" if br else "—") + f" | {n} | "
               + ("; ".join(f"{a:.3f}-{c:.3f}" for a, c in b.get("crossings_nd", [])) or "—")
               + f" | {'yes' if b.get('monotone_in_velocity') else 'no'} |")
@@ -604,7 +606,9 @@ def headline():
     print("| result | value | source (docs/data, command) |")
     print("|---|---|---|")
     ladders = [(n, load(n), cmd) for n, cmd in (("critical_ladder.json", "critical_ladder"),
-                                                 ("critical_ladder_late_hill.json", "critical_ladder_late_hill"))]
+                                                 ("critical_ladder_late_hill.json", "critical_ladder_late_hill"),
+                                                 ("critical_ladder_late_hill_replicas2.json",
+                                                  "critical_ladder_late_hill_replicas"))]
     ladders = [(n, d, cmd) for n, d, cmd in ladders if d]
     refit = {r["file"]: r for r in (load("ladders_refit.json") or {}).get("critical_velocity", [])}
     for n, lad, cmd in ladders:
@@ -617,7 +621,8 @@ def headline():
         else:
             head = (f"{lad['critical_velocity_nd']:.3f} +- {lad['critical_velocity_uncertainty_nd']:.3f}"
                     if lad.get("critical_velocity_nd") is not None else f"not bracketed at resolution {lad.get('open_at')}")
-        print(f"| transition V*/Vc with its discretisation error (two peaks: {lad['rule']}) | {head} "
+        reps = f", {lad['replicas']} lattice seeds a rung" if lad.get("replicas", 1) > 1 else ""
+        print(f"| transition V*/Vc with its discretisation error (two peaks: {lad['rule']}{reps}) | {head} "
               f"({lad['reliability']}; by resolution: {by}); affine model 0.65; experiment: a shoulder from "
               f"{EXPERIMENT_CROSSOVER_ND[0]}, distinct at {EXPERIMENT_CROSSOVER_ND[1]}, a secondary peak at "
               f"{EXPERIMENT_SECOND_PEAK_ND} | {n}: `bash studies/run_all.sh {cmd}` |")
@@ -884,6 +889,7 @@ if __name__ == "__main__":
                       ("physics_facts", physics_facts), ("step_cost", step_cost),
                       ("physics_ranges", physics_ranges), ("estimator_benchmark", estimator_benchmark),
                       ("graph_chunks", graph_chunks), ("seed_spread", seed_spread),
-                      ("critical_ladder", lambda: (critical_ladder(), print(), critical_ladder("critical_ladder_late_hill.json")))):
+                      ("critical_ladder", lambda: (critical_ladder(), print(), critical_ladder("critical_ladder_late_hill.json"),
+                                                   print(), critical_ladder("critical_ladder_late_hill_replicas2.json")))):
         print(f"\n<!-- {title} -->")
         fn()
