@@ -200,7 +200,8 @@ def _estimate(h, phi, nz) -> dict:
         else:
             fs = SAFETY_GOOD if good else SAFETY_POOR
             u = fs * eps + sigma + resid1 + se
-        return {"u": u, "fs": fs, "sigma": sigma, "phi0": phi0, "se": se, "good": good and fs <= SAFETY_GOOD}
+        return {"u": u, "fs": fs, "sigma": sigma, "phi0": phi0, "se": se}
+
     def best(cands):
         if nz is None:
             # the smallest standard deviation; a tie (exact fits) goes to the first listed
@@ -220,12 +221,12 @@ def _estimate(h, phi, nz) -> dict:
             f["poor"] = True
         chosen = max([free, best(fits[1:])], key=lambda f: bar(f)["u"])
     b = bar(chosen)
-    fs, u, sigma, phi0, se, good = b["fs"], b["u"], b["sigma"], b["phi0"], b["se"], b["good"]
+    fs, u, sigma, phi0, se = b["fs"], b["u"], b["sigma"], b["phi0"], b["se"]
     order = chosen["order"]
     return {"extrapolated": float(phi0), "uncertainty": float(u), "fit": chosen["fit"],
             "observed_order": float(p) if not on_bound else None, "order_on_bound": bool(on_bound),
             "fit_order": order, "safety_factor": float(fs), "standard_deviation": float(sigma),
-            "data_range": float(delta_m), "extrapolation_error": float(se), "good": bool(good and not (sigma >= delta_m and sigma > 0))}
+            "data_range": float(delta_m), "extrapolation_error": float(se)}
 
 
 def fit(h, phi, resolutions=None, noise=None) -> dict:
@@ -258,7 +259,7 @@ def fit(h, phi, resolutions=None, noise=None) -> dict:
         est = {"extrapolated": float(phi[0] + (phi[0] - phi[1]) / (r - 1.0)), "uncertainty": float(u),
                "fit": "two rungs", "observed_order": None, "order_on_bound": False, "fit_order": 1.0,
                "safety_factor": SAFETY_POOR, "standard_deviation": 0.0,
-               "data_range": float(abs(phi[1] - phi[0])), "good": False}
+               "data_range": float(abs(phi[1] - phi[0]))}
     else:
         est = _estimate(h, phi, nz)
         if len(h) >= 4 and not _well_behaved(est["observed_order"]):
@@ -267,7 +268,7 @@ def fit(h, phi, resolutions=None, noise=None) -> dict:
                 est = inner
                 dropped = [res_sorted[-1]] if res_sorted is not None else [float(h[-1])]
                 tr = trend(h[:-1], phi[:-1], nz[:-1] if nz is not None else None)
-    out = {"value": value, "centre": "finest", **{k: v for k, v in est.items() if k != "good"},
+    out = {"value": value, "centre": "finest", **est,
            "trend": tr, "dropped": dropped,
            "resolutions": sorted(res_sorted) if res_sorted is not None else None}
     if nz is not None:

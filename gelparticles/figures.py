@@ -49,11 +49,9 @@ def plot_fig2(rows, path, units: str = "nd"):
     frames = [(res, lab, i) for res in results if res.trajectory is not None for lab, i in snapshot_frames(res)]
     limits = None
     if frames:
-        R = results[0].scene.ball.radius
         xs = [np.abs(res.trajectory["position"][i][:, 0]).max() / res.scene.ball.radius for res, _, i in frames]
         zs = [res.trajectory["position"][i][:, 2].max() / res.scene.ball.radius for res, _, i in frames]
         limits = (max(1.2, max(xs) + 0.1), max(2.2, max(zs) + 0.1))
-        del R
     handles = None
     for k, (row, res) in enumerate(zip(rows, results)):
         ax = fig.add_subplot(gs[0, 3 * k:3 * k + 3])

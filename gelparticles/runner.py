@@ -139,25 +139,40 @@ def run_loop(sim: Simulation, record: RawRecord, progress=None, until: str = "re
     replay = capture_chunks() and CHUNK % every == 0 and (sim.frames is None or CHUNK % run.save_every == 0)
     graph = None
 
+    def sample(s_i, row, frame):
+        """The launches after step ``s_i``: its observation row ``row`` and its frame ``frame``
+        where the intervals fall on it. Returns (observed, framed)."""
+        observed = s_i % every == 0
+        framed = sim.frames is not None and s_i % run.save_every == 0
+        if observed:
+            ob.record(st, row)
+        if framed:
+            fr = sim.frames
+            wp.launch(k.save_frame, m.count, device=m.device, inputs=[st.x, st.v, sim.elastic.J, frame],
+                      outputs=[fr["pos"], fr["vel"], fr["J"]])
+        return observed, framed
+
     def chunk_launches(step0):
         """The launches of one chunk from step ``step0`` (what a captured graph replays)."""
         rows, nfr = 0, 0
         for slot in range(CHUNK):
             stepper.step(slot, step0 + slot)
-            s_i = step0 + slot + 1
-            if s_i % every == 0:
-                ob.record(st, rows)
-                rows += 1
-            if sim.frames is not None and s_i % run.save_every == 0:
-                fr = sim.frames
-                wp.launch(k.save_frame, m.count, device=m.device, inputs=[st.x, st.v, sim.elastic.J, nfr],
-                          outputs=[fr["pos"], fr["vel"], fr["J"]])
-                nfr += 1
+            observed, framed = sample(step0 + slot + 1, rows, nfr)
+            rows, nfr = rows + observed, nfr + framed
 
     while True:
         reaction.zero_()
         ob.reset()
         rows, obs_slots, frame_slots, done = 0, [], [], 0
+
+        def book(slot, s_i, observed, framed):
+            nonlocal rows
+            if observed:
+                record.step_obs.append(s_i)
+                obs_slots.append(slot)
+                rows += 1
+            if framed:
+                frame_slots.append((slot, s_i))
         try:
             if replay and step > 0 and graph is None:
                 try:
@@ -173,12 +188,7 @@ def run_loop(sim: Simulation, record: RawRecord, progress=None, until: str = "re
                     wp.capture_launch(graph)
                     for slot in range(CHUNK):
                         s_i = step + slot + 1
-                        if s_i % every == 0:
-                            record.step_obs.append(s_i)
-                            obs_slots.append(slot)
-                            rows += 1
-                        if sim.frames is not None and s_i % run.save_every == 0:
-                            frame_slots.append((slot, s_i))
+                        book(slot, s_i, s_i % every == 0, sim.frames is not None and s_i % run.save_every == 0)
                     step += CHUNK
                     done = CHUNK
             else:
@@ -186,17 +196,7 @@ def run_loop(sim: Simulation, record: RawRecord, progress=None, until: str = "re
                     stepper.step(slot, step)
                     step += 1
                     done = slot + 1
-                    if step % every == 0:
-                        ob.record(st, rows)
-                        record.step_obs.append(step)
-                        obs_slots.append(slot)
-                        rows += 1
-                    if sim.frames is not None and step % run.save_every == 0:
-                        fr = sim.frames
-                        wp.launch(k.save_frame, m.count, device=m.device,
-                                  inputs=[st.x, st.v, sim.elastic.J, len(frame_slots)],
-                                  outputs=[fr["pos"], fr["vel"], fr["J"]])
-                        frame_slots.append((slot, step))
+                    book(slot, step, *sample(step, rows, len(frame_slots)))
         finally:
             n = done
             t_chunk = sim.t_buf.numpy()[:n].copy()
@@ -305,6 +305,10 @@ def from_record(sim: Simulation, record: RawRecord, status: str, message: str, w
 
 class ResolutionWarning(UserWarning):
     """A run below the resolution the studies validate (gelparticles.result.RELIABLE_RESOLUTION)."""
+
+
+#: its message, as a pattern for the filters of the callers that report the reliability themselves
+LOW_RESOLUTION_MESSAGE = r"lattice\.resolution = \d+ < \d+, the validated resolution"
 
 
 def simulate(scene: Scene, progress: bool = False, out=None, on_start=None, until: str = "rebound") -> Result:

@@ -24,7 +24,7 @@ from . import signals
 from .parallel import map_jobs
 from .provenance import provenance, same_provenance
 from .result import SUMMARY_KEYS, Result
-from .runner import simulate
+from .runner import LOW_RESOLUTION_MESSAGE, simulate
 from .scene import Scene
 
 #: keys of ``run --json`` copied into each summary row (lists are stored as JSON text in the CSV)
@@ -79,12 +79,12 @@ def run_job(scene_text: str, overrides: list[str], path: str, until: str = "rebo
 
     signals.install()
     # each row carries its reliability: the API's low-resolution warning is not shown (a worker's too)
-    warnings.filterwarnings("ignore", message=r"lattice\.resolution = \d+ < \d+, the validated resolution")
+    warnings.filterwarnings("ignore", message=LOW_RESOLUTION_MESSAGE)
     scene = Scene.from_toml_text(scene_text, overrides)
     want = json.loads(json.dumps(scene.to_dict()))
     summary = None
-    if is_complete_result(path) and str(read_result(path).parameters.get("until", "rebound")) in UNTIL_SERVES[until]:
-        rf = read_result(path)
+    rf = read_result(path) if is_complete_result(path) else None
+    if rf is not None and str(rf.parameters.get("until", "rebound")) in UNTIL_SERVES[until]:
         stored = {k[len("provenance_"):]: v for k, v in rf.parameters.items() if k.startswith("provenance_")}
         have = json.loads(rf.scene_json) if rf.scene_json and same_provenance(stored, provenance(scene)) else None
         if have is not None:

@@ -21,10 +21,6 @@ from .common import EXIT_USAGE, CLIError
 COMMANDS = (models, scenes, run, convergence, sweep, files, compare, figures, stability, bench)
 
 
-#: the message of the API's low-resolution warning (gelparticles.runner.ResolutionWarning)
-LOW_RESOLUTION_MESSAGE = r"lattice\.resolution = \d+ < \d+, the validated resolution"
-
-
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
         prog="gelparticles",
@@ -46,7 +42,9 @@ def main(argv=None) -> int:
     args = parser.parse_args(argv)
     signals.install()          # SIGTERM like Ctrl-C: what was computed is kept
     # the command line says each run's reliability itself: the API's low-resolution warning is not shown
-    warnings.filterwarnings("ignore", message=LOW_RESOLUTION_MESSAGE)
+    # (the pattern of gelparticles.runner.LOW_RESOLUTION_MESSAGE, written here so that the parser
+    # stays free of the solver's imports)
+    warnings.filterwarnings("ignore", message=r"lattice\.resolution = \d+ < \d+, the validated resolution")
 
     try:
         return int(args.func(args) or 0)
