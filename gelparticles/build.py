@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 import time
+import weakref
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -17,6 +18,7 @@ from .model import STEP_BANDS_H, Model, State, build_model
 from .observables import Observables
 from .scene import Scene, SceneError
 from .terms import StepControl, Term, build_terms, stable_frequency_sq
+from .threads import LaunchPool
 
 #: steps per chunk: the loop copies its buffers to the host once per chunk
 CHUNK = 256
@@ -37,7 +39,8 @@ class Simulation:
     t_buf (CHUNK,) float64 [s] and dt_buf (CHUNK,) [s]: the clock and its per-step record;
     initial_height [m]: z of the ball's centre at t = 0; frames: trajectory buffers (only when the
     scene saves positions); spectrum_terms: the elastic terms the stable step is measured on (a
-    term's glassy_elastic where one declares it)."""
+    term's glassy_elastic where one declares it); pool: the gelparticles.threads.LaunchPool of
+    run.threads > 1 (None on one thread)."""
 
     scene: Scene
     model: Model
@@ -59,6 +62,12 @@ class Simulation:
     frames: dict | None = None
     kernels: object = field(repr=False, default=None)
     spectrum_terms: list | None = None
+    pool: object = field(repr=False, default=None)
+
+    def close(self):
+        """Stop the launch threads of run.threads > 1 (also done when the Simulation is collected)."""
+        if self.pool is not None:
+            self.pool.close()
 
     @property
     def lam_el(self) -> float:
@@ -129,7 +138,9 @@ def build(scene: Scene) -> Simulation:
         raise SceneError(f"lattice.horizon = {scene.lattice.horizon}: {err}") from None
     k = kernels_loader.get(model.scalar)
     control = StepControl.create(model.scalar, device)
-    terms = build_terms(scene, model, CHUNK, control)
+    # run.threads > 1: the worker threads the elastic term's launches are split over
+    pool = LaunchPool(scene.threads) if scene.threads > 1 else None
+    terms = build_terms(scene, model, CHUNK, control, pool=pool)
     elastic_terms = [t for t in terms if t.elastic]
     reactions = [t for t in terms if t.reaction]
     if len(reactions) != 1:
@@ -168,8 +179,10 @@ def build(scene: Scene) -> Simulation:
         t_buf=wp.zeros(CHUNK, dtype=wp.float64, device=device),
         dt_buf=wp.zeros(CHUNK, dtype=model.scalar, device=device),
         build_time_s=time.perf_counter() - t0, kernels=k, initial_height=float(z_c),
-        spectrum_terms=spectrum_terms,
+        spectrum_terms=spectrum_terms, pool=pool,
     )
+    if pool is not None:
+        weakref.finalize(sim, pool.close)
     if run.save_every > 0:
         # trajectory buffers exist only when the scene asks for positions
         nf = CHUNK // run.save_every + 1

@@ -43,14 +43,20 @@ def source_commit() -> str:
         return _installed_commit()
 
 
+#: what identifies the code and point set of a run (compared by ``same_provenance``)
+IDENTITY = ("package_version", "git_commit", "points", "seed")
+
+
 def provenance(scene) -> dict:
-    """{"package_version", "git_commit", "points", "seed"} of a run of ``scene``."""
+    """{"package_version", "git_commit", "points", "seed", "threads"} of a run of ``scene``: the
+    IDENTITY keys and the CPU threads its launches were split over (recorded, not compared: a count
+    changes F(t) by float rounding only)."""
     return {"package_version": __version__, "git_commit": source_commit(),
-            "points": scene.lattice.points, "seed": int(scene.lattice.seed)}
+            "points": scene.lattice.points, "seed": int(scene.lattice.seed), "threads": int(scene.threads)}
 
 
 def same_provenance(stored: dict | None, current: dict) -> bool:
-    """True if a stored record names the same package version, commit, point generator and seed as
-    ``current``. A file without a record never matches. (Uncommitted changes are marked but not told
+    """True if a stored record names the same package version, commit, point generator and seed
+    (IDENTITY) as ``current``. A file without a record never matches. (Uncommitted changes are marked but not told
     apart: two runs from one dirty tree of the same commit match.)"""
-    return bool(stored) and all(stored.get(k) == v for k, v in current.items())
+    return bool(stored) and all(stored.get(k) == current.get(k) for k in IDENTITY)

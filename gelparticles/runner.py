@@ -8,6 +8,7 @@ once, the guards are checked and the stop rule (the ball has left the ground) is
 """
 from __future__ import annotations
 
+import contextlib
 import os
 import signal
 import threading
@@ -136,7 +137,11 @@ def run_loop(sim: Simulation, record: RawRecord, progress=None, until: str = "re
     # a chunk's launches are the same from the second chunk on wherever the observation and frame
     # intervals divide CHUNK: they are captured once as a graph and replayed (warp's CPU graphs),
     # which saves the Python and launch overhead of every step; F(t) is the same bit for bit
-    replay = capture_chunks() and CHUNK % every == 0 and (sim.frames is None or CHUNK % run.save_every == 0)
+    # (one thread: the split launches of run.threads > 1 are made from several threads, which one
+    # graph does not capture; a signal is then taken at the end of the chunk, once every thread is idle)
+    replay = (capture_chunks() and sim.pool is None and CHUNK % every == 0
+              and (sim.frames is None or CHUNK % run.save_every == 0))
+    hold = _signals_held if sim.pool is not None else contextlib.nullcontext
     graph = None
 
     def sample(s_i, row, frame):
@@ -192,11 +197,12 @@ def run_loop(sim: Simulation, record: RawRecord, progress=None, until: str = "re
                     step += CHUNK
                     done = CHUNK
             else:
-                for slot in range(CHUNK):
-                    stepper.step(slot, step)
-                    step += 1
-                    done = slot + 1
-                    book(slot, step, *sample(step, rows, len(frame_slots)))
+                with hold():
+                    for slot in range(CHUNK):
+                        stepper.step(slot, step)
+                        step += 1
+                        done = slot + 1
+                        book(slot, step, *sample(step, rows, len(frame_slots)))
         finally:
             n = done
             t_chunk = sim.t_buf.numpy()[:n].copy()
@@ -342,10 +348,13 @@ def simulate(scene: Scene, progress: bool = False, out=None, on_start=None, unti
             bar.refresh()
     status, message = "completed", ""
     try:
-        status, message = run_loop(sim, record, progress=cb, until=until)
+        # run.threads > 1: this thread pinned to the first of the run's cores while it steps
+        with sim.pool.pinned() if sim.pool is not None else contextlib.nullcontext():
+            status, message = run_loop(sim, record, progress=cb, until=until)
     except KeyboardInterrupt as err:        # Ctrl-C, or SIGTERM (gelparticles.signals)
         status, message = "interrupted", signals.message(err)
     finally:
+        sim.close()
         if bar is not None:
             bar.close()
     res = from_record(sim, record, status, message, time.perf_counter() - t0, until)

@@ -16,6 +16,7 @@ from typing import Any, Literal, Optional
 
 from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, ValidationError, model_validator
 
+from .threads import PARTICLES_PER_THREAD, available_cores
 from .materials import GELS, Scales, lame_parameters, wave_speeds
 
 #: a scene name: a file name, never a path (and its refusal in words)
@@ -223,6 +224,12 @@ class Run(_Section):
         "auto", description="bond loop of the neo-hookean force: 'pairs' (each bond once, scattered to both "
                             "ends), 'gather' (each bond from both ends, no atomics); 'auto' = pairs on the CPU, "
                             "gather on CUDA")
+    threads: int | Literal["auto"] = Field(
+        "auto", description="CPU threads one run's launches are split over (gelparticles.threads): 'auto' = "
+                            "every core this process may use (a sweep's or ladder's job: the cores it was given), "
+                            "at most one per 3 500 particles; "
+                            "at most that many; 1 on a CUDA device. F(t) is the same bit for bit for a given "
+                            "count and within float rounding across counts; not part of the scene's identity")
     observe_every: int = Field(4, ge=1, description="record energies, alpha, R_m every k steps")
     save_every: int = Field(0, ge=0, description="save positions every k steps (0 = never)")
     energy_tolerance: float = Field(0.05, gt=0, description="guard: relative growth of total energy")
@@ -233,6 +240,10 @@ class Run(_Section):
     max_particles: int = Field(5_000_000, ge=1, description="size guard: a scene whose estimated particle count "
                                                              "(4/3 pi resolution^3) exceeds it is refused before "
                                                              "anything is built; raise it to run larger balls")
+
+
+#: scene keys outside a scene's identity (Scene.identity_dict)
+IDENTITY_FREE = ("run.threads",)
 
 
 class Scene(_Section):
@@ -333,6 +344,15 @@ class Scene(_Section):
         if (r.dt is not None or not r.adaptive) and r.step_bound != Run.model_fields["step_bound"].default:
             why = f"run.dt = {r.dt} (a fixed step)" if r.dt is not None else "run.adaptive = false"
             raise ValueError(f"run.step_bound = {r.step_bound!r}: bounds the adaptive step, not used with {why}")
+        if r.threads != "auto":
+            if isinstance(r.threads, bool) or r.threads < 1:
+                raise ValueError(f"run.threads = {r.threads}: must be >= 1 or 'auto'")
+            if r.device != "cpu" and r.threads != 1:
+                raise ValueError(f"run.threads = {r.threads}: CPU threads; run.device = {r.device!r} runs on the GPU "
+                                 "(leave it 'auto' or 1)")
+            cores = len(available_cores())
+            if r.threads > cores:
+                raise ValueError(f"run.threads = {r.threads}: more than the {cores} cores this process may use")
         if self.analysis.sensor_frequency == 0 and self.analysis.sensor_damping != Analysis.model_fields["sensor_damping"].default:
             raise ValueError(f"analysis.sensor_damping = {self.analysis.sensor_damping}: not used without "
                              "analysis.sensor_frequency > 0 (the sensor is off)")
@@ -454,6 +474,16 @@ class Scene(_Section):
             d["analysis"].pop("smoothing", None)
         return d
 
+    def identity_dict(self) -> dict:
+        """``to_dict`` less the keys that say how a run is carried out and leave F(t) alone but for
+        float rounding (IDENTITY_FREE: run.threads): what a file name's hash, a sweep folder's
+        identity and the reuse of a stored run compare."""
+        d = self.to_dict()
+        for key in IDENTITY_FREE:
+            section, name = key.split(".")
+            d.get(section, {}).pop(name, None)
+        return d
+
     # ---- resolved physical parameters ------------------------------------------------------
     @property
     def youngs_modulus(self) -> float:
@@ -482,6 +512,19 @@ class Scene(_Section):
         if b == "auto":
             return "pairs" if self.run.device == "cpu" else "gather"
         return b
+
+    @property
+    def threads(self) -> int:
+        """Resolved run.threads: 'auto' = every core this process may use on the CPU, but at most one
+        per PARTICLES_PER_THREAD of the estimated 4/3 pi resolution^3 particles (a smaller share
+        costs more in hand-overs than it saves: gelparticles.threads); 1 on CUDA."""
+        t = self.run.threads
+        if t == "auto":
+            if self.run.device != "cpu":
+                return 1
+            n = 4.0 / 3.0 * math.pi * self.lattice.resolution ** 3
+            return max(1, min(len(available_cores()), int(n // PARTICLES_PER_THREAD)))
+        return int(t)
 
     @property
     def stabilization(self) -> float:
@@ -554,6 +597,7 @@ class Scene(_Section):
             "velocity_over_wave_speed": self.velocity / cd, "lattice_spacing": self.lattice_spacing,
             "smoothing_nd": self.smoothing_nd, "gel": self.ball.gel or "",
             "ground_stiffness_resolved": self.ground_stiffness, "stabilization": self.stabilization, "bond_loop": self.bond_loop,
+            "threads": self.threads,
         }
 
 

@@ -117,10 +117,20 @@ class Stepper:
         self.measured = MeasuredBound(sim, s_max) if (sim.adaptive and run.step_bound == "measured") else None
         if self.measured:
             self.adapt_args[0] = self.measured.w2_step
-        wp.launch(k.elastic_rate, 1, device=m.device, inputs=self.rate_args, outputs=[c.w2_el])
+        # the step's own launches, recorded once with their arguments and replayed (the arguments
+        # are device arrays and constants; the clock's slot is set each step)
+        st, d = sim.state, m.device
+        rec = lambda kern, dim, ins, outs: wp.launch(kern, dim, device=d, inputs=ins, outputs=outs,  # noqa: E731
+                                                     record_cmd=True)
+        self._rate = rec(k.elastic_rate, 1, self.rate_args, [c.w2_el])
+        self._adapt = rec(k.adapt_dt, 1, self.adapt_args, self.adapt_out)
+        self._kick_drift = rec(k.kick_drift, m.count, [st.f, m.inv_mass, c.dt], [st.v, st.x])
+        self._kick = rec(k.kick, m.count, [st.f, m.inv_mass, c.dt], [st.v])
+        self._clock = rec(k.clock, 1, [c.dt, 0], [sim.t_device, sim.t_buf, sim.dt_buf])
+        self._rate.launch()
         if self.measured:
             self.measured.rate(c.w2_el)
-        wp.launch(k.adapt_dt, 1, device=m.device, inputs=self.adapt_args, outputs=self.adapt_out)
+        self._adapt.launch()
         self.forces(0)
 
     def forces(self, slot: int):
@@ -133,18 +143,19 @@ class Stepper:
     def step(self, slot: int, step_index: int):
         """Advance one step; the ground force of this step goes to slot ``slot`` of the chunk buffer."""
         sim = self.sim
-        m, st, k, c, d = sim.model, sim.state, sim.kernels, sim.control, sim.model.device
+        m, st, c = sim.model, sim.state, sim.control
         if sim.adaptive and step_index % ADAPT_EVERY == 0 and self.stiffening:
             self.stiffening[0].stiffening(m)
-            wp.launch(k.elastic_rate, 1, device=d, inputs=self.rate_args, outputs=[c.w2_el])
+            self._rate.launch()
         if self.measured and step_index % ADAPT_EVERY == 0:
             # after the stiffening has read the last step's F; the probes' forces are overwritten
             # by this step's own force evaluation below
             if step_index % MEASURE_EVERY == 0 and step_index > 0:
                 self.measured.measure(st.x)
             self.measured.rate(c.w2_el)
-        wp.launch(k.kick_drift, m.count, device=d, inputs=[st.f, m.inv_mass, c.dt], outputs=[st.v, st.x])
+        self._kick_drift.launch()
         self.forces(slot)
-        wp.launch(k.kick, m.count, device=d, inputs=[st.f, m.inv_mass, c.dt], outputs=[st.v])
-        wp.launch(k.clock, 1, device=d, inputs=[c.dt, slot], outputs=[sim.t_device, sim.t_buf, sim.dt_buf])
-        wp.launch(k.adapt_dt, 1, device=d, inputs=self.adapt_args, outputs=self.adapt_out)
+        self._kick.launch()
+        self._clock.set_param_at_index(1, slot)
+        self._clock.launch()
+        self._adapt.launch()

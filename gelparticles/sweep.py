@@ -81,7 +81,7 @@ def run_job(scene_text: str, overrides: list[str], path: str, until: str = "rebo
     # each row carries its reliability: the API's low-resolution warning is not shown (a worker's too)
     warnings.filterwarnings("ignore", message=LOW_RESOLUTION_MESSAGE)
     scene = Scene.from_toml_text(scene_text, overrides)
-    want = json.loads(json.dumps(scene.to_dict()))
+    want = json.loads(json.dumps(scene.identity_dict()))
     summary = None
     rf = read_result(path) if is_complete_result(path) else None
     if rf is not None and str(rf.parameters.get("until", "rebound")) in UNTIL_SERVES[until]:
@@ -89,7 +89,7 @@ def run_job(scene_text: str, overrides: list[str], path: str, until: str = "rebo
         have = json.loads(rf.scene_json) if rf.scene_json and same_provenance(stored, provenance(scene)) else None
         if have is not None:
             try:   # through the current schema: keys added since the file was written take their defaults
-                have = json.loads(json.dumps(Scene.from_dict(have).to_dict()))
+                have = json.loads(json.dumps(Scene.from_dict(have).identity_dict()))
             except Exception:   # a scene this version no longer accepts: run again
                 have = None
         if have == want:
@@ -138,7 +138,7 @@ def folder_identity(scene_text: str, overrides=(), swept=()) -> dict:
     """What a sweep folder's runs share: the resolved scene with the --set overrides, less the
     keys each run's file name carries (the speed always; resolution, nu and gel where ``swept``
     names them) and the analysis keys (a change of those is re-analysed, not re-run)."""
-    d = _physics(json.loads(json.dumps(Scene.from_toml_text(scene_text, list(overrides)).to_dict())))
+    d = _physics(json.loads(json.dumps(Scene.from_toml_text(scene_text, list(overrides)).identity_dict())))
     d.get("impact", {}).clear()
     if "resolution" in swept:
         d.get("lattice", {}).pop("resolution", None)
@@ -197,6 +197,19 @@ def claim_folder(out_dir: Path, scene_text: str, overrides=(), swept=(), overwri
     os.replace(tmp, f)
 
 
+def job_costs(jobs: list) -> tuple[list[float], list[int | None]]:
+    """(cost, want) of run_job's jobs: the estimated particle-steps, resolution^4 x the expected
+    duration in tau_c (particles ~ resolution^3, steps ~ resolution x duration), and the explicit
+    run.threads of each (None for 'auto')."""
+    from .sizing import expected_duration
+    cost, want = [], []
+    for text, overrides, *_ in jobs:
+        sc = Scene.from_toml_text(text, list(overrides))
+        cost.append(float(sc.lattice.resolution) ** 4 * expected_duration(sc) / sc.scales.time)
+        want.append(None if sc.run.threads == "auto" else int(sc.run.threads))
+    return cost, want
+
+
 def execute(scene_text: str, points: list[dict], out_dir: Path, scene_name: str, overrides=(),
             workers: int | None = None, scheduler: str | None = None, progress: bool = False,
             on_row=None, until: str = "rebound") -> list[dict]:
@@ -228,8 +241,10 @@ def execute(scene_text: str, points: list[dict], out_dir: Path, scene_name: str,
             if isinstance(scheduler, str):
                 client.close()
         else:
+            # the finest (costliest) runs start first, each on the cores free at its start
+            cost, want = job_costs(jobs)
             results[:] = map_jobs(run_job, jobs, workers, (lambda done, total: bar.update(1)) if bar else None,
-                                  (lambda i, r: on_row(_row(points[i], r))) if on_row else None)
+                                  (lambda i, r: on_row(_row(points[i], r))) if on_row else None, cost=cost, want=want)
     finally:
         if bar:
             bar.close()

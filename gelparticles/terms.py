@@ -31,7 +31,10 @@ The recipe, worked for ground adhesion: docs/adding-a-term.md.
 """
 from __future__ import annotations
 
+import hashlib
+import json
 import math
+import os
 from dataclasses import dataclass
 
 import numpy as np
@@ -109,9 +112,10 @@ class NeoHookeanTerm(Term):
     elastic = True
 
     def __init__(self, model, stabilization: float, bond_loop: str = "pairs", gent_limit: float | None = None,
-                 moduli: tuple[float, float] | None = None):
+                 moduli: tuple[float, float] | None = None, pool=None):
         """``moduli``: (lambda, mu) [Pa] in place of the model's (a viscoelastic gel's elastic term
-        carries its relaxed moduli, PronyTerm)."""
+        carries its relaxed moduli, PronyTerm). ``pool``: a gelparticles.threads.LaunchPool of more
+        than one thread splits every launch over its threads (run.threads)."""
         self.k = kernels_loader.get(model.scalar)
         # Gent's limiting I1 - 3 (material.model = "gent"), as 1/J_m: 0 is the neo-Hookean solid
         self.inv_jm = 0.0 if gent_limit is None else 1.0 / float(gent_limit)
@@ -135,47 +139,138 @@ class NeoHookeanTerm(Term):
         self.energy = wp.zeros(n, dtype=model.scalar, device=d)
         self.s_max = wp.zeros(self.bands, dtype=model.scalar, device=d)
         self.S = wp.zeros(n, dtype=self.k.mat33, device=d) if bond_loop == "pairs" else None
+        # the private shape sums nh_stress adds to S (none on one thread)
+        self.S_none = wp.zeros((0, n), dtype=self.k.mat33, device=d)
         # a term whose stress joins this one's force pass (PronyTerm), called between the stress
         # and the force kernels
         self.overstress = None
+        # run.threads > 1: the particle ranges of each thread and, for the pair loop's scatter,
+        # the private buffers (count - 1, N) of threads 1.. (gelparticles.threads)
+        self.split = None
+        if pool is not None and pool.count > 1:
+            from .threads import Split
+            offsets = (model.hoffsets if bond_loop == "pairs" else model.offsets).numpy()
+            self.split = sp = Split(pool, offsets)
+            if bond_loop == "pairs":
+                self.S_parts = sp.parts(self.k.mat33, n, d)
+                self.f_parts = sp.parts(self.k.vec3, n, d)
+                self.e_parts = sp.parts(model.scalar, n, d)
+            # one cache line a thread (16 floats): every particle of a range updates its thread's
+            # maximum, and neighbouring rows in one line would be written from two cores at once
+            self.s_parts = sp.parts(model.scalar, max(self.bands, 16), d, rows=sp.count)
+            self._phases = {}        # the recorded launches of each phase, per state (_split_phases)
+
+    def _stress_args(self, S):
+        return [S(self.mu), S(self.lam_p), S(self.a_rest), S(self.c_s), S(self.inv_jm)]
 
     def apply(self, model, state, slot=0):
+        if self.split is not None:
+            return self._apply_split(model, state)
         S, n, d = model.scalar, model.count, model.device
         if self.bond_loop == "pairs":
             self.S.zero_()
             wp.launch(self.k.nh_shape_pairs, n, device=d,
-                      inputs=[state.x, model.X, model.hoffsets, model.hnbrs, model.hw, model.vol], outputs=[self.S])
-            wp.launch(self.k.nh_stress, n, device=d,
-                      inputs=[self.S, model.Kinv, S(self.mu), S(self.lam_p), S(self.a_rest), S(self.c_s),
-                              S(self.inv_jm)],
+                      inputs=[0, state.x, model.X, model.hoffsets, model.hnbrs, model.hw, model.vol], outputs=[self.S])
+            wp.launch(self.k.nh_stress, n, device=d, inputs=[0, self.S, self.S_none, model.Kinv, *self._stress_args(S)],
                       outputs=[self.F, self.B, self.psi, self.J])
             if self.overstress is not None:
                 self.overstress.add_stress(model, self)
             wp.launch(self.k.nh_force_pairs, n, device=d,
-                      inputs=[state.x, model.X, model.hoffsets, model.hnbrs, model.hw, model.vol, self.B,
+                      inputs=[0, state.x, model.X, model.hoffsets, model.hnbrs, model.hw, model.vol, self.B,
                               S(self.c_s)], outputs=[state.f])
         else:
             wp.launch(self.k.nh_deformation, n, device=d,
-                      inputs=[state.x, model.X, model.offsets, model.nbrs, model.wvol, model.Kinv,
-                              S(self.mu), S(self.lam_p), S(self.a_rest), S(self.c_s), S(self.inv_jm)],
+                      inputs=[0, state.x, model.X, model.offsets, model.nbrs, model.wvol, model.Kinv,
+                              *self._stress_args(S)],
                       outputs=[self.F, self.B, self.psi, self.J])
             if self.overstress is not None:
                 self.overstress.add_stress(model, self)
             wp.launch(self.k.nh_force, n, device=d,
-                      inputs=[state.x, model.X, model.offsets, model.nbrs, model.wvol, model.vol, self.B,
+                      inputs=[0, state.x, model.X, model.offsets, model.nbrs, model.wvol, model.vol, self.B,
                               S(self.c_s)], outputs=[state.f])
+
+    def _record(self, kernel, size, first, inputs, outputs, device):
+        """A launch recorded once (warp's Launch: replayed without packing its arguments again)."""
+        return wp.launch(kernel, size, device=device, inputs=[first, *inputs], outputs=outputs, record_cmd=True).launch
+
+    def _split_phases(self, model, state, what: str):
+        """The recorded phases of ``what`` ("force" or "energy") for this state: a list of phases,
+        each a list per thread of calls (gelparticles.threads: a phase starts once the one before it
+        has finished on every thread). Kept per state (the run's and the step bound's scratch)."""
+        key = (what, state.x.ptr, state.f.ptr)
+        phases = self._phases.get(key)
+        if phases is not None:
+            return phases
+        S, d, k, sp = model.scalar, model.device, self.k, self.split
+        x, f = state.x, state.f
+        rec = lambda kern, t, ins, outs: self._record(kern, sp.ranges[t][1] - sp.ranges[t][0],  # noqa: E731
+                                                     sp.ranges[t][0], ins, outs, d)
+        T = range(sp.count)
+        # a cheap pass over every particle (the private sums) runs on the calling thread alone: a
+        # phase's hand-over costs more than the pass
+        whole = lambda kern, ins, outs: self._record(kern, model.count, 0, ins, outs, d)  # noqa: E731
+        if what == "energy":
+            if self.bond_loop == "pairs":
+                args = [x, model.X, model.hoffsets, model.hnbrs, model.hw, model.vol, self.F, self.psi, S(self.c_s)]
+                outs = [self.energy] + [self.e_parts[t] for t in range(sp.count - 1)]
+                phases = [[[outs[t].zero_, rec(k.nh_energy_pairs, t, args, [outs[t]])] for t in T],
+                      whole(k.add_parts_scalar, [self.e_parts], [self.energy])]
+            else:
+                args = [x, model.X, model.offsets, model.nbrs, model.wvol, model.vol, self.F, self.psi, S(self.c_s)]
+                phases = [[[rec(k.nh_energy, t, args, [self.energy])] for t in T]]
+        elif self.bond_loop == "pairs":
+            pair = [x, model.X, model.hoffsets, model.hnbrs, model.hw, model.vol]
+            S_out = [self.S] + [self.S_parts[t] for t in range(sp.count - 1)]
+            f_out = [f] + [self.f_parts[t] for t in range(sp.count - 1)]
+            phases = [
+                [[S_out[t].zero_, rec(k.nh_shape_pairs, t, pair, [S_out[t]])] for t in T],
+                [[rec(k.nh_stress, t, [self.S, self.S_parts, model.Kinv, *self._stress_args(S)],
+                      [self.F, self.B, self.psi, self.J])] for t in T],
+                "overstress",
+                [([] if t == 0 else [f_out[t].zero_]) + [rec(k.nh_force_pairs, t, [*pair, self.B, S(self.c_s)], [f_out[t]])]
+                 for t in T],
+                whole(k.add_parts_vec3, [self.f_parts], [f])]
+        else:
+            phases = [
+                [[rec(k.nh_deformation, t, [x, model.X, model.offsets, model.nbrs, model.wvol, model.Kinv,
+                                            *self._stress_args(S)], [self.F, self.B, self.psi, self.J])] for t in T],
+                "overstress",
+                [[rec(k.nh_force, t, [x, model.X, model.offsets, model.nbrs, model.wvol, model.vol, self.B,
+                                      S(self.c_s)], [f])] for t in T]]
+        self._phases[key] = phases
+        return phases
+
+    def _run_split(self, model, phases):
+        """Each phase on the pool's threads in turn (a single call: on this thread alone)."""
+        for phase in phases:
+            if phase == "overstress":
+                if self.overstress is not None:
+                    self.overstress.add_stress(model, self)
+            elif callable(phase):
+                phase()
+            else:
+                self.split.pool.run(lambda t, calls=phase: [c() for c in calls[t]])
+
+    def _apply_split(self, model, state):
+        """``apply`` with every launch split over the pool's threads (the phases of
+        gelparticles.threads: a kernel that reads another range's output starts in the next one)."""
+        self._run_split(model, self._split_phases(model, state, "force"))
 
     def update_energy(self, model, state):
         """energy = V psi + E_s per particle [J] at the current F (the observables call this)."""
+        if self.split is not None:
+            self._run_split(model, self._split_phases(model, state, "energy"))
+            return
+        S, d, k = model.scalar, model.device, self.k
         if self.bond_loop == "pairs":
             self.energy.zero_()
-            wp.launch(self.k.nh_energy_pairs, model.count, device=model.device,
-                      inputs=[state.x, model.X, model.hoffsets, model.hnbrs, model.hw, model.vol, self.F, self.psi,
-                              model.scalar(self.c_s)], outputs=[self.energy])
+            wp.launch(k.nh_energy_pairs, model.count, device=d,
+                      inputs=[0, state.x, model.X, model.hoffsets, model.hnbrs, model.hw, model.vol, self.F, self.psi,
+                              S(self.c_s)], outputs=[self.energy])
             return
-        wp.launch(self.k.nh_energy, model.count, device=model.device,
-                  inputs=[state.x, model.X, model.offsets, model.nbrs, model.wvol, model.vol, self.F, self.psi,
-                          model.scalar(self.c_s)], outputs=[self.energy])
+        wp.launch(k.nh_energy, model.count, device=d,
+                  inputs=[0, state.x, model.X, model.offsets, model.nbrs, model.wvol, model.vol, self.F, self.psi,
+                          S(self.c_s)], outputs=[self.energy])
 
     def columns(self):
         return [Column("min_J", self.J, "min", "1")]
@@ -183,9 +278,17 @@ class NeoHookeanTerm(Term):
     def stiffening(self, model):
         """Launch the stiffening reduction (max sigma_1 sigma_2 of F per depth band) into ``s_max``."""
         self.s_max.zero_()
-        S = model.scalar
-        wp.launch(self.k.stiffening, model.count, device=model.device,
-                  inputs=[self.F, self.band, S(self.mu), S(self.lam_p), S(self.inv_jm)], outputs=[self.s_max])
+        S, d, k, sp = model.scalar, model.device, self.k, self.split
+        args = [self.F, self.band, S(self.mu), S(self.lam_p), S(self.inv_jm)]
+        if sp is None:
+            wp.launch(k.stiffening, model.count, device=d, inputs=[0, *args], outputs=[self.s_max])
+            return self.s_max
+
+        def stiffening(t, first, size):
+            self.s_parts[t].zero_()
+            wp.launch(k.stiffening, size, device=d, inputs=[first, *args], outputs=[self.s_parts[t]])
+        sp.run(stiffening)
+        wp.launch(k.max_parts, self.bands, device=d, inputs=[self.s_parts], outputs=[self.s_max])
         return self.s_max
 
 
@@ -465,8 +568,56 @@ class GravityTerm(Term):
                   inputs=[state.x, model.mass, model.scalar(self.g)], outputs=[state.f, self.energy])
 
 
+#: Bumped whenever stable_frequency_sq changes what it returns (invalidates cached values).
+_SPECTRUM_VERSION = "spectrum-1"
+
+
+def _spectrum_key(model, elastic_terms, iterations, seed, free) -> str:
+    """A hash of everything the rest spectrum depends on: the reference lattice (positions, volumes,
+    bonds, weights), density, precision, each term's kind and constants, the thread count of its
+    launches (their float rounding), the held particles and the iteration's settings."""
+    key = hashlib.sha256()
+    lat = model.lattice
+    for a in (lat.positions, lat.volumes, lat.offsets, lat.neighbors, lat.weights()):
+        key.update(np.ascontiguousarray(a).tobytes())
+    if free is not None:
+        key.update(np.ascontiguousarray(np.asarray(free, bool)).tobytes())
+    parts = [_SPECTRUM_VERSION, model.density, str(model.scalar), model.device, iterations, seed]
+    for t in elastic_terms:
+        split = getattr(t, "split", None)
+        parts += [type(t).__name__, getattr(t, "bond_loop", ""), split.count if split is not None else 1]
+        parts += [repr(float(getattr(t, k))) for k in ("mu", "lam_p", "c_s", "inv_jm", "c") if hasattr(t, k)]
+    key.update(repr(parts).encode())
+    return key.hexdigest()[:32]
+
+
 def stable_frequency_sq(model, elastic_terms, iterations: int = 60, seed: int = 0, free=None,
                         positions=None) -> float:
+    """``_stable_frequency_sq``; at the reference state (``positions`` None) the value is cached on
+    disk beside the patch weights (gelparticles.lattice.weights_cache_dir), under a hash of all it
+    depends on (``_spectrum_key``): the same value, bit for bit, without the Lanczos solve (86 % of
+    a build at resolution 16)."""
+    from .lattice import weights_cache_dir
+    d = weights_cache_dir() if positions is None else None
+    path = d / f"spectrum-{_spectrum_key(model, elastic_terms, iterations, seed, free)}.json" if d else None
+    if path is not None and path.exists():
+        try:
+            return float(json.loads(path.read_text())["lam"])
+        except (OSError, ValueError, KeyError, TypeError):
+            pass
+    lam = _stable_frequency_sq(model, elastic_terms, iterations, seed, free, positions)
+    if path is not None:
+        tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+        try:
+            tmp.write_text(json.dumps({"lam": lam}))
+            os.replace(tmp, path)
+        except OSError:
+            pass
+    return lam
+
+
+def _stable_frequency_sq(model, elastic_terms, iterations: int = 60, seed: int = 0, free=None,
+                         positions=None) -> float:
     """Largest eigenvalue of M^{-1} K [1/s^2] of the elastic operator at the reference state, or at
     ``positions`` (N, 3) [m] (a deformed state: what the measured step bound estimates).
 
@@ -533,9 +684,10 @@ def stable_frequency_sq(model, elastic_terms, iterations: int = 60, seed: int = 
     return lam * unit
 
 
-def build_terms(scene, model, chunk: int, control: StepControl) -> list[Term]:
+def build_terms(scene, model, chunk: int, control: StepControl, pool=None) -> list[Term]:
     """The terms a scene enables, in application order: elastic, viscoelastic branches, viscosity,
-    gravity, ground, adhesion, friction."""
+    gravity, ground, adhesion, friction. ``pool``: the run's gelparticles.threads.LaunchPool, whose
+    threads the elastic term's launches are split over."""
     terms: list[Term] = []
     gent = scene.material.gent_limit if scene.material.model == "gent" else None
     prony = None
@@ -544,11 +696,11 @@ def build_terms(scene, model, chunk: int, control: StepControl) -> list[Term]:
         m = scene.material
         series = fit(scene.loss_tangent, tuple(m.loss_band), m.loss_reference)
         relaxed, glassy = PronyTerm.moduli(model, series)
-        elastic = NeoHookeanTerm(model, scene.stabilization, scene.bond_loop, gent, moduli=relaxed)
+        elastic = NeoHookeanTerm(model, scene.stabilization, scene.bond_loop, gent, moduli=relaxed, pool=pool)
         prony = PronyTerm(model, series, elastic, control,
-                          NeoHookeanTerm(model, scene.stabilization, scene.bond_loop, gent, moduli=glassy))
+                          NeoHookeanTerm(model, scene.stabilization, scene.bond_loop, gent, moduli=glassy, pool=pool))
     elif scene.material.model in ("neo-hookean", "gent"):
-        elastic = NeoHookeanTerm(model, scene.stabilization, scene.bond_loop, gent)
+        elastic = NeoHookeanTerm(model, scene.stabilization, scene.bond_loop, gent, pool=pool)
     else:
         elastic = SpringTerm(model)
     terms.append(elastic)

@@ -76,14 +76,14 @@ def make(scalar, vec3, mat33):
         return vec3(g, psi, dg)
 
     @wp.kernel(module="unique")
-    def nh_deformation(x: wp.array(dtype=vec3), X: wp.array(dtype=vec3), offsets: wp.array(dtype=wp.int32),
+    def nh_deformation(first: wp.int32, x: wp.array(dtype=vec3), X: wp.array(dtype=vec3), offsets: wp.array(dtype=wp.int32),
                        nbrs: wp.array(dtype=wp.int32), wvol: wp.array(dtype=scalar),
                        Kinv: wp.array(dtype=mat33), mu: scalar, lam_p: scalar, a_rest: scalar, c_s: scalar,
                        inv_jm: scalar,
                        F_out: wp.array(dtype=mat33), B_out: wp.array(dtype=mat33),
                        psi_out: wp.array(dtype=scalar), J_out: wp.array(dtype=scalar)):
         """F_i, B_i = P(F_i) K_i^{-1} - c_s F_i / 2 [Pa m^-5], energy density psi_i [Pa] and J_i."""
-        i = wp.tid()
+        i = wp.tid() + first
         xi_ = x[i]
         Xi = X[i]
         S = mat33()
@@ -102,13 +102,13 @@ def make(scalar, vec3, mat33):
         J_out[i] = J
 
     @wp.kernel(module="unique")
-    def nh_force(x: wp.array(dtype=vec3), X: wp.array(dtype=vec3), offsets: wp.array(dtype=wp.int32),
+    def nh_force(first: wp.int32, x: wp.array(dtype=vec3), X: wp.array(dtype=vec3), offsets: wp.array(dtype=wp.int32),
                  nbrs: wp.array(dtype=wp.int32), wvol: wp.array(dtype=scalar), vol: wp.array(dtype=scalar),
                  B: wp.array(dtype=mat33), c_s: scalar,
                  f: wp.array(dtype=vec3)):
         """Add the correspondence + stabilisation force [N] to f, gathered over every neighbour (each
         bond visited from both ends). B holds P K^{-1} - c_s F / 2 of every particle."""
-        i = wp.tid()
+        i = wp.tid() + first
         xi_ = x[i]
         Xi = X[i]
         Bi = B[i]
@@ -119,13 +119,13 @@ def make(scalar, vec3, mat33):
         f[i] = f[i] + vol[i] * acc
 
     @wp.kernel(module="unique")
-    def nh_shape_pairs(x: wp.array(dtype=vec3), X: wp.array(dtype=vec3), hoffsets: wp.array(dtype=wp.int32),
+    def nh_shape_pairs(first: wp.int32, x: wp.array(dtype=vec3), X: wp.array(dtype=vec3), hoffsets: wp.array(dtype=wp.int32),
                        hnbrs: wp.array(dtype=wp.int32), hw: wp.array(dtype=scalar), vol: wp.array(dtype=scalar),
                        S: wp.array(dtype=mat33)):
         """S_i = sum_j w_ij V_j eta (x) xi [m^2] with each bond visited once: the pair (i, j > i) adds
         w V_j eta (x) xi to S_i and w V_i eta (x) xi to S_j (eta and xi both flip sign from j).
         S must be zero before the launch."""
-        i = wp.tid()
+        i = wp.tid() + first
         xi_ = x[i]
         Xi = X[i]
         vi = vol[i]
@@ -139,13 +139,19 @@ def make(scalar, vec3, mat33):
         wp.atomic_add(S, i, acc)
 
     @wp.kernel(module="unique")
-    def nh_stress(S: wp.array(dtype=mat33), Kinv: wp.array(dtype=mat33), mu: scalar, lam_p: scalar,
+    def nh_stress(first: wp.int32, S: wp.array(dtype=mat33), S_parts: wp.array2d(dtype=mat33),
+                  Kinv: wp.array(dtype=mat33), mu: scalar, lam_p: scalar,
                   a_rest: scalar, c_s: scalar, inv_jm: scalar,
                   F_out: wp.array(dtype=mat33), B_out: wp.array(dtype=mat33),
                   psi_out: wp.array(dtype=scalar), J_out: wp.array(dtype=scalar)):
-        """F_i = S_i K_i^{-1}; B_i, psi_i and J_i as in nh_deformation (pointwise)."""
-        i = wp.tid()
-        F = S[i] * Kinv[i]
+        """F_i = S_i K_i^{-1}; B_i, psi_i and J_i as in nh_deformation (pointwise). S_i is S[i] plus
+        the private sums S_parts[t, i] of a split launch, added in the order t = 0, 1, ... (no rows:
+        one thread)."""
+        i = wp.tid() + first
+        Si = S[i]
+        for t in range(S_parts.shape[0]):
+            Si = Si + S_parts[t, i]
+        F = Si * Kinv[i]
         J = wp.determinant(F)
         sh = shear(wp.ddot(F, F), mu, inv_jm)
         P = (mu * scalar(sh[0])) * F + lam_p * (J - a_rest) * cofactor(F)
@@ -156,13 +162,13 @@ def make(scalar, vec3, mat33):
         J_out[i] = J
 
     @wp.kernel(module="unique")
-    def nh_force_pairs(x: wp.array(dtype=vec3), X: wp.array(dtype=vec3), hoffsets: wp.array(dtype=wp.int32),
+    def nh_force_pairs(first: wp.int32, x: wp.array(dtype=vec3), X: wp.array(dtype=vec3), hoffsets: wp.array(dtype=wp.int32),
                        hnbrs: wp.array(dtype=wp.int32), hw: wp.array(dtype=scalar), vol: wp.array(dtype=scalar),
                        B: wp.array(dtype=mat33), c_s: scalar,
                        f: wp.array(dtype=vec3)):
         """The force of nh_force with each bond visited once: the pair (i, j > i) with
         g = (B_i + B_j) xi + c_s eta adds w V_i V_j g to f_i and subtracts it from f_j."""
-        i = wp.tid()
+        i = wp.tid() + first
         xi_ = x[i]
         Xi = X[i]
         Bi = B[i]
@@ -176,13 +182,13 @@ def make(scalar, vec3, mat33):
         wp.atomic_add(f, i, vi * acc)
 
     @wp.kernel(module="unique")
-    def nh_energy(x: wp.array(dtype=vec3), X: wp.array(dtype=vec3), offsets: wp.array(dtype=wp.int32),
+    def nh_energy(first: wp.int32, x: wp.array(dtype=vec3), X: wp.array(dtype=vec3), offsets: wp.array(dtype=wp.int32),
                   nbrs: wp.array(dtype=wp.int32), wvol: wp.array(dtype=scalar), vol: wp.array(dtype=scalar),
                   F: wp.array(dtype=mat33), psi: wp.array(dtype=scalar), c_s: scalar,
                   energy: wp.array(dtype=scalar)):
         """The particle's energy V_i psi_i + E_s,i [J], E_s,i = c_s/4 V_i sum_j wV_ij |eta - F_i xi|^2
         (only when the observables are sampled)."""
-        i = wp.tid()
+        i = wp.tid() + first
         xi_ = x[i]
         Xi = X[i]
         Fi = F[i]
@@ -194,14 +200,14 @@ def make(scalar, vec3, mat33):
         energy[i] = vol[i] * psi[i] + quarter * c_s * vol[i] * es
 
     @wp.kernel(module="unique")
-    def nh_energy_pairs(x: wp.array(dtype=vec3), X: wp.array(dtype=vec3), hoffsets: wp.array(dtype=wp.int32),
+    def nh_energy_pairs(first: wp.int32, x: wp.array(dtype=vec3), X: wp.array(dtype=vec3), hoffsets: wp.array(dtype=wp.int32),
                         hnbrs: wp.array(dtype=wp.int32), hw: wp.array(dtype=scalar), vol: wp.array(dtype=scalar),
                         F: wp.array(dtype=mat33), psi: wp.array(dtype=scalar), c_s: scalar,
                         energy: wp.array(dtype=scalar)):
         """nh_energy with each bond visited once: the pair (i, j > i) adds w V_j |eta - F_i xi|^2 to
         i's sum and w V_i |eta - F_j xi|^2 to j's (z_ji = -(eta - F_j xi)). energy must be zero
         before the launch."""
-        i = wp.tid()
+        i = wp.tid() + first
         xi_ = x[i]
         Xi = X[i]
         Fi = F[i]
@@ -239,7 +245,7 @@ def make(scalar, vec3, mat33):
         return vec2(l1, l2)
 
     @wp.kernel(module="unique")
-    def stiffening(F: wp.array(dtype=mat33), band: wp.array(dtype=wp.int32), mu: scalar, lam_p: scalar,
+    def stiffening(first: wp.int32, F: wp.array(dtype=mat33), band: wp.array(dtype=wp.int32), mu: scalar, lam_p: scalar,
                    inv_jm: scalar, s_max: wp.array(dtype=scalar)):
         """Per depth band b (band[i] of particle i): max over its particles of sigma_1 sigma_2 (the
         largest singular value of cof F), at least sigma_1, into s_max[b]: the volumetric stiffness,
@@ -248,7 +254,7 @@ def make(scalar, vec3, mat33):
         (inv_jm > 0) the value is multiplied by sqrt(max(1, (lam' + mu h)/(lam' + mu))), h = g +
         2 inv_jm g' I1 the largest eigenvalue of its shear tangent over mu (g' = dg/dx), so that
         the bound grows with the shear stiffening too; inv_jm = 0 leaves it as it was."""
-        i = wp.tid()
+        i = wp.tid() + first
         Fi = F[i]
         C = wp.transpose(Fi) * Fi
         ev = top_two_eigenvalues(C)

@@ -50,18 +50,18 @@ def worker(a):
     S, n, d = m.scalar, m.count, m.device
     launches = {
         "nh_shape_pairs": lambda: wp.launch(t.k.nh_shape_pairs, n, device=d,
-                                            inputs=[x.x, m.X, m.hoffsets, m.hnbrs, m.hw, m.vol], outputs=[t.S]),
+                                            inputs=[0, x.x, m.X, m.hoffsets, m.hnbrs, m.hw, m.vol], outputs=[t.S]),
         "nh_stress": lambda: wp.launch(t.k.nh_stress, n, device=d,
-                                       inputs=[t.S, m.Kinv, S(t.mu), S(t.lam_p), S(t.a_rest), S(t.c_s), S(t.inv_jm)],
+                                       inputs=[0, t.S, t.S_none, m.Kinv, S(t.mu), S(t.lam_p), S(t.a_rest), S(t.c_s), S(t.inv_jm)],
                                        outputs=[t.F, t.B, t.psi, t.J]),
         "nh_force_pairs": lambda: wp.launch(t.k.nh_force_pairs, n, device=d,
-                                            inputs=[x.x, m.X, m.hoffsets, m.hnbrs, m.hw, m.vol, t.B, S(t.c_s)],
+                                            inputs=[0, x.x, m.X, m.hoffsets, m.hnbrs, m.hw, m.vol, t.B, S(t.c_s)],
                                             outputs=[x.f]),
         "nh_deformation": lambda: wp.launch(t.k.nh_deformation, n, device=d,
-                                            inputs=[x.x, m.X, m.offsets, m.nbrs, m.wvol, m.Kinv, S(t.mu), S(t.lam_p),
+                                            inputs=[0, x.x, m.X, m.offsets, m.nbrs, m.wvol, m.Kinv, S(t.mu), S(t.lam_p),
                                                     S(t.a_rest), S(t.c_s), S(t.inv_jm)], outputs=[t.F, t.B, t.psi, t.J]),
         "nh_force": lambda: wp.launch(t.k.nh_force, n, device=d,
-                                      inputs=[x.x, m.X, m.offsets, m.nbrs, m.wvol, m.vol, t.B, S(t.c_s)],
+                                      inputs=[0, x.x, m.X, m.offsets, m.nbrs, m.wvol, m.vol, t.B, S(t.c_s)],
                                       outputs=[x.f]),
     }
     if a.kernel == "step":            # a whole step: every term, the stiffening every 4 steps

@@ -100,15 +100,18 @@ def test_plot_command_draws_file(tmp_path):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("sig, status", [(signal.SIGINT, 130), (signal.SIGTERM, 143)])
-def test_a_signal_leaves_a_valid_file(tmp_path, sig, status):
-    # SIGTERM (a batch scheduler's, before its SIGKILL) keeps the file as Ctrl-C does
+@pytest.mark.parametrize("sig, status, threads", [(signal.SIGINT, 130, "auto"), (signal.SIGTERM, 143, "auto"),
+                                                  (signal.SIGTERM, 143, 1)])
+def test_a_signal_leaves_a_valid_file(tmp_path, sig, status, threads):
+    # SIGTERM (a batch scheduler's, before its SIGKILL) keeps the file as Ctrl-C does, with the
+    # launches split over threads (resolution 12: two where there are two cores; the signal is
+    # taken at the end of a chunk) and on one thread (the chunk replayed as a graph)
     from gelparticles.lattice import build_lattice
 
     build_lattice(0.025, 12, 2.0, points="shells")   # the run's patch-test weights, cached: it builds fast
     out = tmp_path / "int.h5"
     cmd = [*CLI, "run", "scenes/fig2d_A6B6_6.0ms.toml", "--set", "lattice.resolution=12",
-           "--set", "run.duration=1.0", "--out", str(out)]
+           "--set", "run.duration=1.0", "--set", f"run.threads={threads!r}".replace("'", '"'), "--out", str(out)]
     # the child takes SIGINT as a user's Ctrl-C even where the test runner was started with SIGINT
     # ignored (a background job of a non-interactive shell), which a child would inherit
     p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,

@@ -317,7 +317,8 @@ def test_a_replayed_chunk_is_the_launch_by_launch_chunk(monkeypatch, extra):
     # from the second chunk on the runner replays a captured graph of a chunk's launches: the
     # record is the launch-by-launch loop's, bit for bit (the same kernels in the same order)
     from gelparticles import runner
-    scene = make_scene(lattice__resolution=4, impact__velocity_ratio=1.2, **extra)
+    # (one thread: the split launches of run.threads > 1 are not replayed)
+    scene = make_scene(lattice__resolution=4, impact__velocity_ratio=1.2, run__threads=1, **extra)
     monkeypatch.setenv("GELPARTICLES_NO_GRAPH", "1")
     a = runner.simulate(scene)
     monkeypatch.delenv("GELPARTICLES_NO_GRAPH")

@@ -106,7 +106,7 @@ def _with_unit(key: str, value) -> str:
 
 def scene_hash(scene: Scene) -> str:
     """8 hex digits of the resolved scene (the file name of a run with overrides)."""
-    return hashlib.sha256(json.dumps(scene.to_dict(), sort_keys=True).encode()).hexdigest()[:8]
+    return hashlib.sha256(json.dumps(scene.identity_dict(), sort_keys=True).encode()).hexdigest()[:8]
 
 
 def writable_path(path, what: str) -> str:

@@ -38,7 +38,7 @@ def _same_scene(path: Path, scene: Scene) -> bool:
         return False
     if stored is None or rf.scene_text != scene.source_text:
         return False
-    now = scene.to_dict()
+    now = scene.identity_dict()
 
     def agree(a, b):
         if isinstance(a, dict) and isinstance(b, dict):
