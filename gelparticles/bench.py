@@ -8,6 +8,7 @@ scene's rate. bond visits = 2 x bonds per force evaluation (ordered bond visits,
 """
 from __future__ import annotations
 
+import contextlib
 import json
 import math
 import os
@@ -25,6 +26,7 @@ from .build import CHUNK, build
 from .runner import simulate
 from .scene import Scene
 from .stepper import ADAPT_EVERY, Stepper
+from .threads import available_cores
 
 
 def resolution_for(particles: int) -> int:
@@ -33,12 +35,15 @@ def resolution_for(particles: int) -> int:
 
 
 def run_case(resolution: int, repeats: int = 5, steps: int = 50, precision: str = "float32",
-             device: str = "cpu", bond_loop: str = "auto", points: str = "cubic") -> dict:
+             device: str = "cpu", bond_loop: str = "auto", points: str = "cubic", threads: int = 1) -> dict:
     # the cubic lattice: the one LAMMPS runs in the comparison (same particles, bonds and horizon)
     scene = Scene.from_dict({"name": "bench", "ball": {"gel": "A10B4"}, "impact": {"velocity_ratio": 1.0},
                              "lattice": {"resolution": resolution, "points": points},
-                             "run": {"precision": precision, "device": device, "bond_loop": bond_loop}})
+                             "run": {"precision": precision, "device": device, "bond_loop": bond_loop,
+                                     "threads": threads}})
     sim = build(scene)
+    pin = sim.pool.pinned() if sim.pool is not None else contextlib.nullcontext()
+    pin.__enter__()
     m, st = sim.model, sim.state
     d = m.device
 
@@ -72,11 +77,13 @@ def run_case(resolution: int, repeats: int = 5, steps: int = 50, precision: str 
             step(i)
         sync()
         s_times.append((time.perf_counter() - t0) / steps)
+    pin.__exit__(None, None, None)
+    sim.close()
     n, b = m.count, m.lattice.bond_count
     f_med = sorted(f_times)[len(f_times) // 2]
     s_med = sorted(s_times)[len(s_times) // 2]
     return {"resolution": resolution, "particles": n, "bonds": b, "precision": precision, "device": d,
-            "bond_loop": scene.bond_loop, "points": points,
+            "bond_loop": scene.bond_loop, "points": points, "threads": scene.threads,
             "force_time_min_s": min(f_times), "force_time_median_s": f_med,
             "step_time_min_s": min(s_times), "step_time_median_s": s_med,
             "force_particle_steps_per_s": n / min(f_times), "force_bond_visits_per_s": 2 * b / min(f_times),
@@ -97,7 +104,7 @@ def run_isolated(resolution: int, **kw) -> dict:
 
 
 def profile_case(resolution: int, repeats: int = 5, calls: int = 20, bond_loop: str = "auto",
-                 points: str = "cubic") -> dict:
+                 points: str = "cubic", threads: int = 1) -> dict:
     """Wall time of each piece of a step (min of ``repeats`` x ``calls`` calls), weighted by how
     often a step runs it, against the measured step with observation and step adaptation at the
     scene's rates. Pieces: each term's ``apply``; the elastic energy and the other observable
@@ -105,8 +112,11 @@ def profile_case(resolution: int, repeats: int = 5, calls: int = 20, bond_loop: 
     the Verlet kernels; the force reset. ``outside_share``: the part of the step no piece accounts
     for (launch overhead and Python)."""
     scene = Scene.from_dict({"name": "bench", "ball": {"gel": "A10B4"}, "impact": {"velocity_ratio": 1.0},
-                             "lattice": {"resolution": resolution, "points": points}, "run": {"bond_loop": bond_loop}})
+                             "lattice": {"resolution": resolution, "points": points},
+                             "run": {"bond_loop": bond_loop, "threads": threads}})
     sim = build(scene)
+    if sim.pool is not None:
+        sim.pool.pinned().__enter__()      # this thread on the pool's first core (the process ends after)
     m, st, k, c = sim.model, sim.state, sim.kernels, sim.control
     stepper = Stepper(sim)
     for i in range(8):
@@ -172,13 +182,45 @@ def profile_case(resolution: int, repeats: int = 5, calls: int = 20, bond_loop: 
     parts = sum(r["ms_per_step"] for r in rows) / 1e3
     for r in rows:
         r["share"] = r["ms_per_step"] / (1e3 * step_s)
-    return {"resolution": resolution, "particles": m.count, "bonds": m.lattice.bond_count,
+    return {"resolution": resolution, "particles": m.count, "bonds": m.lattice.bond_count, "threads": scene.threads,
             "bond_loop": scene.bond_loop, "points": points, "step_ms": 1e3 * step_s, "pieces": rows,
             "outside_share": max(0.0, 1.0 - parts / step_s)}
 
 
+#: the scene of ``impact_case``: what users run (the shipped Fig. 2(c) gel at V/Vc = 1.0, nu = 0.499)
+IMPACT_SETS = ["impact.velocity_ratio=1.0", "ball.poissons_ratio=0.499", "analysis.smoothing=0.33"]
+
+
+def impact_case(resolution: int, threads: int = 1, repeats: int = 2) -> dict:
+    """A whole default impact (shells, the constraint ground, observables, guards, the adaptive
+    step) of the Fig. 2(c) scene at ``resolution`` on ``threads`` threads: particle-steps per second
+    of the stepping (from the first step to the end, the build left out; min of ``repeats``), the
+    build's and the whole run's wall time."""
+    import warnings
+    from .runner import ResolutionWarning
+    scene = Scene.from_toml("fig2c", IMPACT_SETS + [f"lattice.resolution={resolution}", f"run.threads={threads}"])
+    best = None
+    for _ in range(repeats):
+        started = {}
+        t0 = time.perf_counter()
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", ResolutionWarning)
+            r = simulate(scene, on_start=lambda sim: started.setdefault("t", time.perf_counter()))
+        wall = time.perf_counter() - t0
+        stepping = time.perf_counter() - started["t"]
+        row = {"resolution": resolution, "threads": scene.threads, "particles": int(r.params["particles"]),
+               "bonds": int(r.params["bonds"]), "steps": len(r.t), "status": r.status,
+               "wall_s": wall, "build_s": started["t"] - t0, "stepping_s": stepping,
+               "particle_steps_per_s": r.params["particles"] * len(r.t) / stepping,
+               "peak_force_nd": r.summary()["peak_force_nd"]}
+        if best is None or row["stepping_s"] < best["stepping_s"]:
+            best = row
+    best["repeats"] = repeats
+    return best
+
+
 def time_to_answer(workers: int | None = None, error_bar: bool = True, ladder: str | None = None,
-                   rule: str = "late-hill") -> dict:
+                   rule: str = "late-hill", until: str = "rebound") -> dict:
     """What a physicist waits for, with ``workers`` processes (default: every core), each answer
     with its error bar, every run made afresh (a temporary folder, no reuse):
     (a) ``run --error-bar`` at V/Vc = 1.5 (A10B4, defaults, the default ladder): wall time and the
@@ -186,20 +228,24 @@ def time_to_answer(workers: int | None = None, error_bar: bool = True, ladder: s
     (b) ``sweep --find-critical --error-bar --rule RULE`` (A10B4, defaults, the default ladder, from
         V/Vc = 0.5, 0.8, 1.1, 1.5, brackets <= 0.04 wide): wall time and V* +- u; by default the
         late-hill rule, the one the resolutions agree on (docs/reproducing.md).
-    ``error_bar=False`` skips (a)."""
+    ``error_bar=False`` skips (a); ``until`` = "first-peak" stops (a)'s runs at their first peak and
+    gives its bar on ``first_peak_force_nd`` ((b) needs the rebound). Each run's threads: run.threads
+    'auto' on the cores its job was given (gelparticles.parallel)."""
     from .errorbar import CRITICAL_GRID_ND, DEFAULT_LADDER
     workers = int(workers or os.cpu_count() or 1)
     rungs = [int(r) for r in (ladder or DEFAULT_LADDER).split(",")]
     text = 'name = "tta"\n[ball]\ngel = "A10B4"\n[impact]\nvelocity_ratio = 1.5\n'
-    out = {"workers": workers, "ladder": rungs, "error_bar_wall_s": None}
+    out = {"workers": workers, "ladder": rungs, "error_bar_wall_s": None, "until": until,
+           "cores": len(available_cores())}
     with tempfile.TemporaryDirectory() as d:
         if error_bar:
             scene = Scene.from_toml_text(text)
             t0 = time.perf_counter()
-            lad = sweep.run_ladder(text, scene, rungs, Path(d) / "ladder", workers=workers)
+            lad = sweep.run_ladder(text, scene, rungs, Path(d) / "ladder", workers=workers, until=until)
             out["error_bar_wall_s"] = time.perf_counter() - t0
-            fm = lad["error_bar"]["peak_force_nd"]
+            fm = lad["error_bar"]["first_peak_force_nd" if until == "first-peak" else "peak_force_nd"]
             out.update({"error_bar_velocity_nd": 1.5, "peak_force_nd": fm.get("value"),
+                        "error_bar_quantity": "first_peak_force_nd" if until == "first-peak" else "peak_force_nd",
                         "peak_force_uncertainty_nd": fm.get("uncertainty"),
                         "peak_force_uncertainty_fraction": (fm["uncertainty"] / abs(fm["value"])
                                                             if fm.get("uncertainty") is not None else None),

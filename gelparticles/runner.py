@@ -10,8 +10,6 @@ from __future__ import annotations
 
 import contextlib
 import os
-import signal
-import threading
 import time
 import warnings
 from dataclasses import dataclass, field
@@ -79,22 +77,8 @@ def _guard(obs: np.ndarray, rec: RawRecord, e0: float, h: float, tol: float, t_n
     return None
 
 
-class _signals_held:
-    """Hold SIGINT and SIGTERM while a block runs (POSIX; elsewhere a no-op): a signal that arrives
-    is taken when the block ends."""
-
-    SIGNALS = {signal.SIGINT, signal.SIGTERM}
-
-    def __enter__(self):
-        self.old = None
-        if hasattr(signal, "pthread_sigmask") and threading.current_thread() is threading.main_thread():
-            self.old = signal.pthread_sigmask(signal.SIG_BLOCK, self.SIGNALS)
-        return self
-
-    def __exit__(self, *exc):
-        if self.old is not None:
-            signal.pthread_sigmask(signal.SIG_SETMASK, self.old)
-        return False
+#: SIGINT and SIGTERM taken at the end of a block (a chunk: the record then matches the state)
+_signals_held = signals.deferred
 
 
 def capture_chunks() -> bool:
@@ -357,13 +341,15 @@ def simulate(scene: Scene, progress: bool = False, out=None, on_start=None, unti
         sim.close()
         if bar is not None:
             bar.close()
-    res = from_record(sim, record, status, message, time.perf_counter() - t0, until)
-    if out is not None:
-        try:
-            res.saved_to = str(res.save(out))
-        except OSError as err:
-            # nothing computed is lost: the result goes to the current folder, and the caller is told
-            rescue = Path.cwd() / f"gelparticles-unsaved-{time.strftime('%Y%m%d-%H%M%S')}-{os.getpid()}.h5"
-            res.saved_to = str(res.save(rescue))
-            res.save_error = f"could not write {out} ({err.strerror or err}); the result is in {res.saved_to}"
+    # a signal from here on is taken once the file is written (it then ends the caller's work)
+    with signals.deferred():
+        res = from_record(sim, record, status, message, time.perf_counter() - t0, until)
+        if out is not None:
+            try:
+                res.saved_to = str(res.save(out))
+            except OSError as err:
+                # nothing computed is lost: the result goes to the current folder, and the caller is told
+                rescue = Path.cwd() / f"gelparticles-unsaved-{time.strftime('%Y%m%d-%H%M%S')}-{os.getpid()}.h5"
+                res.saved_to = str(res.save(rescue))
+                res.save_error = f"could not write {out} ({err.strerror or err}); the result is in {res.saved_to}"
     return res

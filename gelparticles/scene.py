@@ -227,7 +227,7 @@ class Run(_Section):
     threads: int | Literal["auto"] = Field(
         "auto", description="CPU threads one run's launches are split over (gelparticles.threads): 'auto' = "
                             "every core this process may use (a sweep's or ladder's job: the cores it was given), "
-                            "at most one per 3 500 particles; "
+                            "at most one per 125 particles; "
                             "at most that many; 1 on a CUDA device. F(t) is the same bit for bit for a given "
                             "count and within float rounding across counts; not part of the scene's identity")
     observe_every: int = Field(4, ge=1, description="record energies, alpha, R_m every k steps")

@@ -5,8 +5,14 @@ signal named, a sweep's finished runs and summary. Exit status 128 + the signal'
 SIGINT, 143 for SIGTERM), as a shell reports it."""
 from __future__ import annotations
 
+import contextlib
+import os
 import signal
 import threading
+
+#: the signals a run keeps its file on
+SIGNALS = (signal.SIGINT, signal.SIGTERM)
+_deferring = threading.local()
 
 
 class Terminated(KeyboardInterrupt):
@@ -42,3 +48,33 @@ def exit_status(sig: str | BaseException) -> int:
 def exit_status_of(status_message: str) -> int:
     """The exit status of an interrupted run from its status message (``message``)."""
     return exit_status("SIGTERM" if "SIGTERM" in status_message else "SIGINT")
+
+
+@contextlib.contextmanager
+def deferred():
+    """SIGINT and SIGTERM taken when the block ends, not inside it: their handlers are replaced by
+    ones that note the signal, and the original handler of the first one noted runs at the end
+    (raising KeyboardInterrupt or Terminated there). A Python handler runs in the main thread
+    wherever the signal was delivered (a library's own threads included), so masking the signal
+    alone cannot keep an exception out of code that must not be cut, such as the wait for the
+    threads of a split launch (gelparticles.threads). Re-entrant; outside the main thread a no-op."""
+    if threading.current_thread() is not threading.main_thread() or getattr(_deferring, "on", False):
+        yield
+        return
+    noted = []
+    old = {}
+    for sig in SIGNALS:
+        old[sig] = signal.signal(sig, lambda signum, frame: noted.append(signum))
+    _deferring.on = True
+    try:
+        yield
+    finally:
+        _deferring.on = False
+        for sig, handler in old.items():
+            signal.signal(sig, handler)
+        if noted:
+            handler = old[noted[0]]
+            if callable(handler):
+                handler(noted[0], None)
+            elif handler == signal.SIG_DFL:
+                os.kill(os.getpid(), noted[0])

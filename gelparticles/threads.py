@@ -4,8 +4,8 @@ disjoint particle ranges, one launch a thread.
 warp runs a CPU launch on one thread and releases the GIL while it runs, so launches made at the
 same time from several Python threads run on several cores. ``LaunchPool`` keeps ``count - 1``
 worker threads beside the caller, each pinned to one core of the calling thread's affinity mask
-(Linux; elsewhere unpinned), with SIGINT and SIGTERM blocked so that a signal reaches the main
-thread, which finishes the phase before it acts on it. ``LaunchPool.run(fn)`` calls ``fn(t)`` on
+(Linux; elsewhere unpinned), with SIGINT and SIGTERM blocked there; the main thread takes them
+once the phase is over (gelparticles.signals.deferred). ``LaunchPool.run(fn)`` calls ``fn(t)`` on
 thread t = 0 (the caller), 1, ... and returns when every thread has finished: one phase; a kernel
 that reads what another range wrote starts in the next phase.
 
@@ -26,11 +26,14 @@ import threading
 
 import numpy as np
 
+from . import signals
+
 _SIGNALS = {signal.SIGINT, signal.SIGTERM}
-#: run.threads = "auto" gives a thread at most this many particles of the estimated count: below
-#: it a phase's hand-over (about 15 us, plus a launch's packing) costs more than the split saves
-#: (docs/data/threads.json: one thread is faster at resolution 10, 4 188 particles, two at 12)
-PARTICLES_PER_THREAD = 3500
+#: run.threads = "auto" gives a thread at least this many particles of the estimated count: a
+#: phase's hand-over (about 15 us) and the launches made once a thread must not outweigh the split
+#: (docs/data/threads.json: a whole run on two threads takes less wall time than on one from the
+#: smallest ball measured, resolution 4 with 268 particles, up)
+PARTICLES_PER_THREAD = 125
 
 
 def available_cores() -> list[int]:
@@ -82,34 +85,29 @@ class LaunchPool:
                 self._done.put(err)
 
     def run(self, fn):
-        """fn(t) on every thread t; returns once all have finished (a signal that arrives meanwhile
-        is raised after that, so no thread is still writing when the caller acts on it)."""
+        """fn(t) on every thread t; returns once all have finished. SIGINT and SIGTERM are taken
+        after that (gelparticles.signals.deferred; a no-op inside a block that defers them
+        already, the runner's chunk), so no thread is still writing when the caller acts on them
+        and no hand-over is lost to an exception raised in the middle of it."""
         if self.count == 1:
             fn(0)
             return
         if not self._threads:
             raise RuntimeError("the launch pool is closed")
-        for q in self._queues:
-            q.put(fn)
-        errors, interrupt = [], None
-        try:
-            fn(0)
-        except BaseException as err:
-            errors.append(err)
-        pending = self.count - 1
-        while pending:
+        with signals.deferred():
+            for q in self._queues:
+                q.put(fn)
+            errors = []
             try:
+                fn(0)
+            except BaseException as err:
+                errors.append(err)
+            for _ in range(self.count - 1):
                 r = self._done.get()
-            except KeyboardInterrupt as err:    # SIGINT / SIGTERM: wait for the phase, then raise
-                interrupt = err
-                continue
-            pending -= 1
-            if r is not None:
-                errors.append(r)
+                if r is not None:
+                    errors.append(r)
         if errors:
             raise errors[0]
-        if interrupt is not None:
-            raise interrupt
 
     @contextlib.contextmanager
     def pinned(self):

@@ -724,6 +724,17 @@ def headline():
         print(f"| speed (one core, {mid['precision']}, {mid['particles']} particles) | "
               f"{mid['step_particle_steps_per_s'] / 1e6:.1f} M particle-steps/s{ratio} | bench.json: "
               "`gelparticles bench --vs-lammps --json` |")
+    ab = load("ab_vs_main_res16.json")
+    if ab and isinstance(ab["rows"][0].get("tree"), list):
+        r = ab["rows"][0]
+        many = [t for t in r["tree"] if str(t["threads"]) not in ("1", "default")]
+        if many:
+            t = many[-1]
+            print(f"| one run on {t['threads']} cores (resolution {ab['resolution']}, V/Vc = {r['velocity_nd']}, "
+                  f"a whole impact with its build) | {t['wall_min_s']:.1f} s against {r['base']['wall_min_s']:.1f} s "
+                  f"for main at {ab['base']} on one core ({t['wall_ratio_tree_over_base']:.2f}x); F_m within {abs(t['peak_force_rel_to_base']):.0e}, "
+                  f"smoothed F(t) within {100 * t['smoothed_force_l2_to_base']:.2f} % L2 | ab_vs_main_res16.json: "
+                  f"`{ab['command']}` |")
     t = load("time_to_answer.json")
     if t and "ladder" in t:
         rungs = ", ".join(str(r) for r in t["ladder"])
@@ -874,6 +885,62 @@ def physics_facts():
               f"{100 * r['energy_dissipated_fraction']:.1f} % |")
 
 
+def profile():
+    """Where a step's time goes (gelparticles bench --profile --json)."""
+    d = load("profile.json")
+    if not d:
+        return
+    print(f"{d['particles']} particles ({d['points']}, bond loop {d['bond_loop']}, {d['threads']} thread), a step of "
+          f"{d['step_ms']:.2f} ms:\n")
+    print("| piece | ms per call | calls per step | share of the step |")
+    print("|---|---|---|---|")
+    for r in d["pieces"]:
+        print(f"| {r['piece']} | {r['ms_per_call']:.3f} | {r['calls_per_step']:.3g} | {100 * r['share']:.1f} % |")
+    total = sum(r["share"] for r in d["pieces"])
+    print(f"| outside the pieces (launches, Python) | | | {100 * d['outside_share']:.1f} % |")
+    print(f"\nEach piece is timed alone, over repeated calls; together they add to {100 * total:.0f} % of the "
+          "measured step" + (", more than the step: a piece repeated alone runs on caches that the step's "
+                            "other pieces would have evicted, so the shares are upper bounds" if total > 1 else "") + ".")
+
+
+def threads():
+    """Whole runs on one thread and on two (studies/threads_study.py)."""
+    d = load("threads.json")
+    if not d:
+        return
+    counts = [c["threads"] for c in d["rows"][0]["counts"]]
+    print("| resolution | particles | steps | build (cached) [s] | Lanczos solve [s] | "
+          + " | ".join(f"{n} thread{'s' if n > 1 else ''}: wall min / median [s]" for n in counts)
+          + " | wall ratio | F_m change | smoothed F(t) L2 | raw F(t) L2 | same bits |")
+    print("|---|---|---|---|---|" + "---|" * len(counts) + "---|---|---|---|---|")
+    for r in d["rows"]:
+        cs = r["counts"]
+        last = cs[-1]
+        print(f"| {r['resolution']} | {r['particles']} | {r['steps']} | {r['build_s']:.2f} | {r['spectrum_solve_s']:.2f} | "
+              + " | ".join(f"{c['wall_min_s']:.2f} / {c['wall_median_s']:.2f}" for c in cs)
+              + f" | {last['wall_ratio_to_first']:.2f} | {last['peak_force_rel_to_first']:.1e} | "
+              f"{100 * last['smoothed_force_l2_to_first']:.2f} % | {100 * last['raw_force_l2_to_first']:.2f} % | "
+              f"{'yes' if all(c['same_bits'] for c in cs) else 'no'} |")
+
+
+def ab_vs_main(name="ab_vs_main_res16.json"):
+    """The tree against an older main on the same runs (studies/ab_vs_main.py)."""
+    d = load(name)
+    if not d or not isinstance(d["rows"][0].get("tree"), list):
+        return
+    print(f"Resolution {d['resolution']}, against main at {d['base']}:\n")
+    print("| V/Vc | main: wall min / median [s] | threads | this tree: wall min / median [s] | wall ratio | "
+          "F(t) bit-identical | smoothed F(t) L2 | raw F(t) L2 | F_m change |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for r in d["rows"]:
+        b = r["base"]
+        for t in r["tree"]:
+            print(f"| {r['velocity_nd']} | {b['wall_min_s']:.2f} / {b['wall_median_s']:.2f} | {t['threads']} | "
+                  f"{t['wall_min_s']:.2f} / {t['wall_median_s']:.2f} | {t['wall_ratio_tree_over_base']:.2f} | "
+                  f"{'yes' if t['force_bit_identical'] else 'no'} | {100 * t['smoothed_force_l2_to_base']:.2f} % | "
+                  f"{100 * t['raw_force_l2_to_base']:.2f} % | {t['peak_force_rel_to_base']:.1e} |")
+
+
 if __name__ == "__main__":
     for title, fn in (("convergence", lambda: (convergence("convergence_v0.3.json"), convergence("convergence_v1.5.json"),
                                                convergence("convergence_horizon_material_v0.3.json"))),
@@ -888,7 +955,8 @@ if __name__ == "__main__":
                       ("pancake_v3", pancake_v3), ("shipped", shipped), ("maps", maps),
                       ("physics_facts", physics_facts), ("step_cost", step_cost),
                       ("physics_ranges", physics_ranges), ("estimator_benchmark", estimator_benchmark),
-                      ("graph_chunks", graph_chunks), ("seed_spread", seed_spread),
+                      ("graph_chunks", graph_chunks), ("seed_spread", seed_spread), ("threads", threads), ("profile", profile),
+                      ("ab_vs_main", lambda: (ab_vs_main(), print(), ab_vs_main("ab_vs_main.json"))),
                       ("critical_ladder", lambda: (critical_ladder(), print(), critical_ladder("critical_ladder_late_hill.json"),
                                                    print(), critical_ladder("critical_ladder_late_hill_replicas2.json")))):
         print(f"\n<!-- {title} -->")

@@ -29,3 +29,25 @@ def test_bench_vs_lammps_runs_or_says_why(capsys):
     assert cli.main(["bench", "--particles", "500", "--repeats", "1", "--vs-lammps", "--json"]) == 0
     d = json.loads(capsys.readouterr().out)
     assert "skipped" in d["lammps"] or all("resolution" in r for r in d["lammps"].get("rows", []))
+
+
+def test_bench_impact_times_what_users_run(capsys):
+    # `bench --impact`: whole default impacts (shells, contact, observables, guards, adaptive step)
+    # on each thread count; the particle-steps per second count the stepping only (timings mean
+    # nothing at this size: what each row carries does)
+    import json
+
+    from gelparticles import cli
+    from gelparticles.threads import available_cores
+    counts = "1,2" if len(available_cores()) >= 2 else "1"
+    assert cli.main(["bench", "--impact", "--resolution", "4", "--threads", counts, "--repeats", "1", "--json"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    rows = d["impact"]
+    assert [r["threads"] for r in rows] == [int(c) for c in counts.split(",")]
+    for r in rows:
+        assert r["status"] == "completed" and r["steps"] > 100 and r["stepping_s"] <= r["wall_s"]
+        assert r["particle_steps_per_s"] == r["particles"] * r["steps"] / r["stepping_s"]
+    # a count outside 1 to the cores: one line, exit 2
+    assert cli.main(["bench", "--impact", "--threads", "0"]) == 2
+    assert "--threads 0: 0 is not between 1 and the" in capsys.readouterr().err
+

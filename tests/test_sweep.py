@@ -172,10 +172,14 @@ def test_an_interrupted_sweep_keeps_its_rows(tmp_path, signame, status):
     last = rest.strip().splitlines()[-1]
     assert last.startswith(f"interrupted by {signame}: ") and "resumes" in last
     assert (out / "summary.csv").exists()
-    # the run the signal cut short keeps its file, marked interrupted
+    # the run the signal cut short keeps its file, marked interrupted; a signal that lands between
+    # two runs (or while a finished run is written, which it waits for) cuts none, and every file
+    # is then a finished run's
     from gelparticles.io import read_result
-    cut = [read_result(f) for f in out.glob("*.h5") if f.name != "summary.h5"]
-    assert any(rf.status == "interrupted" and signame in rf.status_message for rf in cut)
+    files = [read_result(f) for f in out.glob("*.h5") if f.name != "summary.h5"]
+    assert files and all(rf.status in ("completed", "interrupted") for rf in files)
+    assert all(signame in rf.status_message for rf in files if rf.status == "interrupted")
+    assert sum(rf.status == "completed" for rf in files) >= 1
 
 
 def test_sweep_rows_carry_their_provenance(tmp_path):

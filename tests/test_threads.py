@@ -130,8 +130,8 @@ def test_threads_on_cuda_refused():
 
 def test_auto_threads_follow_the_cores_and_the_size():
     # 'auto': every core, but at most one per PARTICLES_PER_THREAD of the estimated particles
-    assert make_scene(lattice__resolution=6).threads == 1
-    assert make_scene(lattice__resolution=16).threads == min(CORES, 4)
+    assert make_scene(lattice__resolution=3).threads == 1
+    assert make_scene(lattice__resolution=16).threads == min(CORES, 17)
     if hasattr(os, "sched_setaffinity") and CORES >= 2:
         mask = os.sched_getaffinity(0)
         try:
@@ -192,3 +192,40 @@ def test_sweep_jobs_take_the_cores_free_at_their_start():
     assert [len(c) for c in got] == [2, 2]     # the first takes both; the second then finds both free
     assert map_jobs(os.sched_getaffinity, [(0,)] * 2, workers=1) == [os.sched_getaffinity(0)] * 2
     assert share_cores([0, 1, 2, 3], 2, None) == 2 and share_cores([0], 3, None) == 1 and share_cores([0, 1], 1, 2) == 2
+
+
+def test_a_signal_waits_for_the_phase():
+    # SIGTERM (and SIGINT) during a split launch's phase is taken once every thread has finished
+    # it: no hand-over is lost to an exception raised in the middle (gelparticles.signals.deferred)
+    import signal
+    import time
+
+    from gelparticles import signals
+    old = signal.getsignal(signal.SIGTERM)
+    signals.install()
+    try:
+        _signal_during_phase(signals)
+    finally:
+        signal.signal(signal.SIGTERM, old)
+
+
+def _signal_during_phase(signals):
+    import signal
+    import time
+    done = []
+    with LaunchPool(2, cores=[None, None]) as pool:
+        def phase(t):
+            if t == 0:
+                os.kill(os.getpid(), signal.SIGTERM)
+            time.sleep(0.05)
+            done.append(t)
+        with pytest.raises(signals.Terminated):
+            pool.run(phase)
+        assert sorted(done) == [0, 1]
+        pool.run(lambda t: None)      # and the pool still works
+    with pytest.raises(signals.Terminated):
+        with signals.deferred():
+            os.kill(os.getpid(), signal.SIGTERM)
+            time.sleep(0.01)
+            done.append("after the signal")
+    assert done[-1] == "after the signal"
