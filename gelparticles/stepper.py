@@ -108,6 +108,7 @@ class Stepper:
             k_floor = sum(t.nominal_stiffness for t in sim.terms)
         self.adapt_args = [c.w2_el, m.scalar(k_floor / m.particle_mass), m.scalar(run.safety), dt_fixed]
         self.adapt_out = [c.dt_next, c.dt]
+        self.every = run.observe_every
         # the elastic terms' stiffening factor (a device scalar each term keeps; 0 until measured)
         self.stiffening = [t for t in sim.terms if t.elastic and t.s_max is not None]
         s_max = self.stiffening[0].s_max if self.stiffening else wp.zeros(1, dtype=m.scalar, device=m.device)
@@ -133,12 +134,17 @@ class Stepper:
         self._adapt.launch()
         self.forces(0)
 
-    def forces(self, slot: int):
-        """f = the sum of every term's force (the reaction of this step goes to ``slot``)."""
+    def forces(self, slot: int, energy: bool = False):
+        """f = the sum of every term's force (the reaction of this step goes to ``slot``);
+        ``energy``: the step will be sampled, and a term that can (``fuses_energy``) computes its
+        energy in the same pass."""
         sim = self.sim
         sim.state.f.zero_()
         for t in sim.terms:
-            t.apply(sim.model, sim.state, slot)
+            if energy and getattr(t, "fuses_energy", False):
+                t.apply(sim.model, sim.state, slot, energy=True)
+            else:
+                t.apply(sim.model, sim.state, slot)
 
     def step(self, slot: int, step_index: int):
         """Advance one step; the ground force of this step goes to slot ``slot`` of the chunk buffer."""
@@ -154,7 +160,9 @@ class Stepper:
                 self.measured.measure(st.x)
             self.measured.rate(c.w2_el)
         self._kick_drift.launch()
-        self.forces(slot)
+        # the runner samples the observables after the steps that reach a multiple of
+        # run.observe_every: their energy comes with the force
+        self.forces(slot, energy=(step_index + 1) % self.every == 0)
         self._kick.launch()
         self._clock.set_param_at_index(1, slot)
         self._clock.launch()

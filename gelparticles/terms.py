@@ -163,10 +163,31 @@ class NeoHookeanTerm(Term):
     def _stress_args(self, S):
         return [S(self.mu), S(self.lam_p), S(self.a_rest), S(self.c_s), S(self.inv_jm)]
 
-    def apply(self, model, state, slot=0):
+    #: ``apply(..., energy=True)`` computes ``energy`` in the force pass (the pair loop)
+    fuses_energy = True
+
+    def apply(self, model, state, slot=0, energy=False):
+        """Add the force to state.f. ``energy``: with the pair loop, also bring ``energy`` up to date
+        in the same pass over the bonds (a sampled step), so that ``update_energy`` at these
+        positions has nothing left to do."""
+        fused = energy and self.bond_loop == "pairs"
+        self._energy_at = state.x.ptr if fused else None
         if self.split is not None:
-            return self._apply_split(model, state)
+            return self._apply_split(model, state, fused)
         S, n, d = model.scalar, model.count, model.device
+        if fused:
+            self.S.zero_()
+            wp.launch(self.k.nh_shape_pairs, n, device=d,
+                      inputs=[0, state.x, model.X, model.hoffsets, model.hnbrs, model.hw, model.vol], outputs=[self.S])
+            wp.launch(self.k.nh_stress, n, device=d, inputs=[0, self.S, self.S_none, model.Kinv, *self._stress_args(S)],
+                      outputs=[self.F, self.B, self.psi, self.J])
+            if self.overstress is not None:
+                self.overstress.add_stress(model, self)
+            self.energy.zero_()
+            wp.launch(self.k.nh_force_energy_pairs, n, device=d,
+                      inputs=[0, state.x, model.X, model.hoffsets, model.hnbrs, model.hw, model.vol, self.B, self.F,
+                              self.psi, S(self.c_s)], outputs=[state.f, self.energy])
+            return
         if self.bond_loop == "pairs":
             self.S.zero_()
             wp.launch(self.k.nh_shape_pairs, n, device=d,
@@ -222,14 +243,21 @@ class NeoHookeanTerm(Term):
             pair = [x, model.X, model.hoffsets, model.hnbrs, model.hw, model.vol]
             S_out = [self.S] + [self.S_parts[t] for t in range(sp.count - 1)]
             f_out = [f] + [self.f_parts[t] for t in range(sp.count - 1)]
+            e_out = [self.energy] + [self.e_parts[t] for t in range(sp.count - 1)]
+            if what == "force+energy":     # a sampled step: the energy in the force pass
+                force = [[f_out[t].zero_] * (t > 0) + [e_out[t].zero_,
+                          rec(k.nh_force_energy_pairs, t, [*pair, self.B, self.F, self.psi, S(self.c_s)],
+                              [f_out[t], e_out[t]])] for t in T]
+                sums = [whole(k.add_parts_vec3, [self.f_parts], [f]), whole(k.add_parts_scalar, [self.e_parts], [self.energy])]
+            else:
+                force = [[f_out[t].zero_] * (t > 0) + [rec(k.nh_force_pairs, t, [*pair, self.B, S(self.c_s)], [f_out[t]])]
+                         for t in T]
+                sums = [whole(k.add_parts_vec3, [self.f_parts], [f])]
             phases = [
                 [[S_out[t].zero_, rec(k.nh_shape_pairs, t, pair, [S_out[t]])] for t in T],
                 [[rec(k.nh_stress, t, [self.S, self.S_parts, model.Kinv, *self._stress_args(S)],
                       [self.F, self.B, self.psi, self.J])] for t in T],
-                "overstress",
-                [([] if t == 0 else [f_out[t].zero_]) + [rec(k.nh_force_pairs, t, [*pair, self.B, S(self.c_s)], [f_out[t]])]
-                 for t in T],
-                whole(k.add_parts_vec3, [self.f_parts], [f])]
+                "overstress", force, *sums]
         else:
             phases = [
                 [[rec(k.nh_deformation, t, [x, model.X, model.offsets, model.nbrs, model.wvol, model.Kinv,
@@ -251,13 +279,16 @@ class NeoHookeanTerm(Term):
             else:
                 self.split.pool.run(lambda t, calls=phase: [c() for c in calls[t]])
 
-    def _apply_split(self, model, state):
+    def _apply_split(self, model, state, energy=False):
         """``apply`` with every launch split over the pool's threads (the phases of
         gelparticles.threads: a kernel that reads another range's output starts in the next one)."""
-        self._run_split(model, self._split_phases(model, state, "force"))
+        self._run_split(model, self._split_phases(model, state, "force+energy" if energy else "force"))
 
     def update_energy(self, model, state):
-        """energy = V psi + E_s per particle [J] at the current F (the observables call this)."""
+        """energy = V psi + E_s per particle [J] at the current F (the observables call this);
+        nothing to do where the last force pass computed it at these positions."""
+        if getattr(self, "_energy_at", None) == state.x.ptr:
+            return
         if self.split is not None:
             self._run_split(model, self._split_phases(model, state, "energy"))
             return

@@ -29,7 +29,8 @@ Two bond loops compute the same sums. *gather* (nh_deformation, nh_force): each 
 all its neighbours, so every bond is visited from both ends, with no atomics. *pairs*
 (nh_shape_pairs, nh_stress, nh_force_pairs): each unordered bond is visited once, from its lower
 index, and its contribution is scattered to both ends with atomic adds, half the bond work. The
-energy (nh_energy) is computed only when the observables are sampled.
+energy (nh_energy) is computed only when the observables are sampled; on a sampled step the pair
+loop computes it in the force pass (nh_force_energy_pairs), the same sums in one pass over the bonds.
 """
 import math
 
@@ -182,6 +183,38 @@ def make(scalar, vec3, mat33):
         wp.atomic_add(f, i, vi * acc)
 
     @wp.kernel(module="unique")
+    def nh_force_energy_pairs(first: wp.int32, x: wp.array(dtype=vec3), X: wp.array(dtype=vec3),
+                              hoffsets: wp.array(dtype=wp.int32), hnbrs: wp.array(dtype=wp.int32),
+                              hw: wp.array(dtype=scalar), vol: wp.array(dtype=scalar), B: wp.array(dtype=mat33),
+                              F: wp.array(dtype=mat33), psi: wp.array(dtype=scalar), c_s: scalar,
+                              f: wp.array(dtype=vec3), energy: wp.array(dtype=scalar)):
+        """nh_force_pairs and nh_energy_pairs in one pass over the bonds (a sampled step: the
+        energy is then read at the positions of the force): the same sums in the same order, so f
+        and energy are theirs bit for bit. energy must be zero before the launch."""
+        i = wp.tid() + first
+        xi_ = x[i]
+        Xi = X[i]
+        Bi = B[i]
+        Fi = F[i]
+        vi = vol[i]
+        acc = vec3()
+        es = scalar(0.0)
+        for k in range(hoffsets[i], hoffsets[i + 1]):
+            j = hnbrs[k]
+            xi = X[j] - Xi
+            eta = x[j] - xi_
+            g = (hw[k] * vol[j]) * ((Bi + B[j]) * xi + c_s * eta)
+            acc += g
+            wp.atomic_sub(f, j, vi * g)
+            zi = eta - Fi * xi
+            zj = eta - F[j] * xi
+            w = hw[k]
+            es += w * vol[j] * wp.dot(zi, zi)
+            wp.atomic_add(energy, j, (quarter * c_s * vol[j]) * w * vi * wp.dot(zj, zj))
+        wp.atomic_add(f, i, vi * acc)
+        wp.atomic_add(energy, i, vi * psi[i] + quarter * c_s * vi * es)
+
+    @wp.kernel(module="unique")
     def nh_energy(first: wp.int32, x: wp.array(dtype=vec3), X: wp.array(dtype=vec3), offsets: wp.array(dtype=wp.int32),
                   nbrs: wp.array(dtype=wp.int32), wvol: wp.array(dtype=scalar), vol: wp.array(dtype=scalar),
                   F: wp.array(dtype=mat33), psi: wp.array(dtype=scalar), c_s: scalar,
@@ -271,5 +304,5 @@ def make(scalar, vec3, mat33):
 
     return {"nh_deformation": nh_deformation, "nh_force": nh_force, "nh_shape_pairs": nh_shape_pairs,
             "nh_stress": nh_stress, "nh_force_pairs": nh_force_pairs, "nh_energy": nh_energy,
-            "nh_energy_pairs": nh_energy_pairs,
+            "nh_energy_pairs": nh_energy_pairs, "nh_force_energy_pairs": nh_force_energy_pairs,
             "stiffening": stiffening}

@@ -229,3 +229,20 @@ def _signal_during_phase(signals):
             time.sleep(0.01)
             done.append("after the signal")
     assert done[-1] == "after the signal"
+
+
+@pytest.mark.parametrize("threads", [1, 2])
+def test_energy_in_the_force_pass_is_the_energy_pass(monkeypatch, threads):
+    # on a sampled step the pair loop computes the energy in the force pass
+    # (nh_force_energy_pairs): the same sums in the same order as the separate energy pass, so the
+    # record is the same bit for bit, F(t) and energies alike
+    if threads > CORES:
+        pytest.skip("needs two cores")
+    from gelparticles.terms import NeoHookeanTerm
+    scene = make_scene(lattice__resolution=6, impact__velocity_ratio=1.2, run__threads=threads)
+    a = simulate(scene)
+    monkeypatch.setattr(NeoHookeanTerm, "fuses_energy", False)
+    b = simulate(scene)
+    assert np.array_equal(a.force, b.force) and np.array_equal(a.t, b.t)
+    assert all(np.array_equal(a.energies[k], b.energies[k]) for k in a.energies)
+    assert a.summary()["energy_error"] == b.summary()["energy_error"]
