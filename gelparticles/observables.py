@@ -76,11 +76,22 @@ class Observables:
         m = self.model
         for t in self.terms:
             t.update_energy(m, state)
-        wp.launch(self.k.observe_kinematics, m.count, device=m.device, inputs=[state.x, state.v, m.mass, int(row)],
-                  outputs=[self.obs])
-        for j, c in enumerate(self.columns):
-            kern = self.k.observe_sum if c.reduce == "sum" else self.k.observe_min
-            wp.launch(kern, m.count, device=m.device, inputs=[c.array, int(row), self._first + j], outputs=[self.obs])
+        # the launches recorded once a state and replayed with the row set (no argument packing)
+        cmds = self.__dict__.setdefault("_cmds", {})
+        launches = cmds.get(state.x.ptr)
+        if launches is None:
+            launches = [wp.launch(self.k.observe_kinematics, m.count, device=m.device,
+                                  inputs=[state.x, state.v, m.mass, int(row)], outputs=[self.obs], record_cmd=True)]
+            for j, c in enumerate(self.columns):
+                kern = self.k.observe_sum if c.reduce == "sum" else self.k.observe_min
+                launches.append(wp.launch(kern, m.count, device=m.device, inputs=[c.array, int(row), self._first + j],
+                                          outputs=[self.obs], record_cmd=True))
+            cmds[state.x.ptr] = launches
+        launches[0].set_param_at_index(3, int(row))
+        launches[0].launch()
+        for cmd in launches[1:]:
+            cmd.set_param_at_index(1, int(row))
+            cmd.launch()
 
     @staticmethod
     def total_energy(rows: np.ndarray, names: list[str], energy_columns: list[str]) -> np.ndarray:

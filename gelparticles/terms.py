@@ -526,9 +526,16 @@ class GroundConstraintTerm(GroundContactTerm):
         self.v_kick = wp.zeros(model.count, dtype=model.scalar, device=model.device)
 
     def apply(self, model, state, slot=0):
-        wp.launch(self.k.ground_constraint, model.count, device=model.device,
-                  inputs=[state.x, state.v, model.mass, model.scalar(self.z0), self.control.dt, int(slot)],
-                  outputs=[state.f, self.fn, self.energy, self.v_kick, self.ground_force])
+        # recorded once a state and replayed with this step's slot (no argument packing a step)
+        cmds = self.__dict__.setdefault("_cmds", {})
+        cmd = cmds.get(state.x.ptr)
+        if cmd is None:
+            cmd = cmds[state.x.ptr] = wp.launch(
+                self.k.ground_constraint, model.count, device=model.device,
+                inputs=[state.x, state.v, model.mass, model.scalar(self.z0), self.control.dt, int(slot)],
+                outputs=[state.f, self.fn, self.energy, self.v_kick, self.ground_force], record_cmd=True)
+        cmd.set_param_at_index(5, int(slot))
+        cmd.launch()
 
 
 class FrictionTerm(Term):

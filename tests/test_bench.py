@@ -23,12 +23,21 @@ def test_profile_accounts_for_the_step():
 def test_bench_vs_lammps_runs_or_says_why(capsys):
     # the comparison is optional: without LAMMPS (PyPI `lammps` with PERI) it is skipped with the
     # reason, never a traceback (it once failed on a moved import)
+    # where LAMMPS is installed (the extra 'lammps': .ci/run installs it in a step of its own), the
+    # comparison must give a row a case, each with its speed ratio
     import json
 
     from gelparticles import cli
+    from gelparticles.lammps_bench import lammps_available
     assert cli.main(["bench", "--particles", "500", "--repeats", "1", "--vs-lammps", "--json"]) == 0
     d = json.loads(capsys.readouterr().out)
-    assert "skipped" in d["lammps"] or all("resolution" in r for r in d["lammps"].get("rows", []))
+    if lammps_available() is not None:
+        assert "skipped" in d["lammps"]
+        return
+    rows = d["lammps"]["cases"]
+    assert len(rows) == len(d["cases"]) and all("error" not in r for r in rows), rows
+    assert all(r["speed_ratio_gelparticles_over_lammps"] > 0 and r["particles"] == c["particles"]
+               for r, c in zip(rows, d["cases"]))
 
 
 def test_bench_impact_times_what_users_run(capsys):
