@@ -110,6 +110,15 @@ def axes_scale(res, units: str = "nd"):
     return 1.0, 1.0, T_ND + " (from first contact)", F_ND
 
 
+def window_full(res, s):
+    """(len(s),) bool: where the smoothed curve of ``res`` is drawn (on the grid s of
+    ``res.smoothed_nd()``): from first contact (s = 0) on, and only where its centred window
+    (width smoothing_nd) lies inside the record, from half a window after the record's first step
+    to half a window before its last."""
+    half = 0.5 * res.scene.smoothing_nd
+    return (s >= max(0.0, res.s[0] + half)) & (s <= res.s[-1] - half)
+
+
 def plot_result(res, path=None, ax=None, units: str = "nd"):
     """F(t) of a run (raw and smoothed) with the Hertz and affine predictions, in ``units``."""
     own = ax is None
@@ -119,10 +128,10 @@ def plot_result(res, path=None, ax=None, units: str = "nd"):
     w = res.scene.smoothing_nd
     kt, kf, xl, yl = axes_scale(res, units)
     ax.plot(kt * res.s, kf * res.force_nd, lw=0.6, color="0.6", label="simulation, raw")
-    # the smoothed record (the peak rule's curve) drawn from first contact, s = 0: before it there
-    # is no record, and a moving average drawn there would look like data
+    # the smoothed record (the peak rule's curve) drawn from first contact where its window is full
+    # (window_full): nearer the record's ends the moving average counts samples outside it as zeros
     s, f = res.smoothed_nd()
-    on = s >= 0.0
+    on = window_full(res, s)
     ax.plot(kt * s[on], kf * f[on], lw=2, color="C0", label=rf"simulation, smoothed ({w:.2g} $\tau_c$)")
     h = hertz_impact(v)
     a = affine_impact(v)
@@ -246,7 +255,7 @@ def plot_compare(a, b, path):
         s0 = res.touch_time_nd
         ax.plot(res.s - s0, res.force_nd, lw=0.5, color=c, alpha=0.4, label=f"{name}, raw")
         s, f = res.smoothed_nd()
-        on = s >= 0.0
+        on = window_full(res, s)
         d = res.summary()
         n = d["n_peaks"]
         count = f"{n} peak{'s' if n != 1 else ''}" if n is not None else f"no verdict: {res.stop_reason()}"

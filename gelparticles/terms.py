@@ -175,19 +175,6 @@ class NeoHookeanTerm(Term):
         if self.split is not None:
             return self._apply_split(model, state, fused)
         S, n, d = model.scalar, model.count, model.device
-        if fused:
-            self.S.zero_()
-            wp.launch(self.k.nh_shape_pairs, n, device=d,
-                      inputs=[0, state.x, model.X, model.hoffsets, model.hnbrs, model.hw, model.vol], outputs=[self.S])
-            wp.launch(self.k.nh_stress, n, device=d, inputs=[0, self.S, self.S_none, model.Kinv, *self._stress_args(S)],
-                      outputs=[self.F, self.B, self.psi, self.J])
-            if self.overstress is not None:
-                self.overstress.add_stress(model, self)
-            self.energy.zero_()
-            wp.launch(self.k.nh_force_energy_pairs, n, device=d,
-                      inputs=[0, state.x, model.X, model.hoffsets, model.hnbrs, model.hw, model.vol, self.B, self.F,
-                              self.psi, S(self.c_s)], outputs=[state.f, self.energy])
-            return
         if self.bond_loop == "pairs":
             self.S.zero_()
             wp.launch(self.k.nh_shape_pairs, n, device=d,
@@ -196,9 +183,13 @@ class NeoHookeanTerm(Term):
                       outputs=[self.F, self.B, self.psi, self.J])
             if self.overstress is not None:
                 self.overstress.add_stress(model, self)
-            wp.launch(self.k.nh_force_pairs, n, device=d,
-                      inputs=[0, state.x, model.X, model.hoffsets, model.hnbrs, model.hw, model.vol, self.B,
-                              S(self.c_s)], outputs=[state.f])
+            pair = [0, state.x, model.X, model.hoffsets, model.hnbrs, model.hw, model.vol, self.B]
+            if fused:
+                self.energy.zero_()
+                wp.launch(self.k.nh_force_energy_pairs, n, device=d, inputs=[*pair, self.F, self.psi, S(self.c_s)],
+                          outputs=[state.f, self.energy])
+            else:
+                wp.launch(self.k.nh_force_pairs, n, device=d, inputs=[*pair, S(self.c_s)], outputs=[state.f])
         else:
             wp.launch(self.k.nh_deformation, n, device=d,
                       inputs=[0, state.x, model.X, model.offsets, model.nbrs, model.wvol, model.Kinv,
@@ -235,7 +226,7 @@ class NeoHookeanTerm(Term):
                 args = [x, model.X, model.hoffsets, model.hnbrs, model.hw, model.vol, self.F, self.psi, S(self.c_s)]
                 outs = [self.energy] + [self.e_parts[t] for t in range(sp.count - 1)]
                 phases = [[[outs[t].zero_, rec(k.nh_energy_pairs, t, args, [outs[t]])] for t in T],
-                      whole(k.add_parts_scalar, [self.e_parts], [self.energy])]
+                      whole(k.add_parts, [self.e_parts], [self.energy])]
             else:
                 args = [x, model.X, model.offsets, model.nbrs, model.wvol, model.vol, self.F, self.psi, S(self.c_s)]
                 phases = [[[rec(k.nh_energy, t, args, [self.energy])] for t in T]]
@@ -248,11 +239,11 @@ class NeoHookeanTerm(Term):
                 force = [[f_out[t].zero_] * (t > 0) + [e_out[t].zero_,
                           rec(k.nh_force_energy_pairs, t, [*pair, self.B, self.F, self.psi, S(self.c_s)],
                               [f_out[t], e_out[t]])] for t in T]
-                sums = [whole(k.add_parts_vec3, [self.f_parts], [f]), whole(k.add_parts_scalar, [self.e_parts], [self.energy])]
+                sums = [whole(k.add_parts, [self.f_parts], [f]), whole(k.add_parts, [self.e_parts], [self.energy])]
             else:
                 force = [[f_out[t].zero_] * (t > 0) + [rec(k.nh_force_pairs, t, [*pair, self.B, S(self.c_s)], [f_out[t]])]
                          for t in T]
-                sums = [whole(k.add_parts_vec3, [self.f_parts], [f])]
+                sums = [whole(k.add_parts, [self.f_parts], [f])]
             phases = [
                 [[S_out[t].zero_, rec(k.nh_shape_pairs, t, pair, [S_out[t]])] for t in T],
                 [[rec(k.nh_stress, t, [self.S, self.S_parts, model.Kinv, *self._stress_args(S)],

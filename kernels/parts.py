@@ -10,22 +10,16 @@ shape sums itself),
 always in that order, so a given thread count gives the same sums bit for bit. ``max_parts``
 does the same for a largest value (exact in any order).
 """
+from typing import Any
+
 import warp as wp
 
 
 def make(scalar, vec3, mat33):
     @wp.kernel(module="unique")
-    def add_parts_vec3(first: wp.int32, parts: wp.array2d(dtype=vec3), out: wp.array(dtype=vec3)):
-        """out[i] += parts[0, i] + parts[1, i] + ... in that order (the unit of out: a force [N])."""
-        i = wp.tid() + first
-        acc = out[i]
-        for t in range(parts.shape[0]):
-            acc = acc + parts[t, i]
-        out[i] = acc
-
-    @wp.kernel(module="unique")
-    def add_parts_scalar(first: wp.int32, parts: wp.array2d(dtype=scalar), out: wp.array(dtype=scalar)):
-        """out[i] += parts[0, i] + parts[1, i] + ... in that order (the unit of out: an energy [J])."""
+    def add_parts(first: wp.int32, parts: wp.array2d(dtype=Any), out: wp.array(dtype=Any)):
+        """out[i] += parts[0, i] + parts[1, i] + ... in that order (the unit of out: a force [N]
+        or an energy [J]; generic over the array's type)."""
         i = wp.tid() + first
         acc = out[i]
         for t in range(parts.shape[0]):
@@ -41,4 +35,4 @@ def make(scalar, vec3, mat33):
             m = wp.max(m, parts[t, b])
         out[b] = m
 
-    return {"add_parts_vec3": add_parts_vec3, "add_parts_scalar": add_parts_scalar, "max_parts": max_parts}
+    return {"add_parts": add_parts, "max_parts": max_parts}

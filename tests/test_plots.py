@@ -60,7 +60,10 @@ def test_result_plot(runs, tmp_path):
     ax = panels(fig)[0]
     assert "$" in ax.get_xlabel() and "$" in ax.get_ylabel()
     smoothed = [ln for ln in ax.get_lines() if "smoothed" in ln.get_label()][0]
-    assert smoothed.get_xdata().min() >= 0.0          # from first contact, never before it
+    # from first contact, never before it, and only where the moving average's window is full
+    half = 0.5 * a.scene.smoothing_nd
+    x = smoothed.get_xdata()
+    assert x.min() >= max(0.0, a.s[0] + half) and x.max() <= a.s[-1] - half
 
 
 @pytest.mark.parametrize("units", ["nd", "si"])
