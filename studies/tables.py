@@ -903,6 +903,18 @@ def profile():
                             "other pieces would have evicted, so the shares are upper bounds" if total > 1 else "") + ".")
 
 
+def bench_impact():
+    """Whole default impacts on one and two threads (gelparticles bench --impact --json)."""
+    d = load("bench_impact.json")
+    if not d:
+        return
+    print("| resolution | particles | bonds | steps | threads | stepping: particle-steps/s | build [s] | whole run [s] |")
+    print("|---|---|---|---|---|---|---|---|")
+    for r in d["impact"]:
+        print(f"| {r['resolution']} | {r['particles']} | {r['bonds']} | {r['steps']} | {r['threads']} | "
+              f"{r['particle_steps_per_s']:.3g} | {r['build_s']:.2f} | {r['wall_s']:.2f} |")
+
+
 def threads():
     """Whole runs on one thread and on two (studies/threads_study.py)."""
     d = load("threads.json")
@@ -955,7 +967,7 @@ if __name__ == "__main__":
                       ("pancake_v3", pancake_v3), ("shipped", shipped), ("maps", maps),
                       ("physics_facts", physics_facts), ("step_cost", step_cost),
                       ("physics_ranges", physics_ranges), ("estimator_benchmark", estimator_benchmark),
-                      ("graph_chunks", graph_chunks), ("seed_spread", seed_spread), ("threads", threads), ("profile", profile),
+                      ("graph_chunks", graph_chunks), ("seed_spread", seed_spread), ("threads", threads), ("profile", profile), ("bench_impact", bench_impact),
                       ("ab_vs_main", lambda: (ab_vs_main(), print(), ab_vs_main("ab_vs_main.json"))),
                       ("critical_ladder", lambda: (critical_ladder(), print(), critical_ladder("critical_ladder_late_hill.json"),
                                                    print(), critical_ladder("critical_ladder_late_hill_replicas2.json")))):
