@@ -25,7 +25,10 @@ CLASS_STYLE = {"single": ("o", "C0"), "shoulder": ("s", "C2"), "double": ("^", "
 MODEL_STYLE = {
     "hertz": {"label": "Hertz (Eq. 1 at Eq. 3)", "color": "k", "ls": ":", "lw": 1.5},
     "hertz_printed": {"label": "Hertz, Eq. (4) as printed", "color": "0.55", "ls": "-.", "lw": 1.2},
-    "affine": {"label": "affine model (Eqs. 6-12)", "color": "k", "ls": "--", "lw": 1.5},
+    # the affine F = (4 pi/3) Fc alpha'' jumps to (4 pi/3)(3/26) alpha'(0)^2 at contact and back
+    # from it at separation (gelparticles.reduced.affine): its curve starts and ends above 0
+    "affine": {"label": "affine model (Eqs. 6-12; F jumps at contact and take-off)", "color": "k", "ls": "--",
+               "lw": 1.5},
     "raw": {"label": "simulation, raw", "color": "0.6", "ls": "-", "lw": 0.6},
     "smoothed": {"label": "simulation, smoothed", "color": "C0", "ls": "-", "lw": 2.0},
 }

@@ -127,3 +127,17 @@ def test_affine_peak_force_grows_faster_than_hertz_at_high_speed():
     # paper Fig. 3: above V/Vc ~ 1 the affine F_m exceeds the (printed) Hertz curve
     for v in (1.5, 3.0):
         assert affine_impact(v).peak_force_nd > hertz_peak_force_printed(v)
+
+
+def test_affine_force_jumps_at_contact_and_take_off():
+    # F = (4 pi/3) Fc alpha'' and, at alpha = 1, alpha'' = -f alpha'^2 with f = -3/26 (Eq. 10),
+    # alpha'(0)^2 = (10/13) (V/Vc)^2 (Eq. 11): F(0) = (4 pi/3)(3/26)(10/13)(V/Vc)^2 = 0.372 (V/Vc)^2
+    # Fc, and by time reversal the same at separation (what the plots' legend says of its curve)
+    import math
+
+    from gelparticles.reduced import affine_impact
+    for v in (0.5, 0.877, 1.5):
+        a = affine_impact(v)
+        jump = 4 * math.pi / 3 * 3 / 26 * 10 / 13 * v ** 2
+        assert a.force_nd[0] == pytest.approx(jump, rel=1e-6)
+        assert a.force_nd[-1] == pytest.approx(jump, rel=1e-3)
