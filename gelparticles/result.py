@@ -320,7 +320,7 @@ class Result:
 
     @property
     def provenance(self) -> dict:
-        """What made this result (gelparticles.provenance): version, commit, points, seed."""
+        """What made this result (gelparticles.provenance): version, commit, points, seed, threads."""
         return {k[len("provenance_"):]: v for k, v in self.params.items() if k.startswith("provenance_")}
 
     @property
