@@ -915,6 +915,21 @@ def bench_impact():
               f"{r['particle_steps_per_s']:.3g} | {r['build_s']:.2f} | {r['wall_s']:.2f} |")
 
 
+def dask_sweep():
+    """The same sweep locally and on a local Dask cluster (studies/dask_sweep.py)."""
+    d = load("dask_sweep.json")
+    if not d:
+        return
+    print(f"Resolution {d['resolution']}, V/Vc {', '.join(f'{v:g}' for v in d['velocities'])}, {d['cores']} cores:\n")
+    print("| layout | Dask worker processes | run.threads | wall [s] | against local | largest F_m change |")
+    print("|---|---|---|---|---|---|")
+    names = {"local": "local processes (`--workers` = the cores)", "dask_2x1_threads1": "Dask, one process a core",
+             "dask_1x1_auto": "Dask, one process", "dask_2x1_auto": "Dask, one process a core"}
+    for r in d["layouts"]:
+        print(f"| {names.get(r['layout'], r['layout'])} | {r['dask_workers'] or '-'} | {r['run_threads']} | "
+              f"{r['wall_s']:.1f} | {r['wall_ratio_to_local']:.2f}x | {r['largest_peak_force_change_to_local']:.1e} |")
+
+
 def threads():
     """Whole runs on one thread and on two (studies/threads_study.py)."""
     d = load("threads.json")
@@ -967,7 +982,7 @@ if __name__ == "__main__":
                       ("pancake_v3", pancake_v3), ("shipped", shipped), ("maps", maps),
                       ("physics_facts", physics_facts), ("step_cost", step_cost),
                       ("physics_ranges", physics_ranges), ("estimator_benchmark", estimator_benchmark),
-                      ("graph_chunks", graph_chunks), ("seed_spread", seed_spread), ("threads", threads), ("profile", profile), ("bench_impact", bench_impact),
+                      ("graph_chunks", graph_chunks), ("seed_spread", seed_spread), ("threads", threads), ("profile", profile), ("bench_impact", bench_impact), ("dask_sweep", dask_sweep),
                       ("ab_vs_main", lambda: (ab_vs_main(), print(), ab_vs_main("ab_vs_main.json"))),
                       ("critical_ladder", lambda: (critical_ladder(), print(), critical_ladder("critical_ladder_late_hill.json"),
                                                    print(), critical_ladder("critical_ladder_late_hill_replicas2.json")))):
