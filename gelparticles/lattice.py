@@ -253,6 +253,20 @@ def weights_cache_dir():
     return d
 
 
+def save_to_cache(path, write):
+    """``write(tmp)`` to a temporary file beside ``path``, then moved onto it in one step (no reader
+    sees a partial file); nothing where ``path`` is None or the folder refuses (the cache is then
+    just not kept). ``tmp`` keeps ``path``'s suffix."""
+    if path is None:
+        return
+    tmp = path.with_name(f".{path.stem}.{os.getpid()}.tmp{path.suffix}")
+    try:
+        write(tmp)
+        os.replace(tmp, path)
+    except OSError:
+        pass
+
+
 def _cached_patch_weights(X, V, pairs, interior):
     """patch_weights, cached on disk under a hash of the exact inputs (points, volumes, pairs,
     interior mask and the algorithm's version): a sweep or a second run of one scene pays for the
@@ -271,13 +285,7 @@ def _cached_patch_weights(X, V, pairs, interior):
         except (OSError, ValueError, KeyError):
             pass
     w, r0, r1 = patch_weights(X, V, pairs, interior)
-    if path is not None:
-        tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp.npz")
-        try:
-            np.savez(tmp, w=w, r0=r0, r1=r1)
-            os.replace(tmp, path)
-        except OSError:
-            pass
+    save_to_cache(path, lambda tmp: np.savez(tmp, w=w, r0=r0, r1=r1))
     return w, r0, r1
 
 

@@ -63,6 +63,7 @@ class Observables:
         self.obs = wp.zeros((rows, len(names)), dtype=wp.float64, device=model.device)
         self.obs_init = wp.array(init, dtype=wp.float64, device=model.device)
         self._first = len(KINEMATIC_COLUMNS)
+        self._cmds = {}      # the recorded launches of each state (record)
 
     def index(self, name: str) -> int:
         return self.names.index(name)
@@ -77,8 +78,7 @@ class Observables:
         for t in self.terms:
             t.update_energy(m, state)
         # the launches recorded once a state and replayed with the row set (no argument packing)
-        cmds = self.__dict__.setdefault("_cmds", {})
-        launches = cmds.get(state.x.ptr)
+        launches = self._cmds.get(state.x.ptr)
         if launches is None:
             launches = [wp.launch(self.k.observe_kinematics, m.count, device=m.device,
                                   inputs=[state.x, state.v, m.mass, int(row)], outputs=[self.obs], record_cmd=True)]
@@ -86,7 +86,7 @@ class Observables:
                 kern = self.k.observe_sum if c.reduce == "sum" else self.k.observe_min
                 launches.append(wp.launch(kern, m.count, device=m.device, inputs=[c.array, int(row), self._first + j],
                                           outputs=[self.obs], record_cmd=True))
-            cmds[state.x.ptr] = launches
+            self._cmds[state.x.ptr] = launches
         launches[0].set_param_at_index(3, int(row))
         launches[0].launch()
         for cmd in launches[1:]:

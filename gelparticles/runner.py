@@ -77,10 +77,6 @@ def _guard(obs: np.ndarray, rec: RawRecord, e0: float, h: float, tol: float, t_n
     return None
 
 
-#: SIGINT and SIGTERM taken at the end of a block (a chunk: the record then matches the state)
-_signals_held = signals.deferred
-
-
 def capture_chunks() -> bool:
     """Whether the runner replays a captured graph for each chunk: on unless GELPARTICLES_NO_GRAPH
     is set (warp captures CPU and CUDA launches alike)."""
@@ -125,7 +121,7 @@ def run_loop(sim: Simulation, record: RawRecord, progress=None, until: str = "re
     # graph does not capture; a signal is then taken at the end of the chunk, once every thread is idle)
     replay = (capture_chunks() and sim.pool is None and CHUNK % every == 0
               and (sim.frames is None or CHUNK % run.save_every == 0))
-    hold = _signals_held if sim.pool is not None else contextlib.nullcontext
+    hold = signals.deferred if sim.pool is not None else contextlib.nullcontext
     graph = None
 
     def sample(s_i, row, frame):
@@ -173,7 +169,7 @@ def run_loop(sim: Simulation, record: RawRecord, progress=None, until: str = "re
             if replay and step > 0:
                 # a signal during the replay is taken once the chunk's bookkeeping is done, so the
                 # record matches the state the replay left
-                with _signals_held():
+                with signals.deferred():
                     wp.capture_launch(graph)
                     for slot in range(CHUNK):
                         s_i = step + slot + 1

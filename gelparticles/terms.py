@@ -34,7 +34,6 @@ from __future__ import annotations
 import hashlib
 import json
 import math
-import os
 from dataclasses import dataclass
 
 import numpy as np
@@ -144,6 +143,8 @@ class NeoHookeanTerm(Term):
         # a term whose stress joins this one's force pass (PronyTerm), called between the stress
         # and the force kernels
         self.overstress = None
+        # the positions (state.x's pointer) at which the last force pass computed ``energy`` too
+        self._energy_at = None
         # run.threads > 1: the particle ranges of each thread and, for the pair loop's scatter,
         # the private buffers (count - 1, N) of threads 1.. (gelparticles.threads)
         self.split = None
@@ -206,7 +207,7 @@ class NeoHookeanTerm(Term):
         return wp.launch(kernel, size, device=device, inputs=[first, *inputs], outputs=outputs, record_cmd=True).launch
 
     def _split_phases(self, model, state, what: str):
-        """The recorded phases of ``what`` ("force" or "energy") for this state: a list of phases,
+        """The recorded phases of ``what`` ("force", "force+energy" or "energy") for this state: a list of phases,
         each a list per thread of calls (gelparticles.threads: a phase starts once the one before it
         has finished on every thread). Kept per state (the run's and the step bound's scratch)."""
         key = (what, state.x.ptr, state.f.ptr)
@@ -278,7 +279,7 @@ class NeoHookeanTerm(Term):
     def update_energy(self, model, state):
         """energy = V psi + E_s per particle [J] at the current F (the observables call this);
         nothing to do where the last force pass computed it at these positions."""
-        if getattr(self, "_energy_at", None) == state.x.ptr:
+        if self._energy_at == state.x.ptr:
             return
         if self.split is not None:
             self._run_split(model, self._split_phases(model, state, "energy"))
@@ -512,16 +513,16 @@ class GroundConstraintTerm(GroundContactTerm):
     def __init__(self, model, control: StepControl, chunk: int):
         super().__init__(model, control, 0.0, 0.5, chunk, 0.0)
         self.z0 = 0.5 * model.spacing
+        self._cmds = {}      # the recorded launch of each state (apply)
         # (N,) [m/s]: the normal velocity after this step's closing half kick, from which the next
         # step's opening half kick's work is accounted (with the step it takes)
         self.v_kick = wp.zeros(model.count, dtype=model.scalar, device=model.device)
 
     def apply(self, model, state, slot=0):
         # recorded once a state and replayed with this step's slot (no argument packing a step)
-        cmds = self.__dict__.setdefault("_cmds", {})
-        cmd = cmds.get(state.x.ptr)
+        cmd = self._cmds.get(state.x.ptr)
         if cmd is None:
-            cmd = cmds[state.x.ptr] = wp.launch(
+            cmd = self._cmds[state.x.ptr] = wp.launch(
                 self.k.ground_constraint, model.count, device=model.device,
                 inputs=[state.x, state.v, model.mass, model.scalar(self.z0), self.control.dt, int(slot)],
                 outputs=[state.f, self.fn, self.energy, self.v_kick, self.ground_force], record_cmd=True)
@@ -624,9 +625,8 @@ def stable_frequency_sq(model, elastic_terms, iterations: int = 60, seed: int = 
                         positions=None) -> float:
     """``_stable_frequency_sq``; at the reference state (``positions`` None) the value is cached on
     disk beside the patch weights (gelparticles.lattice.weights_cache_dir), under a hash of all it
-    depends on (``_spectrum_key``): the same value, bit for bit, without the Lanczos solve (86 % of
-    a build at resolution 16)."""
-    from .lattice import weights_cache_dir
+    depends on (``_spectrum_key``): the same value, bit for bit, without the Lanczos solve."""
+    from .lattice import save_to_cache, weights_cache_dir
     d = weights_cache_dir() if positions is None else None
     path = d / f"spectrum-{_spectrum_key(model, elastic_terms, iterations, seed, free)}.json" if d else None
     if path is not None and path.exists():
@@ -635,13 +635,7 @@ def stable_frequency_sq(model, elastic_terms, iterations: int = 60, seed: int = 
         except (OSError, ValueError, KeyError, TypeError):
             pass
     lam = _stable_frequency_sq(model, elastic_terms, iterations, seed, free, positions)
-    if path is not None:
-        tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-        try:
-            tmp.write_text(json.dumps({"lam": lam}))
-            os.replace(tmp, path)
-        except OSError:
-            pass
+    save_to_cache(path, lambda tmp: tmp.write_text(json.dumps({"lam": lam})))
     return lam
 
 
