@@ -30,7 +30,7 @@ from . import signals
 
 _SIGNALS = {signal.SIGINT, signal.SIGTERM}
 #: run.threads = "auto" gives a thread at least this many particles of the estimated count: a
-#: phase's hand-over (about 15 us) and the launches made once a thread must not outweigh the split
+#: phase's hand-over and the launches made once a thread must not outweigh the split
 #: (docs/data/threads.json: a whole run on two threads takes less wall time than on one from the
 #: smallest ball measured, resolution 4 with 268 particles, up)
 PARTICLES_PER_THREAD = 125
