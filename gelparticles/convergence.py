@@ -78,7 +78,7 @@ def convergence_study(scene_text: str, resolutions, horizons=(None,), materials=
         rows.append({**st, "particles": d["particles"], "bonds": d["bonds"], "steps": d["steps"],
                      "wall_time_s": d["wall_time_s"], "status": d["status"],
                      "peak_force_nd": d["peak_force_nd"], "contact_time_nd": d["contact_time_nd"],
-                     "n_peaks": d["n_peaks"],
+                     "n_peaks": d["n_peaks"], "reliability": d.get("reliability"),
                      "peak_force_error": abs(d["peak_force_nd"] - fm_ref) / fm_ref,
                      "contact_time_error": abs(d["contact_time_nd"] - tc_ref) / tc_ref,
                      "force_l2_error": analysis.relative_l2(ref["s"], ref["f"], o["s"], o["f"]),
@@ -138,7 +138,9 @@ def plot_work_precision(study: dict, path: str):
         ax.set_ylabel(key.replace("_", " ") + " (relative)")
         ax.grid(True, which="both", alpha=0.3)
     axes[0].legend(fontsize=7)
-    fig.suptitle(f"{study['scene']}: V/Vc = {study['velocity_nd']:.3g}, reference resolution "
-                 f"{ref['resolution']} (numbers: resolution)", fontsize=9)
-    from .plotting import save_figure
+    from .plotting import runs_tag, save_figure
+    fig.suptitle(f"{study['scene']}: V/Vc = {study['velocity_nd']:.3g}, errors against the finest run, resolution "
+                 f"{ref['resolution']} (numbers: resolution)\nruns: "
+                 + runs_tag([r["resolution"] for r in study["rows"]], [r.get("reliability") for r in study["rows"]],
+                            [study["velocity_nd"]]), fontsize=9)
     save_figure(fig, path, dpi=120)

@@ -17,9 +17,8 @@ import numpy as np
 
 from . import sweep
 from .paper import EXPERIMENT_CROSSOVER_ND, FIG2_SCENES
-from .plotting import (E_ND, F_ND, FM_ND, T_ND, V_ND, axes_scale, model_line, outside_legend, plt, save_figure,
-                       side_view, validity_tag,
-                       snapshot_frames)
+from .plotting import (E_ND, F_ND, FM_ND, T_ND, V_ND, axes_scale, model_line, outside_legend, plt, runs_tag,
+                       save_figure, side_view, snapshot_frames, window_full)
 from .reduced import affine_impact, critical_state, hertz_impact, hertz_peak_force_printed
 from .result import Result
 from .scene import Scene
@@ -59,8 +58,8 @@ def plot_fig2(rows, path, units: str = "nd"):
         keep = res.s >= 0.0                  # both curves from first contact (docs/commands.md)
         model_line(ax, kt * res.s[keep], kf * res.force_nd[keep], "raw")
         s, f = res.smoothed_nd()
-        on = s >= 0.0
-        model_line(ax, kt * s[on], kf * f[on], "smoothed", " (2.4 ms)")
+        on = window_full(res, s)            # where the moving average's window is full
+        model_line(ax, kt * s[on], kf * f[on], "smoothed", f" ({1e3 * res.scene.smoothing_nd * res.scene.scales.time:.2g} ms)")
         a = affine_impact(res.scene.velocity_nd)
         model_line(ax, kt * a.s, kf * a.force_nd, "affine")
         letter = "abcd"[k]
@@ -87,9 +86,10 @@ def plot_fig2(rows, path, units: str = "nd"):
         fig.legend(*handles, loc="upper center", bbox_to_anchor=(0.5, 0.97), ncol=3, fontsize=9, frameon=False)
     if sc is not None:
         fig.colorbar(sc, ax=snap_axes, label="J (volume ratio)", shrink=0.8, pad=0.01)
-    fig.suptitle("Fig. 2 conditions (bonded-particle simulation; resolution "
-                 f"{rows[0].get('resolution')}{validity_tag(rows[0].get('resolution'), [r.get('velocity_nd') for r in rows])}; "
-                 "side views coloured by $J$). A6B6 at 6.0 m/s is $V/V_c$ = 2.50 with "
+    fig.suptitle("Fig. 2 conditions (bonded-particle simulation; "
+                 + runs_tag([r.get("resolution") for r in rows], [r.get("reliability") for r in rows],
+                            [r.get("velocity_nd") for r in rows])
+                 + "; side views coloured by $J$). A6B6 at 6.0 m/s is $V/V_c$ = 2.50 with "
                  "Table I's $V_c$ (caption: 2.56)", fontsize=10, y=1.0)
     save_figure(fig, path, dpi=100, tight=False)
 
@@ -121,35 +121,38 @@ def plot_fig3(rows, path):
     ax.axvspan(*EXPERIMENT_CROSSOVER_ND, color="0.85", label="experimental crossover")
     ax.set_xlabel(V_ND)
     ax.set_ylabel(FM_ND)
-    res = sorted({r.get("resolution") for r in rows if r.get("resolution") is not None})
-    ax.set_title("Fig. 3: peak force against impact speed (simulation at resolution "
-                 f"{', '.join(str(x) for x in res) or '?'})" + validity_tag(res, [r.get("velocity_nd") for r in rows]),
-                 fontsize=9)
+    ax.set_title("Fig. 3: peak force against impact speed\n(simulation: "
+                 + runs_tag([r.get("resolution") for r in rows], [r.get("reliability") for r in rows],
+                            [r.get("velocity_nd") for r in rows]) + ")", fontsize=9)
     outside_legend(ax)
     save_figure(fig, path)
 
 
 def plot_fig5(files, path):
+    """alpha(s) and the smoothed F(s) of each run against the affine model, one column a run."""
     fig, axes = plt.subplots(2, len(files), figsize=(4.5 * len(files), 6), squeeze=False)
-    for k, fpath in enumerate(files):
-        res = Result.load(fpath)
+    results = [Result.load(f) for f in files]
+    sums = [r.summary() for r in results]
+    for k, res in enumerate(results):
         a = affine_impact(res.scene.velocity_nd)
         so = res.t_obs / res.scene.scales.time
         axes[0, k].plot(so, res.alpha, label=r"simulation $\alpha = z_{cm}/R$")
         model_line(axes[0, k], a.s, a.alpha, "affine")
-        axes[0, k].set_title(f"({'abcdefgh'[k]}) $V/V_c$ = {res.scene.velocity_nd:.3g}, resolution "
-                             f"{res.scene.lattice.resolution}"
-                             + validity_tag(res.scene.lattice.resolution, [res.scene.velocity_nd]), fontsize=9)
+        axes[0, k].set_title(f"({'abcdefgh'[k]}) $V/V_c$ = {res.scene.velocity_nd:.3g}: "
+                             + runs_tag([res.scene.lattice.resolution], [sums[k]["reliability"]],
+                                        [res.scene.velocity_nd]).replace("; ", "\n", 1), fontsize=9)
         axes[0, k].set_xlabel(T_ND)
         axes[0, k].set_ylabel(r"$\alpha = z_{cm}/R$")
         s, f = res.smoothed_nd()
-        on = s >= 0.0
+        on = window_full(res, s)
         axes[1, k].plot(s[on], f[on], label="simulation (smoothed)")
+        axes[1, k].set_title(f"({'abcdefgh'[len(results) + k]}) $V/V_c$ = {res.scene.velocity_nd:.3g}", fontsize=9)
         model_line(axes[1, k], a.s, a.force_nd, "affine", r", $(4\pi/3)\,\alpha''$")
         axes[1, k].set_xlabel(T_ND)
         axes[1, k].set_ylabel(F_ND)
     outside_legend(axes[0, -1])
     outside_legend(axes[1, -1])
+    fig.suptitle("Fig. 5: the mass centre's height and F(t) against the affine model", fontsize=10)
     save_figure(fig, path, dpi=110)
 
 
@@ -171,8 +174,9 @@ def plot_energy(fpath, path):
         ax.plot(so, taken / E0, color="0.4", label="taken by the ground (the landings)")
     ax.set_xlabel(T_ND)
     ax.set_ylabel(E_ND)
-    ax.set_title(f"energy exchange, $V/V_c$ = {res.scene.velocity_nd:.3g}, resolution {res.scene.lattice.resolution}"
-                 + validity_tag(res.scene.lattice.resolution, [res.scene.velocity_nd]), fontsize=9)
+    ax.set_title(f"energy exchange, $V/V_c$ = {res.scene.velocity_nd:.3g}\n"
+                 + runs_tag([res.scene.lattice.resolution], [res.summary()["reliability"]], [res.scene.velocity_nd]),
+                 fontsize=9)
     outside_legend(ax)
     save_figure(fig, path)
 

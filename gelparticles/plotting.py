@@ -50,6 +50,21 @@ def validity_tag(resolution, velocities=()) -> str:
     return f" [unvalidated: {'; '.join(why)}]" if why else ""
 
 
+#: the labels a run's reliability takes (gelparticles.result.reliability), weakest last
+RELIABILITY_WORDS = ("converged", "indicative", "unvalidated")
+
+
+def runs_tag(resolutions, reliabilities, velocities=()) -> str:
+    """What a figure of simulations names in its title: "resolution 12, 16; indicative, unvalidated"
+    (the distinct resolutions and reliability labels of its runs, weakest label first), plus the
+    validity tag where its runs lie outside the validated range."""
+    res = sorted({int(r) for r in resolutions if r is not None})
+    rel = sorted({r for r in reliabilities if r}, key=lambda r: -RELIABILITY_WORDS.index(r)
+                 if r in RELIABILITY_WORDS else 0)
+    text = f"resolution {', '.join(str(r) for r in res) or '?'}; " + (", ".join(rel) or "reliability unknown")
+    return text + validity_tag(res, velocities)
+
+
 def model_line(ax, x, y, model: str, note: str = "", **extra):
     """Plot a model's curve in its one style (MODEL_STYLE) with its one name (plus ``note``)."""
     st = MODEL_STYLE[model]
@@ -96,6 +111,7 @@ def plot_models(velocities, path):
                      fontsize=10)
         ax.set_xlabel(T_ND)
         ax.set_ylabel(F_ND)
+    fig.suptitle("reduced models only (no simulation): Hertz, Eqs. 1-5, and the affine model, Eqs. 6-12", fontsize=10)
     outside_legend(axes[0][-1])            # one legend for the figure, right of the last panel
     save_figure(fig, path)
     return path
@@ -148,7 +164,8 @@ def plot_result(res, path=None, ax=None, units: str = "nd"):
     verdict = (f"{d['n_peaks']} peak{'s' if d['n_peaks'] != 1 else ''}, {d['reliability']} (shape: {d['classification']})"
                if res.status == "completed" else f"no verdict: {res.stop_reason()}")
     ax.set_title(f"{res.scene.name}: $V/V_c$ = {v:.3g}, resolution {res.scene.lattice.resolution}, "
-                 f"$\\nu$ = {res.scene.poissons_ratio:.4g}\n{verdict}", fontsize=9)
+                 f"$\\nu$ = {res.scene.poissons_ratio:.4g}\n{verdict}"
+                 + validity_tag(res.scene.lattice.resolution, [v]), fontsize=9)
     outside_legend(ax, below=not own)
     if own:
         if path:
@@ -269,7 +286,10 @@ def plot_compare(a, b, path):
     (sa, fa), (sb, fb) = curves
     l2 = analysis.relative_l2(sa, fa, sb, fb)
     ratio = float(fb.max() / fa.max()) if fa.max() > 0 else float("nan")
-    ax.set_title(f"B against A: L2 of the smoothed F(t) {100 * l2:.1f} %, F_m ratio {ratio:.3f}", fontsize=9)
+    sa_, sb_ = a.summary(), b.summary()
+    ax.set_title(f"B against A: L2 of the smoothed F(t) {100 * l2:.1f} %, F_m ratio {ratio:.3f}\n"
+                 + runs_tag([sa_["resolution"], sb_["resolution"]], [sa_["reliability"], sb_["reliability"]],
+                            [sa_["velocity_nd"], sb_["velocity_nd"]]), fontsize=9)
     if top > 0:
         ax.set_ylim(-0.05 * top, 1.35 * top)
     ax.set_xlabel(T_ND + " (0: the undeformed sphere touches)")
@@ -302,9 +322,8 @@ def plot_sweep(rows, path, title="", critical=None):
                 ax.axvspan(vc - u, vc + u, color="C3", alpha=0.15)
     ax.set_xlabel(V_ND)
     ax.set_ylabel(FM_ND)
-    res = sorted({r.get("resolution") for r in rows if r.get("resolution") is not None})
-    rel = sorted({r.get("reliability") for r in rows if r.get("reliability")})
-    sub = (f"resolution {', '.join(str(x) for x in res)}" if res else "") + (f"; {', '.join(rel)}" if rel else "")
-    ax.set_title((title or "largest smoothed peak against impact speed") + (f"\n{sub}" if sub else ""), fontsize=9)
+    sub = runs_tag([r.get("resolution") for r in rows], [r.get("reliability") for r in rows],
+                   [r.get("velocity_nd") for r in rows])
+    ax.set_title((title or "largest smoothed peak against impact speed") + f"\n{sub}", fontsize=9)
     outside_legend(ax)
     save_figure(fig, path)

@@ -25,7 +25,10 @@ def check(fig):
     """Every data panel has both axis labels; no legend box covers a plotted point."""
     fig.canvas.draw()
     for ax in panels(fig):
-        assert ax.get_xlabel().strip() and ax.get_ylabel().strip(), ax.get_title()
+        # a panel without its own y label shows no y tick labels either: its row's first panel
+        # carries both (Fig. 2's side views)
+        bare_y = not any(t.get_text() for t in ax.get_yticklabels())
+        assert ax.get_xlabel().strip() and (ax.get_ylabel().strip() or bare_y), ax.get_title()
     for ax in fig.axes:
         leg = ax.get_legend()
         if leg is None:
@@ -167,3 +170,61 @@ def test_fig2_side_views_share_one_box_and_the_panels_are_lettered(runs, tmp_pat
         for line in ax.get_lines():
             if line.get_label() == plotting.MODEL_STYLE["raw"]["label"]:
                 assert line.get_xdata().min() >= 0.0
+
+
+def titles(fig) -> str:
+    """Every title of a figure (its suptitle and each panel's), as one text."""
+    sup = fig._suptitle.get_text() if fig._suptitle is not None else ""
+    return "\n".join([sup] + [ax.get_title() for ax in fig.axes])
+
+
+@pytest.mark.slow
+def test_every_drawing_names_its_resolution_and_reliability(runs, tmp_path):
+    # every figure of simulations says in a title which resolution its runs have and the labels
+    # they earned (plotting.runs_tag), and flags runs below the validated resolution as
+    # unvalidated; the reduced-model figure says that it holds no simulation. Each is also checked
+    # for labels and legends clear of the data (check) and one style per model.
+    from gelparticles import figures
+    from gelparticles.convergence import plot_work_precision
+    from gelparticles.result import Result
+    d, a, b = runs
+    rows = [dict(r.summary(), file=str(d / n)) for r, n in ((a, "a.h5"), (b, "b.h5"))]
+    study = {"scene": "toy", "velocity_nd": 0.5, "reference": {"resolution": 3, "material": "neo_hookean", "horizon": 2.0},
+             "rows": [{"resolution": r["resolution"], "material": "neo_hookean", "horizon": 2.5, "safety": 0.7,
+                       "wall_time_s": r["wall_time_s"], "force_l2_error": 0.1 * (k + 1), "peak_force_error": 0.05 * (k + 1),
+                       "reliability": r["reliability"]} for k, r in enumerate(rows)],
+             "reduced_models": [{"model": "hertz", "wall_time_s": 1e-3, "force_l2_error": 0.3, "peak_force_error": 0.2}]}
+    draws = {
+        "run --plot": lambda p: a.plot(p),
+        "plot": lambda p: plotting.plot_file(a, p),
+        "compare --plot": lambda p: plotting.plot_compare(Result.load(d / "a.h5"), Result.load(d / "b.h5"), p),
+        "sweep --plot": lambda p: plotting.plot_sweep(rows, p, "sweep"),
+        "convergence --plot": lambda p: plot_work_precision(study, p),
+        "figures: fig2": lambda p: figures.plot_fig2(rows, p),
+        "figures: fig3": lambda p: figures.plot_fig3(rows, p),
+        "figures: fig5": lambda p: figures.plot_fig5([d / "a.h5", d / "b.h5"], p),
+        "figures: energy": lambda p: figures.plot_energy(d / "a.h5", p),
+    }
+    for name, draw in draws.items():
+        draw(tmp_path / "x.png")
+        fig = plotting.last_figure
+        text = titles(fig)
+        assert "resolution 3" in text, (name, text)
+        assert any(w in text for w in plotting.RELIABILITY_WORDS), (name, text)
+        assert "unvalidated" in text and "resolution 3 < 12" in text, (name, text)
+        check(fig)
+        for ax in fig.axes:
+            for line in ax.get_lines():
+                for model, st in plotting.MODEL_STYLE.items():
+                    if line.get_label().startswith(st["label"]) and model not in ("raw", "smoothed"):
+                        assert (line.get_linestyle(), line.get_color()) == (st["ls"], st["color"]), (name, model)
+    plotting.plot_models([0.3, 1.5], tmp_path / "m.png")
+    fig = plotting.last_figure
+    check(fig)
+    assert "no simulation" in titles(fig)
+
+
+def test_runs_tag_names_the_weakest_label_first():
+    assert plotting.runs_tag([16, 12, 12], ["converged", "indicative"]) == "resolution 12, 16; indicative, converged"
+    assert plotting.runs_tag([6], ["unvalidated"]).startswith("resolution 6; unvalidated [unvalidated: resolution 6 < 12")
+    assert plotting.runs_tag([12], [None]) == "resolution 12; reliability unknown"
