@@ -17,7 +17,7 @@ import numpy as np
 
 from . import sweep
 from .paper import EXPERIMENT_CROSSOVER_ND, FIG2_SCENES
-from .plotting import (E_ND, F_ND, FM_ND, T_ND, V_ND, axes_scale, model_line, outside_legend, plt, runs_tag,
+from .plotting import (E_ND, F_ND, FM_ND, T_ND, V_ND, axes_scale, log_ticks, model_line, outside_legend, plt, runs_tag,
                        save_figure, side_view, snapshot_frames, window_full)
 from .reduced import affine_impact, critical_state, hertz_impact, hertz_peak_force_printed
 from .result import Result
@@ -121,6 +121,7 @@ def plot_fig3(rows, path):
     ax.axvspan(*EXPERIMENT_CROSSOVER_ND, color="0.85", label="experimental crossover")
     ax.set_xlabel(V_ND)
     ax.set_ylabel(FM_ND)
+    log_ticks(ax)
     ax.set_title("Fig. 3: peak force against impact speed\n(simulation: "
                  + runs_tag([r.get("resolution") for r in rows], [r.get("reliability") for r in rows],
                             [r.get("velocity_nd") for r in rows]) + ")", fontsize=9)

@@ -65,6 +65,16 @@ def runs_tag(resolutions, reliabilities, velocities=()) -> str:
     return text + validity_tag(res, velocities)
 
 
+def log_ticks(ax):
+    """Plain-number tick labels on a log-log panel, at 1, 2 and 5 of each decade, so that a range
+    of a decade or two still shows several labelled ticks on both axes."""
+    from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
+    for axis in (ax.xaxis, ax.yaxis):
+        axis.set_major_locator(LogLocator(base=10, subs=(1.0, 2.0, 5.0)))
+        axis.set_major_formatter(FuncFormatter(lambda y, _: f"{y:g}"))
+        axis.set_minor_formatter(NullFormatter())
+
+
 def model_line(ax, x, y, model: str, note: str = "", **extra):
     """Plot a model's curve in its one style (MODEL_STYLE) with its one name (plus ``note``)."""
     st = MODEL_STYLE[model]
@@ -322,6 +332,7 @@ def plot_sweep(rows, path, title="", critical=None):
                 ax.axvspan(vc - u, vc + u, color="C3", alpha=0.15)
     ax.set_xlabel(V_ND)
     ax.set_ylabel(FM_ND)
+    log_ticks(ax)
     sub = runs_tag([r.get("resolution") for r in rows], [r.get("reliability") for r in rows],
                    [r.get("velocity_nd") for r in rows])
     ax.set_title((title or "largest smoothed peak against impact speed") + f"\n{sub}", fontsize=9)

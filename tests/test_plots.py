@@ -228,3 +228,17 @@ def test_runs_tag_names_the_weakest_label_first():
     assert plotting.runs_tag([16, 12, 12], ["converged", "indicative"]) == "resolution 12, 16; indicative, converged"
     assert plotting.runs_tag([6], ["unvalidated"]).startswith("resolution 6; unvalidated [unvalidated: resolution 6 < 12")
     assert plotting.runs_tag([12], [None]) == "resolution 12; reliability unknown"
+
+
+def test_a_log_log_sweep_labels_several_ticks_on_each_axis(tmp_path):
+    # F_m from 2.4 to 8.5 Fc over V/Vc 0.8-1.6, with the models down to 0.05: labels at 1, 2 and 5
+    # of each decade (the default labels the decades alone: 0.1, 1, 10)
+    rows = [{"velocity_nd": v, "peak_force_nd": 3.6 * v ** 1.8, "classification": "single", "resolution": 12,
+             "reliability": "indicative"} for v in (0.8, 1.0, 1.3, 1.6)]
+    plotting.plot_sweep(rows, tmp_path / "s.png", "sweep")
+    fig = plotting.last_figure
+    fig.canvas.draw()
+    ax = panels(fig)[0]
+    lo, hi = ax.get_ylim()
+    shown = [t for t in ax.yaxis.get_major_ticks() if t.label1.get_text() and lo <= t.get_loc() <= hi]
+    assert len(shown) >= 5, [t.label1.get_text() for t in shown]     # 1, 2 and 5 a decade
