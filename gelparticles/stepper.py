@@ -16,13 +16,19 @@ ADAPT_EVERY = 4
 MEASURE_EVERY = 128
 MEASURE_ITERATIONS = 6
 MEASURE_MARGIN = 2.0
+#: each measurement starts from (1 - MEASURE_MIX) x the last vector + MEASURE_MIX x a fixed random
+#: +-1 vector: a purely warm start kept the mode that had been the stiffest and missed the one that
+#: set the step after take-off (0.48 of ARPACK's value at resolution 14, V/Vc 0.88, where the run
+#: then blew up; docs/speed.md, "The measured bound")
+MEASURE_MIX = 0.5
 
 
 class MeasuredBound:
     """The largest eigenvalue of M^-1 K of the elastic terms at the current positions, by
     warm-started power iteration on the device (kernels/spectrum.py), for the global step.
 
-    Buffers (N,) vec3: u, the iteration vector (max-norm 1) [1]; w, M^-1 K u [1/s^2]; f0, the elastic
+    Buffers (N,) vec3: u, the iteration vector (max-norm 1) [1]; r, the fixed random vector (+-1)
+    each measurement mixes into u (MEASURE_MIX) [1]; w, M^-1 K u [1/s^2]; f0, the elastic
     force [N] at x; a scratch State whose x is the probe x + eps u [m] and f its elastic force [N].
     Device scalars:
     lam_meas (2,): max(margin x the last estimate, the value at rest) [1/s^2] and the stiffening
@@ -39,7 +45,9 @@ class MeasuredBound:
         self.scratch = State.at_rest(m)
         n, d = m.count, m.device
         rng = np.random.default_rng(0)
-        self.u = wp.array(rng.choice([-1.0, 1.0], size=(n, 3)), dtype=self.k.vec3, device=d)
+        self.r = wp.array(rng.choice([-1.0, 1.0], size=(n, 3)), dtype=self.k.vec3, device=d)
+        self.u = wp.clone(self.r)
+        self.mix = m.scalar(MEASURE_MIX)
         self.w = wp.zeros(n, dtype=self.k.vec3, device=d)
         self.f0 = wp.zeros(n, dtype=self.k.vec3, device=d)
         self.sums = wp.zeros(2, dtype=wp.float64, device=d)
@@ -65,6 +73,7 @@ class MeasuredBound:
         wp.copy(st.x, x)
         self._scratch_force()
         wp.copy(self.f0, st.f)
+        wp.launch(k.spectrum_mix, n, device=d, inputs=[self.u, self.r, self.mix], outputs=[self.u])
         for _ in range(self.iterations):
             self.sums.zero_()
             self.w_max.zero_()

@@ -4,6 +4,7 @@ Warm-started power iteration on M^-1 K of the elastic terms at the current posit
 applied matrix-free by a forward difference of the elastic force (as the build-time estimate,
 gelparticles.terms.stable_frequency_sq, but on the device, between steps):
 
+    u  <- (1 - a) u + a r      (at each measurement: the last vector mixed with a fixed random one)
     x_p = x + eps u            (u normalised to max |u_i| = 1, so no particle moves more than eps)
     w   = -(f(x_p) - f(x)) / (eps m)          ~ M^-1 K u
     lambda = (u . M w) / (u . M u)            (the Rayleigh quotient: a lower bound of lambda_max)
@@ -24,6 +25,14 @@ def make(scalar, vec3, mat33):
         """x_p = x + eps u [m] (u (N,) vec3, max-norm 1; eps [m])."""
         i = wp.tid()
         x_p[i] = x[i] + eps * u[i]
+
+    @wp.kernel(module="unique")
+    def spectrum_mix(u: wp.array(dtype=vec3), r: wp.array(dtype=vec3), a: scalar, u_out: wp.array(dtype=vec3)):
+        """u_out = (1 - a) u + a r: the warm-start vector u (max-norm 1) mixed with the fixed random
+        vector r (components +-1), so that every measurement starts with a share of every mode,
+        including a stiff mode that was not the dominant one at the last measurement."""
+        i = wp.tid()
+        u_out[i] = (one - a) * u[i] + a * r[i]
 
     @wp.kernel(module="unique")
     def spectrum_rayleigh(f0: wp.array(dtype=vec3), f_p: wp.array(dtype=vec3), u: wp.array(dtype=vec3),
@@ -67,6 +76,6 @@ def make(scalar, vec3, mat33):
         g = wp.max(one, wp.max(one, s_max[0]) / lam_meas[1])
         w2_step[0] = wp.min(w2_el[0], lam_meas[0] * g * g)
 
-    return {"spectrum_probe": spectrum_probe, "spectrum_rayleigh": spectrum_rayleigh,
+    return {"spectrum_probe": spectrum_probe, "spectrum_mix": spectrum_mix, "spectrum_rayleigh": spectrum_rayleigh,
             "spectrum_normalise": spectrum_normalise, "spectrum_estimate": spectrum_estimate,
             "measured_rate": measured_rate}

@@ -10,8 +10,8 @@ plus the relative L2 distance of the smoothed F(t) of the 'measured' run from th
 ``--trace`` records, at each measurement of the measured run, the estimate it takes (margin x the
 Rayleigh quotient), ARPACK's largest eigenvalue at the same positions
 (gelparticles.terms.stable_frequency_sq: the reference the margin is meant to cover) and the
-stiffening bound, under ``trace`` in the JSON. ``--margin``, ``--every`` and ``--iterations`` replace gelparticles.stepper's MEASURE_MARGIN,
-MEASURE_EVERY and MEASURE_ITERATIONS for the measured run. ``--barrier-on-measured`` lets the
+stiffening bound, under ``trace`` in the JSON. ``--margin``, ``--every``, ``--iterations`` and ``--mix`` replace gelparticles.stepper's MEASURE_MARGIN,
+MEASURE_EVERY, MEASURE_ITERATIONS and MEASURE_MIX for the measured run. ``--barrier-on-measured`` lets the
 barrier's step proposals read the measured bound too (the package keeps them on the global one).
 """
 from __future__ import annotations
@@ -47,6 +47,8 @@ def main(argv=None):
     p.add_argument("--margin", type=float, default=stepper.MEASURE_MARGIN)
     p.add_argument("--every", type=int, default=stepper.MEASURE_EVERY)
     p.add_argument("--iterations", type=int, default=stepper.MEASURE_ITERATIONS)
+    p.add_argument("--mix", type=float, default=stepper.MEASURE_MIX,
+                   help="the random vector's share of each measurement's start (0: a pure warm start)")
     p.add_argument("--barrier-on-measured", action="store_true",
                    help="the barrier's step proposals read the measured bound (a study variant)")
     p.add_argument("--trace", action="store_true",
@@ -73,6 +75,7 @@ def main(argv=None):
     if a.every % stepper.ADAPT_EVERY:
         p.error(f"--every {a.every}: must be a multiple of {stepper.ADAPT_EVERY}")
     stepper.MEASURE_MARGIN, stepper.MEASURE_EVERY, stepper.MEASURE_ITERATIONS = a.margin, a.every, a.iterations
+    stepper.MEASURE_MIX = a.mix
     if a.barrier_on_measured:
         init = stepper.Stepper.__init__
 
@@ -89,7 +92,7 @@ def main(argv=None):
     for r in rows:
         print(" ".join(f"{k}={v:.4g}" if isinstance(v, float) else f"{k}={v}" for k, v in r.items()), flush=True)
     out = {"resolution": a.resolution, "velocity_ratio": a.velocity, "contact": a.contact, "margin": a.margin,
-           "every": a.every, "iterations": a.iterations, "barrier_on_measured": a.barrier_on_measured, "rows": rows,
+           "every": a.every, "iterations": a.iterations, "mix": a.mix, "barrier_on_measured": a.barrier_on_measured, "rows": rows,
            "step_reduction": 1.0 - m["steps"] / g["steps"],
            "command": "python studies/measured_bound.py " + " ".join(argv or sys.argv[1:])}
     if a.trace:

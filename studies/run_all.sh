@@ -62,6 +62,8 @@ measured_bound() { log "measured bound"  # run.step_bound = measured against glo
   python $M --resolution 10 --velocity-ratio 2.56 --contact constraint --json docs/data/measured_bound_c10_v2.56.json
   python $M --resolution 12 --velocity-ratio 0.8 --contact constraint --json docs/data/measured_bound_c12_v0.8.json
   python $M --resolution 14 --velocity-ratio 0.8771929824561404 --contact constraint --trace --json docs/data/measured_bound_c14_v0.88.json
+  python $M --resolution 14 --velocity-ratio 0.8771929824561404 --contact constraint --trace --mix 0 \
+      --json docs/data/measured_bound_c14_v0.88_warm.json      # a pure warm start: the run that blew up
   python $M --resolution 16 --velocity-ratio 1.5 --contact barrier --json docs/data/measured_bound_b16_v1.5.json
   python $M --resolution 10 --velocity-ratio 2.56 --contact barrier --json docs/data/measured_bound_b10_v2.56.json
   gelparticles sweep $S --velocity-ratio 0.2,0.4,0.6,0.8,1.0,1.2,1.4,1.6,1.8,2.0 --set lattice.resolution=12 \

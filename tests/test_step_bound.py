@@ -90,3 +90,31 @@ def test_stability_matrix_runs_every_case_on_the_chosen_bound_and_ground():
     assert {r["step_bound"] for r in cm} == {"measured"} and {r["contact"] for r in cm} == {"constraint"}
     assert all(r["ground_stiffness"] == "auto" for r in cm)
     assert len(cm) == len(base) - sum(r["ground_stiffness"] != "auto" for r in base)
+
+
+def test_the_measured_bound_stays_above_arpack_through_the_impact_and_the_flight():
+    # The global step reads w2_step >= margin x the estimate, grown with the stiffening since it
+    # was taken; the step is stable while w2_step covers the largest eigenvalue lambda_max of
+    # M^-1 K (run.safety < 1 adds the rest). At every measurement of a whole impact and the flight
+    # after it (V/Vc = 0.88, resolution 6; the ball leaves the ground near s = 4) the bound the step
+    # reads, margin x the estimate, must hold 1.4 x ARPACK's lambda_max at the same positions
+    # (measured: at least 1.69 with MEASURE_MIX = 0.5; a pure warm start, MEASURE_MIX = 0, falls to
+    # 1.30 here after take-off, 1.17 at resolution 8, and to 0.96 at resolution 14, where the run
+    # then blew up: docs/data/measured_bound_c14_v0.88_warm.json).
+    sim = build(make_scene(impact__velocity_ratio=0.88, lattice__resolution=6, ground__contact="constraint",
+                           run__step_bound="measured"))
+    st = Stepper(sim)
+    mb = st.measured
+    tau = sim.scene.scales.time
+    elastic = [t for t in sim.terms if t.elastic]
+    worst, checked, i = np.inf, 0, 0
+    while float(sim.t_device.numpy()[0]) < 5.0 * tau:
+        i += 1
+        x_before = sim.state.x.numpy().astype(np.float64) if i % MEASURE_EVERY == 0 else None
+        st.step(i % 256, i)
+        if x_before is not None:
+            ref = stable_frequency_sq(sim.model, elastic, positions=x_before)
+            worst = min(worst, float(mb.lam_meas.numpy()[0]) / ref)
+            checked += 1
+    assert checked >= 5
+    assert worst >= 1.4, worst
