@@ -567,14 +567,39 @@ def shipped():
               f"{r['reliability']} | " + (f"{100 * r['energy_dissipated_fraction']:.1f} %" if r.get("energy_dissipated_fraction") is not None else "—") + " |")
 
 
-def measured_trace():
-    """The measured bound's estimates against ARPACK through the run that blew up on it."""
-    d = load("measured_bound_c14_v0.88.json")
+#: the measured bound's runs against the global bound (studies/measured_bound.py), in the page's order
+MEASURED_BOUND = ["measured_bound_c16_v1.5.json", "measured_bound_c10_v2.56.json", "measured_bound_c12_v0.8.json",
+                  "measured_bound_c14_v0.88.json", "measured_bound_c14_v0.88_warm.json",
+                  "measured_bound_b16_v1.5.json", "measured_bound_b10_v2.56.json"]
+
+
+def measured_bound():
+    """Each recorded run on the measured bound against the same run on the global one."""
+    print("| V/Vc, resolution, ground, start | steps global -> measured | wall [s] global -> measured | energy error "
+          "global / measured | status (measured) | L2 of F(t) to the global run | peaks global / measured | file |")
+    print("|---|---|---|---|---|---|---|---|")
+    for name in MEASURED_BOUND:
+        d = load(name)
+        if not d:
+            continue
+        g, m = d["rows"]
+        start = "warm" if d.get("mix", 0.0) == 0.0 else f"mixed {d['mix']:g}"
+        l2 = m.get("l2_to_global")
+        print(f"| {d['velocity_ratio']:.3g}, {d['resolution']}, {d['contact']}, {start} | {g['steps']} -> {m['steps']} "
+              f"({-100 * d['step_reduction']:+.0f} %) | {g['wall_time_s']:.1f} -> {m['wall_time_s']:.1f} | "
+              f"{g['energy_error']:.2g} / {m['energy_error']:.2g} | {m['status']} | "
+              f"{f'{100 * l2:.2f} %' if l2 is not None else '—'} | {g['n_peaks']} / {m['n_peaks']} | {name} |")
+
+
+def measured_trace(name="measured_bound_c14_v0.88.json"):
+    """The measured bound's estimates against ARPACK through the resolution-14 V/Vc 0.88 run."""
+    d = load(name)
     if not d:
         return
     g, m = d["rows"]
-    print(f"Global bound: {g['status']}, {g['steps']} steps, energy error {g['energy_error']:.1e}. Measured bound: "
-          f"{m['status']} after {m['steps']} steps, energy error {m['energy_error']:.2g}.")
+    start = "a pure warm start" if d.get("mix", 0.0) == 0.0 else f"the start mixed {d['mix']:g} with the random vector"
+    print(f"`{name}` ({start}). Global bound: {g['status']}, {g['steps']} steps, energy error {g['energy_error']:.1e}. "
+          f"Measured bound: {m['status']} after {m['steps']} steps, energy error {m['energy_error']:.2g}.")
     if not d.get("trace"):
         return
     print()
@@ -583,6 +608,29 @@ def measured_trace():
     for r in d["trace"]:
         print(f"| {r['s']:.2f} | {r['estimate_per_s2']:.3g} | {r['arpack_per_s2']:.3g} | {r['estimate_over_arpack']:.2f} | "
               f"{r['stiffening_bound_per_s2']:.3g} | {r['stiffening']:.2f} |")
+    print(f"\nThe smallest ratio: {min(r['estimate_over_arpack'] for r in d['trace']):.2f}.")
+
+
+def step_bound_ladder():
+    """The measured bound on the ladder study's runs (studies/step_bound_ladder.py)."""
+    d = load("step_bound_ladder.json")
+    if not d:
+        return
+    print("| V/Vc | resolution | steps global -> measured | energy error global / measured | status | L2 of F(t) to the "
+          "global run | F_m change | peaks global / measured |")
+    print("|---|---|---|---|---|---|---|---|")
+    for r in d["rows"]:
+        g, m = r["global"], r["measured"]
+        l2 = r["l2_to_global"]
+        fm = r["peak_force_change"]
+        print(f"| {r['velocity_nd']:g} | {r['resolution']} | {g['steps']} -> {m['steps']} ({100 * (r['step_ratio'] - 1):+.0f} %) | "
+              f"{g['energy_error']:.2g} / {m['energy_error']:.2g} | {m['status']} | "
+              f"{f'{100 * l2:.2f} %' if l2 is not None else '—'} | {f'{100 * fm:+.2f} %' if fm is not None else '—'} | "
+              f"{g['n_peaks']} / {m['n_peaks']} |")
+    l2s = [r["l2_to_global"] for r in d["rows"] if r["l2_to_global"] is not None]
+    if l2s:
+        print(f"\nLargest L2: {100 * max(l2s):.2f} %; fewest steps saved: "
+              f"{100 * (1 - max(r['step_ratio'] for r in d['rows'])):.0f} %; most: {100 * (1 - min(r['step_ratio'] for r in d['rows'])):.0f} %.")
 
 
 def layer_stiffness():
@@ -752,8 +800,10 @@ def headline():
         extra = ""
         if fail:
             fm = fail["rows"][1]
-            extra = (f"; not the default: at V/Vc = {fail['velocity_ratio']:.2f}, resolution {fail['resolution']} "
-                     f"it ended `{fm['status']}` (energy error {fm['energy_error']:.2g})")
+            extra = (f"; at V/Vc = {fail['velocity_ratio']:.2f}, resolution {fail['resolution']} it ends "
+                     f"`{fm['status']}` with {-100 * fail['step_reduction']:.0f} % fewer steps (energy error "
+                     f"{fm['energy_error']:.2g}, {fail['rows'][0]['energy_error']:.2g} on the global bound); opt-in, not "
+                     "the default")
         print(f"| fewer steps: `run.step_bound = \"measured\"` (the deformed ball's largest frequency, measured "
               f"during the run) | {100 * mb['step_reduction']:.0f} % fewer steps at V/Vc = {mb['velocity_ratio']}, "
               f"resolution {mb['resolution']} ({m['steps']} against {g['steps']}), F(t) within "
@@ -978,7 +1028,9 @@ if __name__ == "__main__":
                       ("peaks", peaks), ("tta", tta), ("callgrind", callgrind),
                       ("fe_first_peak", fe_first_peak), ("pancake_round", pancake_round),
                       ("layer_stiffness", layer_stiffness), ("headline", headline),
-                      ("measured_trace", measured_trace), ("ladder_study", ladder_study),
+                      ("measured_trace", lambda: (measured_trace(), print(), measured_trace("measured_bound_c14_v0.88_warm.json"))),
+                      ("measured_bound", measured_bound), ("step_bound_ladder", step_bound_ladder),
+                      ("ladder_study", ladder_study),
                       ("pancake_v3", pancake_v3), ("shipped", shipped), ("maps", maps),
                       ("physics_facts", physics_facts), ("step_cost", step_cost),
                       ("physics_ranges", physics_ranges), ("estimator_benchmark", estimator_benchmark),
