@@ -1,0 +1,44 @@
+"""Run a command that prints one JSON object, and record it with its wall time and the command.
+
+    python studies/timed_json.py --json docs/data/F.json -- gelparticles sweep SCENE ... --json
+
+The object the command printed is written to F with three keys added: ``command`` (the command as
+given), ``wall_s`` (its wall-clock time, the whole command: build, runs, analysis) and ``cores``
+(the cores the process could use). A command that fails writes nothing and passes its exit status on.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import shlex
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+
+def main(argv=None):
+    argv = list(sys.argv[1:] if argv is None else argv)
+    if "--" not in argv:
+        print("timed_json: give the command after --", file=sys.stderr)
+        return 2
+    cut = argv.index("--")
+    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    p.add_argument("--json", required=True)
+    a = p.parse_args(argv[:cut])
+    cmd = argv[cut + 1:]
+    t0 = time.perf_counter()
+    pr = subprocess.run(cmd, stdout=subprocess.PIPE, text=True)
+    wall = time.perf_counter() - t0
+    if pr.returncode != 0:
+        return pr.returncode
+    d = json.loads(pr.stdout)
+    d.update({"command": shlex.join(cmd), "wall_s": wall, "cores": len(os.sched_getaffinity(0))})
+    Path(a.json).write_text(json.dumps(d, indent=1) + "\n")
+    print(f"{wall:.1f} s: {a.json}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
