@@ -413,7 +413,7 @@ def ladder_study():
     d = load("ladder_study.json")
     if not d:
         return
-    refit = {r["velocity_nd"]: r for r in (load("ladders_refit.json") or {}).get("peak_force", [])}
+    refit = {(r["velocity_nd"], tuple(r["ladder"])): r for r in (load("ladders_refit.json") or {}).get("peak_force", [])}
     print("| V/Vc | ladder | F_m by resolution [Fc] | F_m +- U [Fc] (fit) | U / F_m | recorded U / F_m | trend (free order) | extrapolated | continuum | holds it | finest error | peaks | wall [s] |")
     print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for r in d["rows"]:
@@ -421,7 +421,7 @@ def ladder_study():
             print(f"| {r['velocity_nd']:g} | {', '.join(map(str, r['ladder']))} | error: {r['error'][:80]} |" + " |" * 10)
             continue
         vals = " / ".join(f"{v:.3f}" for _, v in sorted(r["values_by_resolution"].items(), key=lambda kv: int(kv[0])))
-        b = refit.get(r["velocity_nd"])
+        b = refit.get((r["velocity_nd"], tuple(r["ladder"])))
         if b is None:
             continue
         order = f" ({b['observed_order']:.2g})" if b["observed_order"] is not None else ""
@@ -801,7 +801,7 @@ def headline():
         if fail:
             fm = fail["rows"][1]
             extra = (f"; at V/Vc = {fail['velocity_ratio']:.2f}, resolution {fail['resolution']} it ends "
-                     f"`{fm['status']}` with {-100 * fail['step_reduction']:.0f} % fewer steps (energy error "
+                     f"`{fm['status']}` with {100 * fail['step_reduction']:.0f} % fewer steps (energy error "
                      f"{fm['energy_error']:.2g}, {fail['rows'][0]['energy_error']:.2g} on the global bound); opt-in, not "
                      "the default")
         print(f"| fewer steps: `run.step_bound = \"measured\"` (the deformed ball's largest frequency, measured "
