@@ -8,7 +8,7 @@ import sys
 from pathlib import Path
 
 from .. import jsonout, signals
-from ..errorbar import CRITICAL_GRID_ND
+from ..errorbar import CRITICAL_GRID_ND, DEFAULT_LADDER
 from ..paper import EXPERIMENT_CROSSOVER_ND, EXPERIMENT_SECOND_PEAK_ND
 from ..scene import Scene
 from .common import CLIError, _list, _replicas, _scene_text, _speed_flags, _speeds, _workers, writable_folder, writable_path
@@ -270,7 +270,7 @@ def add_parser(sub):
                         "(default), or 'late-hill', a late hill >= 5 %% of max F, whatever maxima the first hill has")
     w.add_argument("--error-bar", action="store_true",
                    help="with --find-critical: bisect at each resolution of a ladder (--resolution, default "
-                        "12,16,20) and report V* with its discretisation error")
+                        f"{DEFAULT_LADDER}) and report V* with its discretisation error")
     w.add_argument("--plot", metavar="FILE.png", help="F_m against V/Vc by class, with Hertz and affine (Fig. 3 style)")
     w.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     w.set_defaults(func=cmd_sweep)
