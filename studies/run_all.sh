@@ -27,21 +27,30 @@ crit() {  # crit NAME RESOLUTION VELOCITIES [--set ...]
 # ---- the default model ----------------------------------------------------------------------
 critical_res12() { crit critical_res12 12 0.5,0.8,1.1,1.5; }
 critical_res16() { crit critical_res16 16 0.5,0.8,1.1,1.5; }
-critical_ladder() { log "critical ladder"  # V* with its discretisation error, the default ladder
-  gelparticles sweep $S --find-critical --error-bar --workers 2 --out out/critical_ladder --json \
+critical_ladder() { log "critical ladder"  # V* with its discretisation error, on 12/16/20
+  gelparticles sweep $S --find-critical --error-bar --resolution 12,16,20 --workers 2 --out out/critical_ladder --json \
       > docs/data/critical_ladder.json; }
 critical_ladder_late_hill_replicas() { log "critical ladder, late-hill rule, 2 seeds a rung"  # V* with the seeds' noise
-  gelparticles sweep $S --find-critical --error-bar --rule late-hill --replicas 2 --workers 2 \
+  gelparticles sweep $S --find-critical --error-bar --resolution 12,16,20 --rule late-hill --replicas 2 --workers 2 \
       --out out/critical_ladder_lh_rep2 --json > docs/data/critical_ladder_late_hill_replicas2.json; }
 critical_ladder_late_hill() { log "critical ladder, late-hill rule"  # the same, two peaks = a late hill >= 5 %
-  gelparticles sweep $S --find-critical --error-bar --rule late-hill --workers 1 --out out/critical_ladder_lh --json \
-      > docs/data/critical_ladder_late_hill.json; }
+  gelparticles sweep $S --find-critical --error-bar --resolution 12,16,20 --rule late-hill --workers 1 \
+      --out out/critical_ladder_lh --json > docs/data/critical_ladder_late_hill.json; }
+critical_ladder_late_hill_default() { log "critical ladder, late-hill rule, the default ladder, timed"
+  python studies/timed_json.py --json docs/data/critical_ladder_late_hill_l16-20-24.json -- gelparticles sweep $S \
+      --find-critical --error-bar --rule late-hill --workers 2 --out out/critical_ladder_lh_l16-20-24 --json; }
 pancake_v3() { log "pancake v3"  # the pancake at V/Vc = 3, resolution 12
   gelparticles run $S --set impact.velocity_ratio=3.0 --set analysis.smoothing=0.33 --set lattice.resolution=12 \
       --out out/pancake_v3_res12.h5 --overwrite --json > docs/data/pancake_v3_res12.json; }
-ladder() { log "ladder"  # does the default ladder's F_m bar hold the continuum?
-  python studies/ladder_study.py --velocity-ratio 0.26,0.8,1.0,1.5,2.56 --ladder 12,16,20 --workers 2 \
-      --json docs/data/ladder_study.json; }
+ladder() { log "ladder"  # does the ladder's F_m bar hold the continuum? both ladders, then the choice
+  local L
+  for L in 12,16,20 16,20,24; do
+    python studies/ladder_study.py --velocity-ratio 0.26,0.8,1.0,1.5,2.56 --ladder $L --workers 2 \
+        --json docs/data/ladder_study.json
+  done
+  python studies/refit_ladders.py
+  python studies/ladder_choice.py --json docs/data/ladder_choice.json
+  python studies/step_bound_ladder.py --ladder 16,20,24 --resolution 16,20 --json docs/data/step_bound_ladder.json; }
 peaks_res12() { log "peaks res12"; gelparticles sweep $S --velocity-ratio 0.2,0.4,0.6,0.8,1.0,1.2,1.4,1.6,1.8,2.0 \
       --set lattice.resolution=12 --workers 1 --out out/peaks_res12 --json > docs/data/peaks_res12_sweep.json; }
 peaks_res24() { log "peaks res24"; gelparticles sweep $S --velocity-ratio 0.5,1.0,1.12,1.2 \
@@ -141,7 +150,7 @@ facts() { log "facts"
       --setting "mu 0.3 + tan d 0.07 + sensor 800 Hz:ground.friction=0.3;material.loss_tangent=0.07;analysis.sensor_frequency=800.0" \
       --velocities 0.26,0.5,0.8,1.5,2.56 --resolution 12 --workers 2 --out out/facts --json docs/data/physics_facts.json \
       --plot docs/figures/physics_facts.png; }
-lane1() { critical_res12; critical_res16; critical_ladder; critical_ladder_late_hill; ladder; pancake_v3; asymmetry; nu; conv; cubic_critical; log "lane1 done"; }
+lane1() { critical_res12; critical_res16; critical_ladder; critical_ladder_late_hill; critical_ladder_late_hill_default; ladder; pancake_v3; asymmetry; nu; conv; cubic_critical; log "lane1 done"; }
 lane2() { peaks_res12; figures; stability; measured_bound; horizons; late_hill; peaks_res24; continuum; cubic_orientation; cubic_contact; log "lane2 done"; }
 if [ $# -gt 0 ]; then
   for name in "$@"; do "$name"; done

@@ -155,6 +155,38 @@ def tta():
           + " |")
 
 
+#: the timed answers recorded after time_to_answer.json: (file, what it is)
+TIMED_ANSWERS = [("first_peak_answer_v1.5.json", "first peak"), ("first_peak_answer_v1.5_l20-24-27.json", "first peak"),
+                 ("critical_ladder_late_hill_l16-20-24.json", "V*")]
+
+
+def answers():
+    """Answers with their bars and what they cost (studies/first_peak_answer.py, studies/timed_json.py),
+    two workers on two otherwise idle cores, every run afresh."""
+    print("| answer | ladder | wall [s] | value +- U | U | holds | file |")
+    print("|---|---|---|---|---|---|---|")
+    for name, what in TIMED_ANSWERS:
+        d = load(name)
+        if not d:
+            continue
+        if what == "first peak":
+            ref = d["reference"]
+            holds = (f"the resolution-{ref['resolution']} run's {ref['first_peak_force_nd']:.3f} Fc: "
+                     + ("yes" if d["holds_reference"] else "**no**"))
+            rungs = ", ".join(str(r) for r in d["ladder"]) + f" (x {d['replicas']} seeds)"
+            print(f"| `run --error-bar --until first-peak`, V/Vc = {d['velocity_nd']:g} | {rungs} | {d['wall_s']:.0f} | "
+                  f"{d['first_peak_force_nd']:.3f} +- {d['uncertainty']:.3f} Fc ({d['fit']}, {d['trend']}) | "
+                  f"{100 * d['uncertainty_fraction']:.1f} % | {holds} | {name} |")
+        else:
+            v, u = d.get("critical_velocity_nd"), d.get("critical_velocity_uncertainty_nd")
+            by = "; ".join(f"{b['critical_velocity_nd']:.3f} at {r}" if b.get("critical_velocity_nd") is not None
+                           else f"none at {r}" for r, b in d["by_resolution"].items())
+            print(f"| `sweep --find-critical --error-bar --rule late-hill` ({len(d.get('runs', []))} runs) | "
+                  f"{', '.join(str(r) for r in d['resolutions'])} | {d['wall_s']:.0f} | "
+                  + (f"{v:.3f} +- {u:.3f} ({d['trend']}; {by})" if v is not None else f"open at {d.get('open_at')}")
+                  + f" | {u:.3f} | — | {name} |" if v is not None else " | — | — |")
+
+
 def contact():
     d = load("contact_study.json")
     if not d:
@@ -656,7 +688,9 @@ def headline():
     ladders = [(n, load(n), cmd) for n, cmd in (("critical_ladder.json", "critical_ladder"),
                                                  ("critical_ladder_late_hill.json", "critical_ladder_late_hill"),
                                                  ("critical_ladder_late_hill_replicas2.json",
-                                                  "critical_ladder_late_hill_replicas"))]
+                                                  "critical_ladder_late_hill_replicas"),
+                                                 ("critical_ladder_late_hill_l16-20-24.json",
+                                                  "critical_ladder_late_hill_default"))]
     ladders = [(n, d, cmd) for n, d, cmd in ladders if d]
     refit = {r["file"]: r for r in (load("ladders_refit.json") or {}).get("critical_velocity", [])}
     for n, lad, cmd in ladders:
@@ -670,6 +704,9 @@ def headline():
             head = (f"{lad['critical_velocity_nd']:.3f} +- {lad['critical_velocity_uncertainty_nd']:.3f}"
                     if lad.get("critical_velocity_nd") is not None else f"not bracketed at resolution {lad.get('open_at')}")
         reps = f", {lad['replicas']} lattice seeds a rung" if lad.get("replicas", 1) > 1 else ""
+        reps += f", resolutions {', '.join(str(r) for r in lad['resolutions'])}" if lad.get("resolutions") else ""
+        if lad.get("wall_s"):
+            head += f", in {lad['wall_s'] / 60:.1f} min on {lad['cores']} cores"
         print(f"| transition V*/Vc with its discretisation error (two peaks: {lad['rule']}{reps}) | {head} "
               f"({lad['reliability']}; by resolution: {by}); affine model 0.65; experiment: a shoulder from "
               f"{EXPERIMENT_CROSSOVER_ND[0]}, distinct at {EXPERIMENT_CROSSOVER_ND[1]}, a secondary peak at "
@@ -792,7 +829,7 @@ def headline():
                  f"{t['error_bar_wall_s']:.0f} s; " if t.get("error_bar_wall_s") else "")
               + (f"V*/Vc (late-hill rule) with a +-{u:.2f} bar in {t['critical_velocity_wall_s'] / 60:.1f} min"
                  if u is not None else f"V*/Vc not bracketed at resolution {t['critical_velocity_open_at']}")
-              + " | time_to_answer.json: `gelparticles bench --time-to-answer --json` |")
+              + f" | time_to_answer.json: `gelparticles bench --time-to-answer --ladder {','.join(map(str, t['ladder']))} --json` |")
     mb = load("measured_bound_c16_v1.5.json")
     fail = load("measured_bound_c14_v0.88.json")
     if mb:
@@ -1025,7 +1062,7 @@ if __name__ == "__main__":
                       ("critical", lambda: [critical(n) for n in sorted(os.listdir(D)) if n.startswith("critical_") and "ladder" not in n]),
                       ("late_hill", late_hill), ("figures", figures), ("asymmetry", asymmetry),
                       ("continuum", continuum), ("contact_layer", contact_layer), ("variants", variants),
-                      ("peaks", peaks), ("tta", tta), ("callgrind", callgrind),
+                      ("peaks", peaks), ("tta", tta), ("answers", answers), ("callgrind", callgrind),
                       ("fe_first_peak", fe_first_peak), ("pancake_round", pancake_round),
                       ("layer_stiffness", layer_stiffness), ("headline", headline),
                       ("measured_trace", lambda: (measured_trace(), print(), measured_trace("measured_bound_c14_v0.88_warm.json"))),
