@@ -188,17 +188,22 @@ def _estimate(h, phi, nz) -> dict:
     delta_m = float(phi.max() - phi.min()) / (n - 1)
 
     def bar(f):
-        sigma = max(f["sigma"] * scale, floor)
+        sigma_fit = f["sigma"] * scale
+        sigma = max(sigma_fit, floor)
         phi0 = value + scale * f["phi0"]
         eps = abs(value - phi0)
         resid1 = abs(f["r1"]) * scale
         order = f["order"]
         good = (order is None or GOOD_ORDER[0] <= order <= GOOD_ORDER[1]) and not f.get("poor")
-        # the extrapolation's own scatter: twice the standard error of phi_0 (the data's sigma
-        # through the fit; zero for an exact fit without measured noise)
+        # the extrapolation's own scatter: twice the standard error of phi_0 (the data's sigma,
+        # measured or the fit's, through the fit; zero for an exact fit without measured noise)
         se = 2.0 * sigma * f["gain"]
-        if sigma >= delta_m and sigma > 0:
-            fs = 3.0 * sigma / delta_m if delta_m > 0 else math.inf
+        # Eca & Hoekstra's switch reads the fit's own standard deviation: rungs that scatter about
+        # the fit by more than the data range show no trend. Measured noise larger than the range
+        # (rungs that agree to within their noise) enters through sigma and se, not the switch,
+        # where 3 sigma / delta_m would grow without bound as the rungs agree better.
+        if sigma_fit >= delta_m and sigma_fit > 0:
+            fs = 3.0 * sigma_fit / delta_m if delta_m > 0 else math.inf
             u = fs * (eps + sigma + resid1) + se
         else:
             fs = SAFETY_GOOD if good else SAFETY_POOR
@@ -211,7 +216,10 @@ def _estimate(h, phi, nz) -> dict:
             return min(cands, key=lambda f: (round(f["sigma"], 12), cands.index(f)))
         # with measured noise, every fit whose scatter the noise explains is as good as the best:
         # the widest of their bars is taken
-        ok = [f for f in cands if f["sigma"] * scale <= 2.0 * floor] or \
+        # (a free fit whose order lies outside GOOD_ORDER is not one of them: where the rungs agree
+        # to within the noise its order is arbitrary, and its standard error with it)
+        ok = [f for f in cands if f["sigma"] * scale <= 2.0 * floor
+              and (f["fit"] != "free" or GOOD_ORDER[0] <= f["order"] <= GOOD_ORDER[1])] or \
              [min(cands, key=lambda f: (round(f["sigma"], 12), cands.index(f)))]
         return max(ok, key=lambda f: bar(f)["u"])
     chosen = best(fits)

@@ -1074,6 +1074,7 @@ if __name__ == "__main__":
                       ("graph_chunks", graph_chunks), ("seed_spread", seed_spread), ("threads", threads), ("profile", profile), ("bench_impact", bench_impact), ("dask_sweep", dask_sweep),
                       ("ab_vs_main", lambda: (ab_vs_main(), print(), ab_vs_main("ab_vs_main.json"))),
                       ("critical_ladder", lambda: (critical_ladder(), print(), critical_ladder("critical_ladder_late_hill.json"),
-                                                   print(), critical_ladder("critical_ladder_late_hill_replicas2.json")))):
+                                                   print(), critical_ladder("critical_ladder_late_hill_replicas2.json"),
+                                                   print(), critical_ladder("critical_ladder_late_hill_l16-20-24.json")))):
         print(f"\n<!-- {title} -->")
         fn()

@@ -235,3 +235,18 @@ def test_replicas_run_each_rung_at_other_seeds(tmp_path, capsys):
     assert "--replicas 2: lattice.points = 'cubic'" in capsys.readouterr().err
     with pytest.raises(SystemExit):
         cli.main(["run", "hertz_low_speed", "--error-bar", "--replicas", "0"])
+
+
+def test_rungs_that_agree_within_their_noise_get_a_bar_of_the_noise_not_more():
+    # Eca & Hoekstra switch to U = 3 sigma / Delta_M (...) where the fit's own standard deviation
+    # reaches the data range Delta_M: the rungs show no trend. Measured noise larger than the range
+    # (rungs that agree to within it, as V* on 16/20/24: 1.1193 / 1.1183 / 1.1173 with brackets
+    # of +-0.019) enters through sigma and the extrapolation's standard error instead; a switch on
+    # it made the bar grow without bound as the rungs agreed better (+-0.58 there; infinite for
+    # equal rungs). The bar must still cover the noise.
+    h = 0.025 / np.array([16, 20, 24])
+    noise = [0.0111, 0.0096, 0.0096]
+    for vals in ([1.1193, 1.1183, 1.1173], [1.117, 1.117, 1.117]):
+        b = fit(h, vals, [16, 20, 24], noise=noise)
+        assert np.isfinite(b["uncertainty"])
+        assert noise[-1] <= b["uncertainty"] <= 0.2, (vals, b)
