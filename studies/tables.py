@@ -469,6 +469,22 @@ def ladder_study():
               + f" | {r['wall_s']:.0f} |")
 
 
+def ladder_choice():
+    """Every candidate ladder fitted on the ladder study's rungs (studies/ladder_choice.py)."""
+    d = load("ladder_choice.json")
+    if not d:
+        return
+    print("| ladder | U / F_m at V/Vc " + " / ".join(f"{r['velocity_nd']:g}" for r in d["candidates"][0]["rows"])
+          + " | median | largest | holds every continuum | CPU [s] | wall on 2 cores [s] |")
+    print("|---|---|---|---|---|---|---|")
+    for c in d["candidates"]:
+        print(f"| {', '.join(map(str, c['ladder']))} | "
+              + " / ".join(f"{100 * r['uncertainty_fraction']:.1f} %" for r in c["rows"])
+              + f" | {100 * c['median_uncertainty_fraction']:.1f} % | {100 * c['max_uncertainty_fraction']:.1f} % | "
+              f"{'yes' if c['holds_every_reference'] else '**no**'} | {c['cpu_s']:.0f} | {c['wall_two_cores_s']:.0f} |")
+    print(f"\nThe choice ({d['rule']}): **{', '.join(map(str, d['choice']))}**.")
+
+
 def seed_spread():
     """The lattice's seed-to-seed noise (bash studies/seed_spread.sh)."""
     d = load("seed_spread_v1.0.json")
@@ -1067,7 +1083,7 @@ if __name__ == "__main__":
                       ("layer_stiffness", layer_stiffness), ("headline", headline),
                       ("measured_trace", lambda: (measured_trace(), print(), measured_trace("measured_bound_c14_v0.88_warm.json"))),
                       ("measured_bound", measured_bound), ("step_bound_ladder", step_bound_ladder),
-                      ("ladder_study", ladder_study),
+                      ("ladder_study", ladder_study), ("ladder_choice", ladder_choice),
                       ("pancake_v3", pancake_v3), ("shipped", shipped), ("maps", maps),
                       ("physics_facts", physics_facts), ("step_cost", step_cost),
                       ("physics_ranges", physics_ranges), ("estimator_benchmark", estimator_benchmark),
