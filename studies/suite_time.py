@@ -32,7 +32,9 @@ def main(argv=None):
     path = Path(a.json)
     d = json.loads(path.read_text()) if path.exists() else {"command": "python studies/suite_time.py --label LABEL",
                                                               "rows": []}
+    failed = [ln for ln in r.stdout.splitlines() if ln.startswith(("FAILED", "ERROR"))]
     d["rows"].append({"label": a.label, "wall_s": round(wall, 1), "exit_status": r.returncode, "summary": last,
+                      "failed": failed,
                       "load_average_1min_before": round(load, 2), "cores": os.cpu_count()})
     path.write_text(json.dumps(d, indent=1) + "\n")
     print(json.dumps(d["rows"][-1]))
