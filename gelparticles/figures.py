@@ -40,8 +40,10 @@ def fig2_runs(scenes_dir, out_dir, resolution, workers, save_every=25, extra=())
 
 
 def plot_fig2(rows, path, units: str = "nd"):
-    fig = plt.figure(figsize=(16, 8))
-    gs = fig.add_gridspec(2, 12, height_ratios=[2.2, 1.7], hspace=0.35, wspace=0.25)
+    # the four F(t) panels in a row; under them each condition's three side views, two conditions a
+    # row, so that a view is a sixth of the figure's width
+    fig = plt.figure(figsize=(16, 9.5))
+    gs = fig.add_gridspec(3, 12, height_ratios=[2.2, 1.0, 1.0], hspace=0.5, wspace=0.6)
     snap_axes, sc = [], None
     results = [Result.load(row["file"]) for row in rows]
     # one box for every side view: the widest spread and the highest frame of all four impacts
@@ -70,15 +72,17 @@ def plot_fig2(rows, path, units: str = "nd"):
         handles = ax.get_legend_handles_labels()
         if res.trajectory is not None:
             short = {"initial contact": "contact", "maximal deformation": "max. deform.", "take-off": "take-off"}
+            row, col0 = 1 + k // 2, 6 * (k % 2)
             for j, (lab, i) in enumerate(snapshot_frames(res)):
-                axs = fig.add_subplot(gs[1, 3 * k + j])
+                axs = fig.add_subplot(gs[row, col0 + 2 * j:col0 + 2 * j + 2])
                 sc = side_view(axs, res.trajectory["position"][i], res.scene.ball.radius,
-                               f"({letter}) {short.get(lab, lab)}", res.trajectory["J"][i], limits=limits)
+                               f"({letter}) {res.scene.ball.gel}: {short.get(lab, lab)}", res.trajectory["J"][i],
+                               limits=limits)
                 snap_axes.append(axs)
-                axs.tick_params(labelsize=6)
-                axs.set_xlabel("$x/R$", fontsize=7)
+                axs.tick_params(labelsize=7)
+                axs.set_xlabel("$x/R$", fontsize=8)
                 if j == 0:
-                    axs.set_ylabel("$z/R$", fontsize=7)
+                    axs.set_ylabel("$z/R$", fontsize=8)
                 else:
                     axs.set_ylabel("")
                     axs.set_yticklabels([])
@@ -116,8 +120,9 @@ def plot_fig3(rows, path):
     dbl = [i for i, r in enumerate(rows) if r.get("classification") == "double"]
     if dbl and dbl[0] > 0:
         vs = float(np.sqrt(v[dbl[0] - 1] * v[dbl[0]]))
-        ax.annotate("$V^*/V_c$ (simulation, sweep grid)", xy=(vs, 0.3 * np.nanmax(first)), xytext=(vs, 2.0 * np.nanmax(first)),
-                    arrowprops={"arrowstyle": "->", "color": "C0"}, ha="center", fontsize=8, color="C0")
+        ax.annotate("$V^*/V_c$ (simulation,\nsweep grid)", xy=(vs, 0.3 * np.nanmax(first)),
+                    xytext=(vs, 2.0 * np.nanmax(first)), arrowprops={"arrowstyle": "->", "color": "C0"}, ha="right",
+                    fontsize=8, color="C0")
     ax.axvspan(*EXPERIMENT_CROSSOVER_ND, color="0.85", label="experimental crossover")
     ax.set_xlabel(V_ND)
     ax.set_ylabel(FM_ND)

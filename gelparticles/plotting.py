@@ -66,11 +66,14 @@ def runs_tag(resolutions, reliabilities, velocities=()) -> str:
 
 
 def log_ticks(ax):
-    """Plain-number tick labels on a log-log panel, at 1, 2 and 5 of each decade, so that a range
-    of a decade or two still shows several labelled ticks on both axes."""
+    """Plain-number tick labels on a log-log panel (call it once the data are drawn): at 1, 2 and 5
+    of each decade where an axis spans 2.5 decades or less, so that a narrow range still shows
+    several labelled ticks, and at the decades alone on a wider one, where 1-2-5 labels crowd."""
     from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
-    for axis in (ax.xaxis, ax.yaxis):
-        axis.set_major_locator(LogLocator(base=10, subs=(1.0, 2.0, 5.0)))
+    for axis, lim in ((ax.xaxis, ax.get_xlim()), (ax.yaxis, ax.get_ylim())):
+        lo, hi = sorted(lim)
+        span = np.log10(hi / lo) if lo > 0 else np.inf
+        axis.set_major_locator(LogLocator(base=10, subs=(1.0, 2.0, 5.0) if span <= 2.5 else (1.0,)))
         axis.set_major_formatter(FuncFormatter(lambda y, _: f"{y:g}"))
         axis.set_minor_formatter(NullFormatter())
 
