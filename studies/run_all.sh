@@ -50,7 +50,10 @@ ladder() { log "ladder"  # does the ladder's F_m bar hold the continuum? both la
   done
   python studies/refit_ladders.py
   python studies/ladder_choice.py --json docs/data/ladder_choice.json
-  python studies/step_bound_ladder.py --ladder 16,20,24 --resolution 16,20 --json docs/data/step_bound_ladder.json; }
+  python studies/step_bound_ladder.py --velocity-ratio 0.26,0.8,1.0 --ladder 16,20,24 --resolution 16,20 \
+      --json docs/data/step_bound_ladder.json
+  python studies/step_bound_ladder.py --velocity-ratio 1.5,2.56 --ladder 16,20,24 --resolution 16 \
+      --json docs/data/step_bound_ladder.json; }
 peaks_res12() { log "peaks res12"; gelparticles sweep $S --velocity-ratio 0.2,0.4,0.6,0.8,1.0,1.2,1.4,1.6,1.8,2.0 \
       --set lattice.resolution=12 --workers 1 --out out/peaks_res12 --json > docs/data/peaks_res12_sweep.json; }
 peaks_res24() { log "peaks res24"; gelparticles sweep $S --velocity-ratio 0.5,1.0,1.12,1.2 \

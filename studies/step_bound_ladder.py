@@ -62,7 +62,7 @@ def main(argv=None):
             rows = [x for x in rows if (x["velocity_nd"], x["resolution"]) != (v, r)] + [row]
             rows.sort(key=lambda x: (x["velocity_nd"], x["resolution"]))
             print(json.dumps(row), flush=True)
-            path.write_text(json.dumps({"command": "python studies/step_bound_ladder.py " + " ".join(argv or sys.argv[1:]),
+            path.write_text(json.dumps({"command": "bash studies/run_all.sh ladder (its step_bound_ladder.py lines)",
                                         "rows": rows}, indent=1))
     return 0
 
