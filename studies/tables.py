@@ -836,6 +836,20 @@ def headline():
                   f"for main at {ab['base']} on one core ({t['wall_ratio_tree_over_base']:.2f}x); F_m within {abs(t['peak_force_rel_to_base']):.0e}, "
                   f"smoothed F(t) within {100 * t['smoothed_force_l2_to_base']:.2f} % L2 | ab_vs_main_res16.json: "
                   f"`{ab['command']}` |")
+    lc = load("ladder_choice.json")
+    if lc and lc.get("choice"):
+        c = next(c for c in lc["candidates"] if c["ladder"] == lc["choice"])
+        refs = [r for r in c["rows"] if r["holds_reference"] is not None]
+        print(f"| F_m with its error bar on the default ladder ({', '.join(map(str, c['ladder']))}; "
+              "`run --error-bar`, A10B4, nu 0.499) | "
+              + "; ".join(f"V/Vc {r['velocity_nd']:g}: {r['value']:.3f} Fc +- {100 * r['uncertainty_fraction']:.1f} %"
+                          for r in c["rows"])
+              + "; the bar holds the FE continuum at V/Vc " + ", ".join(f"{r['velocity_nd']:g}" for r in refs) + ": "
+              + ("yes, every one" if all(r["holds_reference"] for r in refs) else "**not every one**")
+              + f" (median bar {100 * c['median_uncertainty_fraction']:.1f} % against "
+              + ", ".join(f"{100 * o['median_uncertainty_fraction']:.1f} % for {','.join(map(str, o['ladder']))}"
+                          for o in lc["candidates"] if o["ladder"] != c["ladder"] and len(o["ladder"]) == 3)
+              + ") | ladder_choice.json, ladder_study.json: `bash studies/run_all.sh ladder` |")
     t = load("time_to_answer.json")
     if t and "ladder" in t:
         rungs = ", ".join(str(r) for r in t["ladder"])
