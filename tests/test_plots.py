@@ -230,28 +230,28 @@ def test_runs_tag_names_the_weakest_label_first():
     assert plotting.runs_tag([12], [None]) == "resolution 12; reliability unknown"
 
 
-def test_a_log_log_sweep_labels_several_ticks_on_each_axis(tmp_path):
-    # F_m from 2.4 to 8.5 Fc over V/Vc 0.8-1.6, with the models down to 0.05: labels at 1, 2 and 5
-    # of each decade (the default labels the decades alone: 0.1, 1, 10)
+def shown_tick_labels(tmp_path, velocities, axis):
+    """The labelled major ticks inside the range of ``axis`` ("x" or "y") of a sweep plot of F_m =
+    3.6 (V/Vc)^1.8 at ``velocities``."""
     rows = [{"velocity_nd": v, "peak_force_nd": 3.6 * v ** 1.8, "classification": "single", "resolution": 12,
-             "reliability": "indicative"} for v in (0.8, 1.0, 1.3, 1.6)]
+             "reliability": "indicative"} for v in velocities]
     plotting.plot_sweep(rows, tmp_path / "s.png", "sweep")
     fig = plotting.last_figure
     fig.canvas.draw()
     ax = panels(fig)[0]
-    lo, hi = ax.get_ylim()
-    shown = [t for t in ax.yaxis.get_major_ticks() if t.label1.get_text() and lo <= t.get_loc() <= hi]
-    assert len(shown) >= 5, [t.label1.get_text() for t in shown]     # 1, 2 and 5 a decade
+    lo, hi = ax.get_xlim() if axis == "x" else ax.get_ylim()
+    ticks = (ax.xaxis if axis == "x" else ax.yaxis).get_major_ticks()
+    return [t.label1.get_text() for t in ticks if t.label1.get_text() and lo <= t.get_loc() <= hi]
+
+
+def test_a_log_log_sweep_labels_several_ticks_on_each_axis(tmp_path):
+    # F_m from 2.4 to 8.5 Fc over V/Vc 0.8-1.6, with the models down to 0.05: labels at 1, 2 and 5
+    # of each decade (the default labels the decades alone: 0.1, 1, 10)
+    shown = shown_tick_labels(tmp_path, (0.8, 1.0, 1.3, 1.6), "y")
+    assert len(shown) >= 5, shown     # 1, 2 and 5 a decade
 
 
 def test_a_wide_log_axis_labels_its_decades_only(tmp_path):
     # V/Vc 0.01-5 and F_m over four decades (Fig. 3's ranges): 1-2-5 labels would crowd there
-    rows = [{"velocity_nd": v, "peak_force_nd": 3.6 * v ** 1.8, "classification": "single", "resolution": 12,
-             "reliability": "indicative"} for v in (0.01, 0.1, 1.0, 5.0)]
-    plotting.plot_sweep(rows, tmp_path / "s.png", "sweep")
-    fig = plotting.last_figure
-    fig.canvas.draw()
-    ax = panels(fig)[0]
-    lo, hi = ax.get_xlim()
-    shown = [t.label1.get_text() for t in ax.xaxis.get_major_ticks() if t.label1.get_text() and lo <= t.get_loc() <= hi]
+    shown = shown_tick_labels(tmp_path, (0.01, 0.1, 1.0, 5.0), "x")
     assert len(shown) >= 3 and all(abs(np.log10(float(x)) - round(np.log10(float(x)))) < 1e-9 for x in shown), shown
