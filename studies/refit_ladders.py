@@ -53,7 +53,10 @@ def main(argv=None):
             "old_uncertainty": r["uncertainty_nd"], "reference_nd": ref, "reference_caveat": why,
             "holds_reference": (abs(b["value"] - ref) <= b["uncertainty"]) if ref else None,
             "finest_error": (b["value"] - ref) / ref if ref else None})
-    for name in ("critical_ladder.json", "critical_ladder_late_hill.json", "critical_ladder_late_hill_l16-20-24.json"):
+    for name in ("critical_ladder.json", "critical_ladder_late_hill.json", "critical_ladder_l16-20-24.json",
+                 "critical_ladder_late_hill_l16-20-24.json"):
+        if not (D / name).exists():
+            continue
         d = json.loads((D / name).read_text())
         by = d["by_resolution"]
         res = sorted(int(k) for k in by)

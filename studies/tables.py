@@ -705,6 +705,7 @@ def headline():
                                                  ("critical_ladder_late_hill.json", "critical_ladder_late_hill"),
                                                  ("critical_ladder_late_hill_replicas2.json",
                                                   "critical_ladder_late_hill_replicas"),
+                                                 ("critical_ladder_l16-20-24.json", "critical_ladder_default"),
                                                  ("critical_ladder_late_hill_l16-20-24.json",
                                                   "critical_ladder_late_hill_default"))]
     ladders = [(n, d, cmd) for n, d, cmd in ladders if d]
@@ -1105,6 +1106,7 @@ if __name__ == "__main__":
                       ("ab_vs_main", lambda: (ab_vs_main(), print(), ab_vs_main("ab_vs_main.json"))),
                       ("critical_ladder", lambda: (critical_ladder(), print(), critical_ladder("critical_ladder_late_hill.json"),
                                                    print(), critical_ladder("critical_ladder_late_hill_replicas2.json"),
+                                                   print(), critical_ladder("critical_ladder_l16-20-24.json"),
                                                    print(), critical_ladder("critical_ladder_late_hill_l16-20-24.json")))):
         print(f"\n<!-- {title} -->")
         fn()
