@@ -283,13 +283,14 @@ def plot_compare(a, b, path):
     from . import analysis
     fig, ax = plt.subplots(figsize=(7, 4))
     top = 0.0
-    curves = []
+    curves, sums = [], []
     for res, name, c in ((a, "A", "C0"), (b, "B", "C3")):
         s0 = res.touch_time_nd
         ax.plot(res.s - s0, res.force_nd, lw=0.5, color=c, alpha=0.4, label=f"{name}, raw")
         s, f = res.smoothed_nd()
         on = window_full(res, s)
         d = res.summary()
+        sums.append(d)
         n = d["n_peaks"]
         count = f"{n} peak{'s' if n != 1 else ''}" if n is not None else f"no verdict: {res.stop_reason()}"
         ax.plot(s[on] - s0, f[on], lw=2, color=c, label=f"{name}, smoothed: $V/V_c$ {d['velocity_nd']:.3g}, resolution "
@@ -299,10 +300,9 @@ def plot_compare(a, b, path):
     (sa, fa), (sb, fb) = curves
     l2 = analysis.relative_l2(sa, fa, sb, fb)
     ratio = float(fb.max() / fa.max()) if fa.max() > 0 else float("nan")
-    sa_, sb_ = a.summary(), b.summary()
     ax.set_title(f"B against A: L2 of the smoothed F(t) {100 * l2:.1f} %, F_m ratio {ratio:.3f}\n"
-                 + runs_tag([sa_["resolution"], sb_["resolution"]], [sa_["reliability"], sb_["reliability"]],
-                            [sa_["velocity_nd"], sb_["velocity_nd"]]), fontsize=9)
+                 + runs_tag([d["resolution"] for d in sums], [d["reliability"] for d in sums],
+                            [d["velocity_nd"] for d in sums]), fontsize=9)
     if top > 0:
         ax.set_ylim(-0.05 * top, 1.35 * top)
     ax.set_xlabel(T_ND + " (0: the undeformed sphere touches)")

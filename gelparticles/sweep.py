@@ -424,7 +424,6 @@ def critical_ladder(scene_text: str, velocities, out_dir: Path, scene_name: str,
     ``out_dir/res<N>_seed<S>``); the rung's V* is their mean, its noise their spread pooled over the
     rungs (for a mean of ``replicas``) with each bracket's half width / sqrt(3), and
     ``by_resolution`` carries each seed's V* (``replica_values``)."""
-    from .errorbar import fit
     base_point = dict(base_point or {})
     res = sorted(int(r) for r in resolutions)
     seeds_k = [None] if replicas <= 1 else [seed + i for i in range(replicas)]
@@ -478,6 +477,16 @@ def critical_ladder(scene_text: str, velocities, out_dir: Path, scene_name: str,
     if open_at:
         result["open_at"] = open_at[0]
         return result
+    result.update(critical_fit(by, res, radius, replicas))
+    return result
+
+
+def critical_fit(by, res, radius: float, replicas: int = 1) -> dict:
+    """V*(h) fitted over the rungs ``res`` of a V* ladder: ``by`` {resolution: that rung's
+    --find-critical keys, with ``replica_values`` where replicas > 1}, ``radius`` [m] (h = radius /
+    resolution). Returns the ladder's V* keys (``critical_velocity_nd``, its uncertainty: the fit's
+    plus the widest half bracket, ...)."""
+    from .errorbar import fit
     h = [radius / r for r in res]
     vs = [by[r]["critical_velocity_nd"] for r in res]
     # each rung's V* is a bracket: its half width / sqrt(3) is the standard deviation of a value
@@ -489,12 +498,11 @@ def critical_ladder(scene_text: str, velocities, out_dir: Path, scene_name: str,
         noise = [math.hypot(a, b / math.sqrt(replicas)) for a, b in zip(seed_noise, noise)]
     bar = fit(h, vs, res, noise=noise)
     half = max(halves)
-    result.update({"critical_velocity_nd": bar["value"], "critical_velocity_uncertainty_nd": bar["uncertainty"] + half,
-                   "extrapolated_nd": bar["extrapolated"], "trend": bar["trend"],
-                   "observed_order": bar["observed_order"], "discretisation_uncertainty_nd": bar["uncertainty"],
-                   "bracket_half_width_nd": half, "fit": bar["fit"], "centre": bar["centre"],
-                   "dropped": bar["dropped"], "replicas": int(replicas), "noise_nd": bar.get("noise")})
-    return result
+    return {"critical_velocity_nd": bar["value"], "critical_velocity_uncertainty_nd": bar["uncertainty"] + half,
+            "extrapolated_nd": bar["extrapolated"], "trend": bar["trend"],
+            "observed_order": bar["observed_order"], "discretisation_uncertainty_nd": bar["uncertainty"],
+            "bracket_half_width_nd": half, "fit": bar["fit"], "centre": bar["centre"],
+            "dropped": bar["dropped"], "replicas": int(replicas), "noise_nd": bar.get("noise")}
 
 
 #: the quantities a resolution ladder fits (``run --error-bar``), with how each is read off a

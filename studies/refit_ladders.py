@@ -3,15 +3,15 @@ is repeated, only the bars are recomputed from each rung's recorded value.
 
     python studies/refit_ladders.py [--json docs/data/ladders_refit.json]
 
-Inputs: docs/data/ladder_study.json (F_m of run --error-bar at V/Vc 0.26-2.56, resolutions
-12/16/20, with the continuum where it exists) and docs/data/critical_ladder*.json (V* at each rung
-with its bisection bracket, which enters the fit as noise: half width / sqrt(3)).
+Inputs: docs/data/ladder_study.json (F_m of run --error-bar at V/Vc 0.26-2.56 on each recorded ladder,
+with the continuum where it exists) and the recorded V* ladders, docs/data/critical_ladder*.json
+(V* at each rung with its bisection bracket, refitted by the package's own gelparticles.sweep.critical_fit:
+each bracket's half width / sqrt(3) as noise, with the seeds' spread where the rungs were replicated).
 """
 from __future__ import annotations
 
 import argparse
 import json
-import math
 import sys
 from pathlib import Path
 
@@ -53,27 +53,27 @@ def main(argv=None):
             "old_uncertainty": r["uncertainty_nd"], "reference_nd": ref, "reference_caveat": why,
             "holds_reference": (abs(b["value"] - ref) <= b["uncertainty"]) if ref else None,
             "finest_error": (b["value"] - ref) / ref if ref else None})
-    for name in ("critical_ladder.json", "critical_ladder_late_hill.json", "critical_ladder_l16-20-24.json",
-                 "critical_ladder_late_hill_l16-20-24.json"):
+    from gelparticles.sweep import critical_fit
+    for name in ("critical_ladder.json", "critical_ladder_late_hill.json", "critical_ladder_late_hill_replicas2.json",
+                 "critical_ladder_l16-20-24.json", "critical_ladder_late_hill_l16-20-24.json"):
         if not (D / name).exists():
             continue
         d = json.loads((D / name).read_text())
-        by = d["by_resolution"]
-        res = sorted(int(k) for k in by)
+        by = {int(k): v for k, v in d["by_resolution"].items()}
+        res = sorted(by)
         row = {"file": name, "rule": d.get("rule"), "ladder": res,
-               "values": [by[str(k)]["critical_velocity_nd"] for k in res],
-               "half_brackets": [by[str(k)]["critical_velocity_uncertainty_nd"] for k in res],
+               "values": [by[k]["critical_velocity_nd"] for k in res],
+               "half_brackets": [by[k]["critical_velocity_uncertainty_nd"] for k in res],
+               "replicas": int(d.get("replicas", 1)),
                "old_value": d.get("critical_velocity_nd"), "old_uncertainty": d.get("critical_velocity_uncertainty_nd")}
         if any(v is None for v in row["values"]):
             row["open_at"] = d.get("open_at")
-        else:
-            b = fit([RADIUS / k for k in res], row["values"], res,
-                    noise=[w / math.sqrt(3.0) for w in row["half_brackets"]])
-            half = max(row["half_brackets"])
-            row.update({"value": b["value"], "uncertainty": b["uncertainty"] + half,
-                        "discretisation_uncertainty": b["uncertainty"], "bracket_half_width": half,
-                        "fit": b["fit"], "trend": b["trend"], "observed_order": b["observed_order"],
-                        "extrapolated": b["extrapolated"]})
+        else:      # the package's own V* fit (gelparticles.sweep.critical_fit), on the recorded rungs
+            b = critical_fit(by, res, RADIUS, row["replicas"])
+            row.update({"value": b["critical_velocity_nd"], "uncertainty": b["critical_velocity_uncertainty_nd"],
+                        "discretisation_uncertainty": b["discretisation_uncertainty_nd"],
+                        "bracket_half_width": b["bracket_half_width_nd"], "fit": b["fit"], "trend": b["trend"],
+                        "observed_order": b["observed_order"], "extrapolated": b["extrapolated_nd"]})
         out["critical_velocity"].append(row)
     Path(a.json).write_text(json.dumps(out, indent=1) + "\n")
     return 0

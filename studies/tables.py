@@ -179,12 +179,15 @@ def answers():
                   f"{100 * d['uncertainty_fraction']:.1f} % | {holds} | {name} |")
         else:
             v, u = d.get("critical_velocity_nd"), d.get("critical_velocity_uncertainty_nd")
+            rf = {r["file"]: r for r in (load("ladders_refit.json") or {}).get("critical_velocity", [])}.get(name, {})
+            if rf.get("value") is not None:     # the recorded rungs with the current estimator
+                v, u = rf["value"], rf["uncertainty"]
             by = "; ".join(f"{b['critical_velocity_nd']:.3f} at {r}" if b.get("critical_velocity_nd") is not None
                            else f"none at {r}" for r, b in d["by_resolution"].items())
+            answer = f"{v:.3f} +- {u:.3f} ({d['trend']}; {by}) | {u:.3f}" if v is not None else \
+                f"not bracketed at resolution {d.get('open_at')} ({by}) | —"
             print(f"| `sweep --find-critical --error-bar --rule late-hill` ({len(d.get('runs', []))} runs) | "
-                  f"{', '.join(str(r) for r in d['resolutions'])} | {d['wall_s']:.0f} | "
-                  + (f"{v:.3f} +- {u:.3f} ({d['trend']}; {by})" if v is not None else f"open at {d.get('open_at')}")
-                  + f" | {u:.3f} | — | {name} |" if v is not None else " | — | — |")
+                  f"{', '.join(str(r) for r in d['resolutions'])} | {d['wall_s']:.0f} | {answer} | — | {name} |")
 
 
 def contact():
