@@ -14,6 +14,9 @@ The estimate is the least-squares procedure of Eca & Hoekstra (J. Comput. Phys. 
   do) and sigma < Delta_M, the data range (max phi - min phi) / (rungs - 1); F_s = 3 where the
   free order lies outside GOOD_ORDER. Where sigma >= Delta_M the scatter is as large as the trend:
   U = 3 sigma / Delta_M (|eps| + sigma + |phi_1 - fit(h_1)|);
+* three rungs fit the free order exactly: where it lies outside GOOD_ORDER the fixed-order fit of
+  the smallest sigma gives Eca & Hoekstra's U = min(1.25 |eps| + sigma + |phi_1 - fit(h_1)|,
+  1.25 max|phi_i - phi_j|), and the free fit's 3 |eps| + sigma is kept where it is the wider;
 * two rungs give no order: Roache's U = 3 |phi_1 - phi_2| / (r^p - 1), r = h_2 / h_1, with an
   assumed p = 1, centred on the finest value;
 * ``noise`` (a rung's standard deviation measured by replicas at other lattice seeds, or a V*
@@ -154,9 +157,15 @@ def _free_fit(x, y):
     return p, coef, r, on_bound
 
 
+def _in_good(order) -> bool:
+    """``order`` lies in GOOD_ORDER, to within the free fit's accuracy (a relative 1e-6: an exact
+    order-0.5 ladder is fitted to 0.4999998-0.5000001)."""
+    return GOOD_ORDER[0] * (1 - 1e-6) <= order <= GOOD_ORDER[1] * (1 + 1e-6)
+
+
 def _well_behaved(order) -> bool:
     """A free order that was fitted (not on its bound) and lies in GOOD_ORDER."""
-    return order is not None and GOOD_ORDER[0] <= order <= GOOD_ORDER[1]
+    return order is not None and _in_good(order)
 
 
 def _sigma(r, n_par):
@@ -194,7 +203,7 @@ def _estimate(h, phi, nz) -> dict:
         eps = abs(value - phi0)
         resid1 = abs(f["r1"]) * scale
         order = f["order"]
-        good = (order is None or GOOD_ORDER[0] <= order <= GOOD_ORDER[1]) and not f.get("poor")
+        good = order is None or _in_good(order)
         # the extrapolation's own scatter: twice the standard error of phi_0 (the data's sigma,
         # measured or the fit's, through the fit; zero for an exact fit without measured noise)
         se = 2.0 * sigma * f["gain"]
@@ -208,7 +217,8 @@ def _estimate(h, phi, nz) -> dict:
         else:
             fs = SAFETY_GOOD if good else SAFETY_POOR
             u = fs * eps + sigma + resid1 + se
-        return {"u": u, "fs": fs, "sigma": sigma, "phi0": phi0, "se": se}
+        return {"u": u, "fs": fs, "sigma": sigma, "phi0": phi0, "se": se,
+                "scattered": bool(sigma_fit >= delta_m and sigma_fit > 0)}
 
     def best(cands):
         if nz is None:
@@ -219,25 +229,41 @@ def _estimate(h, phi, nz) -> dict:
         # (a free fit whose order lies outside GOOD_ORDER is not one of them: where the rungs agree
         # to within the noise its order is arbitrary, and its standard error with it)
         ok = [f for f in cands if f["sigma"] * scale <= 2.0 * floor
-              and (f["fit"] != "free" or GOOD_ORDER[0] <= f["order"] <= GOOD_ORDER[1])] or \
+              and (f["fit"] != "free" or _in_good(f["order"]))] or \
              [min(cands, key=lambda f: (round(f["sigma"], 12), cands.index(f)))]
         return max(ok, key=lambda f: bar(f)["u"])
     chosen = best(fits)
     free = fits[0] if fits[0]["fit"] == "free" else None
-    if n == 3 and chosen is free and not GOOD_ORDER[0] <= free["order"] <= GOOD_ORDER[1]:
-        # three rungs fit the free order exactly, so nothing in the data backs an order outside
-        # GOOD_ORDER: the fixed-order fit of the smallest standard deviation stands in as well
-        # (Eca & Hoekstra), with the poor safety factor, and the wider of the two bars is kept
-        for f in fits[1:]:
-            f["poor"] = True
-        chosen = max([free, best(fits[1:])], key=lambda f: bar(f)["u"])
     b = bar(chosen)
+    capped = False
+    if n == 3 and chosen is free and not _in_good(free["order"]):
+        # three rungs fit the free order exactly, so nothing in the data backs an order outside
+        # GOOD_ORDER. Eca & Hoekstra: the error is then the fixed-order fit's of the smallest
+        # standard deviation, its bar U = min(1.25 eps_M + U_s, 1.25 Delta_M), Delta_M the largest
+        # difference between the rungs (where that fit's scatter is below the data range). The
+        # free fit's own bar (3 |eps| + sigma) is kept where it is the wider: an order below
+        # GOOD_ORDER converges more slowly than either fixed order, and the range cap alone would
+        # not hold its limit.
+        fixed = best(fits[1:])
+        bf = bar(fixed)
+        # Eca & Hoekstra's U_s is the fit's sigma and its residual at the finest rung, counted
+        # once: the extrapolation's standard error enters from measured noise only (the fixed
+        # order's misfit to three exact rungs is not scatter)
+        se_noise = 2.0 * floor * fixed["gain"]
+        bf = dict(bf, u=bf["u"] - bf["se"] + se_noise, se=se_noise)
+        cap = SAFETY_GOOD * float(phi.max() - phi.min())
+        capped_fixed = not bf["scattered"] and bf["u"] > cap
+        if capped_fixed:
+            bf = dict(bf, u=cap)
+        if bf["u"] > b["u"]:
+            chosen, b, capped = fixed, bf, capped_fixed
     fs, u, sigma, phi0, se = b["fs"], b["u"], b["sigma"], b["phi0"], b["se"]
     order = chosen["order"]
     return {"extrapolated": float(phi0), "uncertainty": float(u), "fit": chosen["fit"],
             "observed_order": float(p) if not on_bound else None, "order_on_bound": bool(on_bound),
             "fit_order": order, "safety_factor": float(fs), "standard_deviation": float(sigma),
-            "data_range": float(delta_m), "extrapolation_error": float(se)}
+            "data_range": float(delta_m), "extrapolation_error": float(se),
+            "range_cap": bool(capped)}
 
 
 def fit(h, phi, resolutions=None, noise=None) -> dict:

@@ -250,3 +250,44 @@ def test_rungs_that_agree_within_their_noise_get_a_bar_of_the_noise_not_more():
         b = fit(h, vals, [16, 20, 24], noise=noise)
         assert np.isfinite(b["uncertainty"])
         assert noise[-1] <= b["uncertainty"] <= 0.2, (vals, b)
+
+
+def test_three_rungs_outside_good_order_take_the_fixed_order_bar_capped_by_the_range():
+    # Eca & Hoekstra (2014): an order outside [0.5, 2.1] fitted exactly on three rungs is not
+    # trusted; the fixed-order fit of the smallest sigma gives U = min(1.25 eps + U_s, 1.25 Delta_M),
+    # Delta_M = max |phi_i - phi_j|, and the free fit's 3 |eps| + sigma is kept where wider.
+    res = np.array([12, 16, 20])
+    h = 1.0 / res
+    # exact p = 3: the free fit's bar, 3x the finest rung's error, is the wider
+    err = 0.02
+    b = fit(h, 1.0 + err * (h / h[-1]) ** 3, res)
+    assert b["observed_order"] == pytest.approx(3.0, rel=1e-4)
+    assert b["uncertainty"] == pytest.approx(3 * err, rel=1e-4) and b["fit"] == "free"
+    # the recorded F_m ladder at V/Vc 1.0 on 12/16/20 (docs/data/ladder_study.json): the free
+    # order 7.9 would give a bar of 0.3 % of F_m; the p = 2 fit's bar, under the range cap, holds
+    # the FE continuum 3.575 (docs/data/pancake_round.json) 2.3 % below the finest rung
+    phi = np.array([3.9226, 3.6804, 3.6571])
+    b = fit(h, phi, res)
+    assert b["observed_order"] > 2.1 and b["fit"] in ("p=1", "p=2")
+    assert b["uncertainty"] <= 1.25 * (phi.max() - phi.min()) + 1e-12
+    assert abs(b["value"] - 3.5746) <= b["uncertainty"]
+    # an exact order-0.5 ladder sits on GOOD_ORDER's end to within the fit's accuracy: in
+    for sign in (1.0, -1.0):
+        b = fit(h, 1.0 + sign * 0.08 * (h / h[-1]) ** 0.5, res)
+        assert b["safety_factor"] == 1.25 and b["fit"] == "free"
+
+
+def test_even_three_rung_ladders_of_order_one_to_three_get_bars_at_most_three_errors():
+    # the estimator benchmark's target (median U <= 3x the finest rung's true error, exact ladders,
+    # p 1-3, >= 3 rungs) on the default ladder's spacing 16/20/24, order by order
+    rng = np.random.default_rng(3)
+    res = np.array([16, 20, 24])
+    h = 1.0 / res
+    for p in (1.0, 1.5, 2.0, 3.0):
+        ratios = []
+        for _ in range(40):
+            err = np.exp(rng.uniform(np.log(0.005), np.log(0.08)))
+            b = fit(h, 1.0 + rng.choice([-1, 1]) * err * (h / h[-1]) ** p, res)
+            assert abs(b["value"] - 1.0) <= b["uncertainty"]
+            ratios.append(b["uncertainty"] / err)
+        assert np.median(ratios) <= 3.0 * (1 + 1e-6), p
