@@ -42,7 +42,7 @@ import numpy as np
 #: the resolution ladder of ``run --error-bar`` and ``sweep --find-critical --error-bar``
 #: (docs/convergence.md, "Error bars from a resolution ladder"): chosen by studies/ladder_choice.py
 #: (docs/data/ladder_choice.json), the smallest median F_m bar over the ladder study's speeds among
-#: the candidate ladders whose bars hold every continuum reference (5.5 % against 12,16,20's 9.7 %,
+#: the candidate ladders whose bars hold every continuum reference (5.5 % against 12,16,20's 8.4 %,
 #: for 2.2x the CPU time)
 DEFAULT_LADDER = "16,20,24"
 #: the speeds ``sweep --find-critical`` starts from when none are given (V/Vc; the transition of
