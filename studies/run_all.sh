@@ -41,7 +41,8 @@ critical_ladder_default() { log "critical ladder, 5 % rule, the default ladder, 
       --find-critical --error-bar --workers 2 --out out/critical_ladder_l16-20-24 --json; }
 critical_ladder_late_hill_replicas_default() { log "critical ladder, late-hill rule, 2 seeds a rung, the default ladder, timed"
   python studies/timed_json.py --json docs/data/critical_ladder_late_hill_replicas2_l16-20-24.json -- gelparticles sweep $S \
-      --find-critical --error-bar --rule late-hill --replicas 2 --workers 2 --out out/critical_ladder_lh_rep2_l16-20-24 --json; }
+      --find-critical --error-bar --rule late-hill --replicas 2 --workers 2 --out out/critical_ladder_lh_rep2_l16-20-24 --json
+  python studies/late_hill_stop.py out/critical_ladder_lh_rep2_l16-20-24/res16_seed0; }
 critical_ladder_late_hill_default() { log "critical ladder, late-hill rule, the default ladder, timed"
   python studies/timed_json.py --json docs/data/critical_ladder_late_hill_l16-20-24.json -- gelparticles sweep $S \
       --find-critical --error-bar --rule late-hill --workers 2 --out out/critical_ladder_lh_l16-20-24 --json; }
