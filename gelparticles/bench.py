@@ -2,7 +2,8 @@
 whole step, with peak memory. Each case runs in a fresh process (peak RSS is per process).
 
 Definitions: a *force evaluation* is the elastic term (neo-Hookean deformation + force kernels);
-the balls are cubic-lattice balls, the lattice LAMMPS runs in ``--vs-lammps``;
+the balls are cubic-lattice balls unless ``points = "shells"`` (``--points``); ``--vs-lammps`` runs
+LAMMPS on the same points (and, with ``--impact``, on each impact's shell points);
 a *step* is one velocity-Verlet step with every term of the scene and the observables at the
 scene's rate. bond visits = 2 x bonds per force evaluation (ordered bond visits, whatever the bond loop).
 """
@@ -83,7 +84,8 @@ def run_case(resolution: int, repeats: int = 5, steps: int = 50, precision: str 
     f_med = sorted(f_times)[len(f_times) // 2]
     s_med = sorted(s_times)[len(s_times) // 2]
     return {"resolution": resolution, "particles": n, "bonds": b, "precision": precision, "device": d,
-            "bond_loop": scene.bond_loop, "points": points, "threads": scene.threads,
+            "bond_loop": scene.bond_loop, "points": points, "seed": int(scene.lattice.seed),
+            "horizon": float(scene.lattice.horizon), "threads": scene.threads,
             "force_time_min_s": min(f_times), "force_time_median_s": f_med,
             "step_time_min_s": min(s_times), "step_time_median_s": s_med,
             "force_particle_steps_per_s": n / min(f_times), "force_bond_visits_per_s": 2 * b / min(f_times),
@@ -208,7 +210,9 @@ def impact_case(resolution: int, threads: int = 1, repeats: int = 2) -> dict:
             r = simulate(scene, on_start=lambda sim: started.setdefault("t", time.perf_counter()))
         wall = time.perf_counter() - t0
         stepping = time.perf_counter() - started["t"]
-        row = {"resolution": resolution, "threads": scene.threads, "particles": int(r.params["particles"]),
+        row = {"resolution": resolution, "threads": scene.threads, "points": scene.lattice.points,
+               "seed": int(scene.lattice.seed), "horizon": float(scene.lattice.horizon),
+               "particles": int(r.params["particles"]),
                "bonds": int(r.params["bonds"]), "steps": len(r.t), "status": r.status,
                "wall_s": wall, "build_s": started["t"] - t0, "stepping_s": stepping,
                "particle_steps_per_s": r.params["particles"] * len(r.t) / stepping,

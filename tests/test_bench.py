@@ -40,6 +40,30 @@ def test_bench_vs_lammps_runs_or_says_why(capsys):
                for r, c in zip(rows, d["cases"]))
 
 
+def test_bench_vs_lammps_on_the_shells_points_and_the_impacts(capsys):
+    # LAMMPS reads the shells' points (each with its own volume): the bare step on them, and with
+    # --impact the impact's own lattice, LAMMPS's row holding the same atoms as gelparticles' case
+    import json
+
+    from gelparticles import cli
+    from gelparticles.lammps_bench import lammps_available
+    assert cli.main(["bench", "--particles", "500", "--repeats", "1", "--points", "shells", "--vs-lammps",
+                     "--json"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert all(c["points"] == "shells" for c in d["cases"])
+    assert cli.main(["bench", "--impact", "--resolution", "4", "--threads", "1", "--repeats", "1", "--vs-lammps",
+                     "--json"]) == 0
+    imp = json.loads(capsys.readouterr().out)
+    if lammps_available() is not None:
+        assert "skipped" in d["lammps"] and "skipped" in imp["lammps"]
+        return
+    for rows, cases, timed in ((d["lammps"]["cases"], d["cases"], "step"), (imp["lammps"]["cases"], imp["impact"], "impact")):
+        assert len(rows) == len(cases) and all("error" not in r for r in rows), rows
+        for r, c in zip(rows, cases):
+            assert r["points"] == "shells" and r["particles"] == c["particles"] and r["gelparticles_timed"] == timed
+            assert r["speed_ratio_gelparticles_over_lammps"] > 0
+
+
 def test_bench_impact_times_what_users_run(capsys):
     # `bench --impact`: whole default impacts (shells, contact, observables, guards, adaptive step)
     # on each thread count; the particle-steps per second count the stepping only (timings mean

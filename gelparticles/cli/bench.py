@@ -40,8 +40,13 @@ def cmd_bench(args) -> int:
                     print(f"resolution {r:>3} ({row['particles']:>7} particles, {row['steps']:>6} steps), {n} thread"
                           f"{'s' if n > 1 else ' '}: {row['particle_steps_per_s']:.3g} particle-steps/s stepping, "
                           f"run {row['wall_s']:.1f} s (build {row['build_s']:.2f} s)", flush=True)
+        out = {"impact": rows, "cores": cores}
+        if args.vs_lammps:
+            from ..lammps_bench import compare
+            # LAMMPS's bare peri/lps step on each impact's own shell points (one thread)
+            out["lammps"] = compare([r for r in rows if r["threads"] == min(counts)], quiet=args.json)
         if args.json:
-            print(jsonout.dumps({"impact": rows, "cores": cores}))
+            print(jsonout.dumps(out))
         return 0
     threads = _thread_counts(args.threads, [1])
     args.repeats = args.repeats or 5
@@ -86,7 +91,7 @@ def cmd_bench(args) -> int:
         res = resolution_for(n)
         steps = max(3, int(4e6 / max(n, 1)) // 10) if n > 0 else 10
         c = run_isolated(res, repeats=args.repeats, steps=min(steps, 50), precision=args.precision, device=args.device,
-                         bond_loop=args.bond_loop, threads=nt)
+                         bond_loop=args.bond_loop, threads=nt, points=args.points)
         cases.append(c)
         if not args.json:
             print(f"{c['particles']:>8} particles {c['bonds']:>9} bonds, {nt} thread(s): force {c['force_particle_steps_per_s']:.3g} "
@@ -108,7 +113,10 @@ def add_parser(sub):
     bn.add_argument("--repeats", type=int, help="timed repeats (min and median reported; default 5, with --impact 2)")
     bn.add_argument("--precision", choices=["float32", "float64"], default="float32", help="kernel precision")
     bn.add_argument("--device", default="cpu", help="warp device: cpu or cuda[:N]")
-    bn.add_argument("--vs-lammps", action="store_true", help="compare with LAMMPS peri/lps on the same lattice")
+    bn.add_argument("--vs-lammps", action="store_true",
+                    help="compare with LAMMPS peri/lps on the same points (with --impact: each impact's shell points)")
+    bn.add_argument("--points", choices=["cubic", "shells"], default="cubic",
+                    help="the bare-step cases' points (lattice.points; default cubic)")
     bn.add_argument("--bond-loop", choices=["auto", "pairs", "gather"], default="auto",
                     help="bond loop of the neo-hookean force (run.bond_loop)")
     bn.add_argument("--profile", action="store_true",
