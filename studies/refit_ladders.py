@@ -55,7 +55,8 @@ def main(argv=None):
             "finest_error": (b["value"] - ref) / ref if ref else None})
     from gelparticles.sweep import critical_fit
     for name in ("critical_ladder.json", "critical_ladder_late_hill.json", "critical_ladder_late_hill_replicas2.json",
-                 "critical_ladder_l16-20-24.json", "critical_ladder_late_hill_l16-20-24.json"):
+                 "critical_ladder_l16-20-24.json", "critical_ladder_late_hill_l16-20-24.json",
+                 "critical_ladder_late_hill_replicas2_l16-20-24.json"):
         if not (D / name).exists():
             continue
         d = json.loads((D / name).read_text())
