@@ -43,6 +43,9 @@ critical_ladder_late_hill_replicas_default() { log "critical ladder, late-hill r
   python studies/timed_json.py --json docs/data/critical_ladder_late_hill_replicas2_l16-20-24.json -- gelparticles sweep $S \
       --find-critical --error-bar --rule late-hill --replicas 2 --workers 2 --out out/critical_ladder_lh_rep2_l16-20-24 --json
   python studies/late_hill_stop.py out/critical_ladder_lh_rep2_l16-20-24/res16_seed0; }
+critical_ladder_late_hill_fine_default() { log "critical ladder, late-hill rule, the default ladder, brackets <= 0.015, timed"
+  python studies/timed_json.py --json docs/data/critical_ladder_late_hill_l16-20-24_b0.015.json -- gelparticles sweep $S \
+      --find-critical --error-bar --rule late-hill --bracket 0.015 --workers 2 --out out/critical_ladder_lh_l16-20-24_b0.015 --json; }
 critical_ladder_late_hill_default() { log "critical ladder, late-hill rule, the default ladder, timed"
   python studies/timed_json.py --json docs/data/critical_ladder_late_hill_l16-20-24.json -- gelparticles sweep $S \
       --find-critical --error-bar --rule late-hill --workers 2 --out out/critical_ladder_lh_l16-20-24 --json; }
@@ -160,7 +163,7 @@ facts() { log "facts"
       --setting "mu 0.3 + tan d 0.07 + sensor 800 Hz:ground.friction=0.3;material.loss_tangent=0.07;analysis.sensor_frequency=800.0" \
       --velocities 0.26,0.5,0.8,1.5,2.56 --resolution 12 --workers 2 --out out/facts --json docs/data/physics_facts.json \
       --plot docs/figures/physics_facts.png; }
-lane1() { critical_res12; critical_res16; critical_ladder; critical_ladder_late_hill; critical_ladder_default; critical_ladder_late_hill_default; critical_ladder_late_hill_replicas_default; ladder; pancake_v3; asymmetry; nu; conv; cubic_critical; log "lane1 done"; }
+lane1() { critical_res12; critical_res16; critical_ladder; critical_ladder_late_hill; critical_ladder_default; critical_ladder_late_hill_default; critical_ladder_late_hill_replicas_default; critical_ladder_late_hill_fine_default; ladder; pancake_v3; asymmetry; nu; conv; cubic_critical; log "lane1 done"; }
 lane2() { peaks_res12; figures; stability; measured_bound; horizons; late_hill; peaks_res24; continuum; cubic_orientation; cubic_contact; log "lane2 done"; }
 if [ $# -gt 0 ]; then
   for name in "$@"; do "$name"; done

@@ -158,7 +158,8 @@ def tta():
 #: the timed answers recorded after time_to_answer.json: (file, what it is)
 TIMED_ANSWERS = [("first_peak_answer_v1.5.json", "first peak"), ("first_peak_answer_v1.5_l20-24-27.json", "first peak"),
                  ("critical_ladder_late_hill_l16-20-24.json", "V*"),
-                 ("critical_ladder_late_hill_replicas2_l16-20-24.json", "V*")]
+                 ("critical_ladder_late_hill_replicas2_l16-20-24.json", "V*"),
+                 ("critical_ladder_late_hill_l16-20-24_b0.015.json", "V*")]
 
 
 def answers():
@@ -187,7 +188,9 @@ def answers():
                            else f"none at {r}" for r, b in d["by_resolution"].items())
             answer = f"{v:.3f} +- {u:.3f} ({d['trend']}; {by}) | {u:.3f}" if v is not None else \
                 f"not bracketed at resolution {d.get('open_at')} ({by}) | —"
-            print(f"| `sweep --find-critical --error-bar --rule late-hill` ({len(d.get('runs', []))} runs) | "
+            cmd = d.get("command", "").split()
+            extra = f" --bracket {cmd[cmd.index('--bracket') + 1]}" if "--bracket" in cmd else ""
+            print(f"| `sweep --find-critical --error-bar --rule late-hill{extra}` ({len(d.get('runs', []))} runs) | "
                   f"{', '.join(str(r) for r in d['resolutions'])}"
                   + (f" (x {d['replicas']} seeds)" if d.get("replicas", 1) > 1 else "")
                   + f" | {d['wall_s']:.0f} | {answer} | — | {name} |")
@@ -715,7 +718,9 @@ def headline():
                                                  ("critical_ladder_late_hill_l16-20-24.json",
                                                   "critical_ladder_late_hill_default"),
                                                  ("critical_ladder_late_hill_replicas2_l16-20-24.json",
-                                                  "critical_ladder_late_hill_replicas_default"))]
+                                                  "critical_ladder_late_hill_replicas_default"),
+                                                 ("critical_ladder_late_hill_l16-20-24_b0.015.json",
+                                                  "critical_ladder_late_hill_fine_default"))]
     ladders = [(n, d, cmd) for n, d, cmd in ladders if d]
     refit = {r["file"]: r for r in (load("ladders_refit.json") or {}).get("critical_velocity", [])}
     for n, lad, cmd in ladders:
@@ -1116,6 +1121,7 @@ if __name__ == "__main__":
                                                    print(), critical_ladder("critical_ladder_late_hill_replicas2.json"),
                                                    print(), critical_ladder("critical_ladder_l16-20-24.json"),
                                                    print(), critical_ladder("critical_ladder_late_hill_l16-20-24.json"),
-                                                   print(), critical_ladder("critical_ladder_late_hill_replicas2_l16-20-24.json")))):
+                                                   print(), critical_ladder("critical_ladder_late_hill_replicas2_l16-20-24.json"),
+                                                   print(), critical_ladder("critical_ladder_late_hill_l16-20-24_b0.015.json")))):
         print(f"\n<!-- {title} -->")
         fn()
