@@ -155,10 +155,12 @@ def tta():
           + " |")
 
 
+#: recorded files whose wall time was taken with other work sharing the cores: their times are not
+#: shown as a cost (the answer itself is unaffected)
+SHARED_CORES = {"critical_ladder_late_hill_replicas2_l16-20-24.json"}
 #: the timed answers recorded after time_to_answer.json: (file, what it is)
 TIMED_ANSWERS = [("first_peak_answer_v1.5.json", "first peak"), ("first_peak_answer_v1.5_l20-24-27.json", "first peak"),
                  ("critical_ladder_late_hill_l16-20-24.json", "V*"),
-                 ("critical_ladder_late_hill_replicas2_l16-20-24.json", "V*"),
                  ("critical_ladder_late_hill_l16-20-24_b0.015.json", "V*")]
 
 
@@ -735,7 +737,7 @@ def headline():
                     if lad.get("critical_velocity_nd") is not None else f"not bracketed at resolution {lad.get('open_at')}")
         reps = f", {lad['replicas']} lattice seeds a rung" if lad.get("replicas", 1) > 1 else ""
         reps += f", resolutions {', '.join(str(r) for r in lad['resolutions'])}" if lad.get("resolutions") else ""
-        if lad.get("wall_s"):
+        if lad.get("wall_s") and n not in SHARED_CORES:
             head += f", in {lad['wall_s'] / 60:.1f} min on {lad['cores']} cores"
         print(f"| transition V*/Vc with its discretisation error (two peaks: {lad['rule']}{reps}) | {head} "
               f"({lad['reliability']}; by resolution: {by}); affine model 0.65; experiment: a shoulder from "
