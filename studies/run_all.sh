@@ -174,3 +174,5 @@ lane2 2> out/logs/lane2.err &
 wait
 # speed needs an idle machine: run it alone afterwards
 # gelparticles bench --vs-lammps --json > docs/data/bench.json
+# gelparticles bench --points shells --particles 4000,30000 --vs-lammps --json > docs/data/bench_shells.json
+# gelparticles bench --impact --resolution 8,12,16 --threads 1,2 --repeats 2 --vs-lammps --json > docs/data/bench_impact.json

@@ -72,7 +72,7 @@ def cmd_bench(args) -> int:
                  else f"not bracketed at resolution {out['critical_velocity_open_at']}"))
         return 0
     if args.profile:
-        res = resolution_for(args.particles or 30000)
+        res = resolution_for(_list(args.particles, int, "--particles")[0] if args.particles else 30000)
         p = profile_case(res, repeats=args.repeats, bond_loop=args.bond_loop, threads=threads[0])
         if args.json:
             print(jsonout.dumps(p))
@@ -85,7 +85,7 @@ def cmd_bench(args) -> int:
                   f"{100 * r['share']:5.1f}%")
         print(f"{'outside the pieces (launches, Python)':36s} {'':>9} {'':>10} {'':>9} {100 * p['outside_share']:5.1f}%")
         return 0
-    sizes = [args.particles] if args.particles else [4000, 30000, 250000]
+    sizes = _list(args.particles, int, "--particles") if args.particles else [4000, 30000, 250000]
     cases = []
     for n, nt in [(n, nt) for n in sizes for nt in threads]:
         res = resolution_for(n)
@@ -109,7 +109,8 @@ def cmd_bench(args) -> int:
 
 def add_parser(sub):
     bn = sub.add_parser("bench", help="particle-steps and bond-visits per second, peak memory")
-    bn.add_argument("--particles", type=int, help="one size (default: about 4000, 30000 and 250000)")
+    bn.add_argument("--particles", metavar="N[,M...]",
+                    help="the sizes, about N particles each (default: about 4000, 30000 and 250000)")
     bn.add_argument("--repeats", type=int, help="timed repeats (min and median reported; default 5, with --impact 2)")
     bn.add_argument("--precision", choices=["float32", "float64"], default="float32", help="kernel precision")
     bn.add_argument("--device", default="cpu", help="warp device: cpu or cuda[:N]")
