@@ -41,9 +41,11 @@ def test_convergence_command_json(tmp_path):
     assert b["resolutions"] == [4, 5, 6]
     assert abs(b["value"] - ref) <= b["uncertainty"] <= 1.0 * b["value"]
     # the free order is reported where it was fitted (off its bounds [0.1, 8]); outside [0.5, 2.1]
-    # the bar takes the poor safety factor
+    # the bar is the free fit's with the poor safety factor, or (three rungs) the fixed-order fit's
+    # under the range cap (Eca & Hoekstra)
     assert b["observed_order"] is None or 0.1 < b["observed_order"] < 8.0
-    assert b["observed_order"] is None or 0.5 <= b["observed_order"] <= 2.1 or b["safety_factor"] >= 3.0
+    assert b["observed_order"] is None or 0.5 <= b["observed_order"] <= 2.1 or b["safety_factor"] >= 3.0 \
+        or b["fit"] in ("p=1", "p=2")
     assert {m["model"] for m in d["reduced_models"]} == {"hertz", "affine"}
     assert (tmp_path / "wp.png").stat().st_size > 10000
 
