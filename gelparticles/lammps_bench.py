@@ -114,8 +114,9 @@ run 0
             "step_time_min_s": min(times), "step_particle_steps_per_s": natoms / min(times), "bonds": lat.bond_count}
 
 
-def compare(cases: list[dict], quiet: bool = False) -> dict:
-    """For each gelparticles bench case, the LAMMPS peri/lps step on the same lattice (fresh process)."""
+def compare(cases: list[dict], quiet: bool = False, repeats: int = 3) -> dict:
+    """For each gelparticles bench case, the LAMMPS peri/lps step on the same points (fresh process),
+    the min of ``repeats`` repeats of 20 steps."""
     why = lammps_available()
     if why:
         if not quiet:
@@ -123,7 +124,8 @@ def compare(cases: list[dict], quiet: bool = False) -> dict:
         return {"skipped": why}
     rows = []
     for c in cases:
-        kw = {"points": c.get("points", "cubic"), "seed": int(c.get("seed", 0)), "horizon": float(c.get("horizon", 2.0))}
+        kw = {"points": c.get("points", "cubic"), "seed": int(c.get("seed", 0)), "horizon": float(c.get("horizon", 2.0)),
+              "repeats": max(1, int(repeats))}
         code = ("import json; from gelparticles.lammps_bench import run_lammps_case; "
                 f"print('LMP'+json.dumps(run_lammps_case({c['resolution']}, **{kw!r})))")
         p = subprocess.run([sys.executable, "-P", "-c", code], capture_output=True, text=True)

@@ -174,5 +174,5 @@ lane2 2> out/logs/lane2.err &
 wait
 # speed needs an idle machine: run it alone afterwards
 # gelparticles bench --vs-lammps --json > docs/data/bench.json
-# gelparticles bench --points shells --particles 4000,30000 --vs-lammps --json > docs/data/bench_shells.json
-# gelparticles bench --impact --resolution 8,12,16 --threads 1,2 --repeats 2 --vs-lammps --json > docs/data/bench_impact.json
+# python studies/repeat_json.py --times 3 --json docs/data/bench_shells.json -- gelparticles bench --points shells --particles 4000,30000 --repeats 10 --vs-lammps --json
+# python studies/repeat_json.py --times 2 --json docs/data/bench_impact_lammps.json -- gelparticles bench --impact --resolution 8,12,16 --threads 1 --repeats 3 --vs-lammps --json

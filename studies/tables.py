@@ -1036,34 +1036,37 @@ def profile():
                             "other pieces would have evicted, so the shares are upper bounds" if total > 1 else "") + ".")
 
 
-def _lammps_rows(lm, what):
-    """The LAMMPS rows of a bench file (``what``: the column naming gelparticles' figure)."""
-    if not lm:
+def _repeated_lammps(name, what):
+    """Per size, the spread over the repeated commands of a studies/repeat_json.py bench file: LAMMPS
+    peri/lps's and gelparticles' particle-steps per second, and their ratio (min-max)."""
+    d = load(name)
+    if not d:
         return
-    if "cases" not in lm:
-        print(f"\nLAMMPS: {lm}")
+    runs = [r["lammps"] for r in d["runs"] if "cases" in r.get("lammps", {})]
+    if not runs:
+        print(f"LAMMPS: {d['runs'][0].get('lammps')}")
         return
-    print(f"\n| points | atoms | LAMMPS peri/lps particle-steps/s | {what} | ratio gelparticles/LAMMPS |")
+    print(f"`{d['command']}`, {d['times']} times:\n")
+    print(f"| points | atoms | LAMMPS peri/lps particle-steps/s | {what} | ratio gelparticles/LAMMPS |")
     print("|---|---|---|---|---|")
-    for c in lm["cases"]:
-        if "error" in c:
-            print(f"| | res {c['resolution']} | error: {c['error']} | | |")
-            continue
-        print(f"| {c.get('points', 'cubic')} | {c['particles']} | {c['step_particle_steps_per_s']:.3g} | "
-              f"{c['gelparticles_step_particle_steps_per_s']:.3g} | {c['speed_ratio_gelparticles_over_lammps']:.3g} |")
+
+    def span(vals, fmt):
+        return f"{fmt.format(min(vals))}-{fmt.format(max(vals))}"
+    for i, c in enumerate(runs[0]["cases"]):
+        rows = [r["cases"][i] for r in runs]
+        print(f"| {c['points']} | {c['particles']} | {span([r['step_particle_steps_per_s'] for r in rows], '{:.3g}')} | "
+              f"{span([r['gelparticles_step_particle_steps_per_s'] for r in rows], '{:.3g}')} | "
+              f"{span([r['speed_ratio_gelparticles_over_lammps'] for r in rows], '{:.2f}')} |")
 
 
 def bench_shells():
-    """The bare step on the shells' points, and LAMMPS on the same points (bench --points shells --vs-lammps)."""
-    d = load("bench_shells.json")
-    if not d:
-        return
-    print("| particles | bonds | force: particle-steps/s | step: particle-steps/s | step time [ms] |")
-    print("|---|---|---|---|---|")
-    for c in d["cases"]:
-        print(f"| {c['particles']} | {c['bonds']} | {c['force_particle_steps_per_s']:.3g} | "
-              f"{c['step_particle_steps_per_s']:.3g} | {1e3 * c['step_time_min_s']:.3g} |")
-    _lammps_rows(d.get("lammps"), "gelparticles bare step particle-steps/s")
+    """The bare step on the shells' points beside LAMMPS on the same points (bench --points shells --vs-lammps)."""
+    _repeated_lammps("bench_shells.json", "gelparticles bare step particle-steps/s")
+
+
+def bench_impact_lammps():
+    """Whole default impacts on one thread beside LAMMPS's bare step on their points (bench --impact --vs-lammps)."""
+    _repeated_lammps("bench_impact_lammps.json", "gelparticles whole impact, 1 thread: particle-steps/s")
 
 
 def bench_impact():
@@ -1076,7 +1079,6 @@ def bench_impact():
     for r in d["impact"]:
         print(f"| {r['resolution']} | {r['particles']} | {r['bonds']} | {r['steps']} | {r['threads']} | "
               f"{r['particle_steps_per_s']:.3g} | {r['build_s']:.2f} | {r['wall_s']:.2f} |")
-    _lammps_rows(d.get("lammps"), "gelparticles whole impact, 1 thread: particle-steps/s")
 
 
 def dask_sweep():
@@ -1148,7 +1150,7 @@ if __name__ == "__main__":
                       ("pancake_v3", pancake_v3), ("shipped", shipped), ("maps", maps),
                       ("physics_facts", physics_facts), ("step_cost", step_cost),
                       ("physics_ranges", physics_ranges), ("estimator_benchmark", estimator_benchmark),
-                      ("graph_chunks", graph_chunks), ("seed_spread", seed_spread), ("threads", threads), ("profile", profile), ("bench_impact", bench_impact), ("bench_shells", bench_shells), ("dask_sweep", dask_sweep),
+                      ("graph_chunks", graph_chunks), ("seed_spread", seed_spread), ("threads", threads), ("profile", profile), ("bench_impact", bench_impact), ("bench_shells", bench_shells), ("bench_impact_lammps", bench_impact_lammps), ("dask_sweep", dask_sweep),
                       ("ab_vs_main", lambda: (ab_vs_main(), print(), ab_vs_main("ab_vs_main.json"))),
                       ("critical_ladder", lambda: (critical_ladder(), print(), critical_ladder("critical_ladder_late_hill.json"),
                                                    print(), critical_ladder("critical_ladder_late_hill_replicas2.json"),

@@ -44,7 +44,8 @@ def cmd_bench(args) -> int:
         if args.vs_lammps:
             from ..lammps_bench import compare
             # LAMMPS's bare peri/lps step on each impact's own shell points (one thread)
-            out["lammps"] = compare([r for r in rows if r["threads"] == min(counts)], quiet=args.json)
+            out["lammps"] = compare([r for r in rows if r["threads"] == min(counts)], quiet=args.json,
+                                    repeats=max(3, args.repeats or 2))
         if args.json:
             print(jsonout.dumps(out))
         return 0
@@ -101,7 +102,7 @@ def cmd_bench(args) -> int:
     if args.vs_lammps:
         from ..lammps_bench import compare
 
-        out["lammps"] = compare(cases, quiet=args.json)
+        out["lammps"] = compare(cases, quiet=args.json, repeats=max(3, args.repeats))
     if args.json:
         print(jsonout.dumps(out))
     return 0
