@@ -866,8 +866,27 @@ def headline():
               + ", ".join(f"{100 * o['median_uncertainty_fraction']:.1f} % for {','.join(map(str, o['ladder']))}"
                           for o in lc["candidates"] if o["ladder"] != c["ladder"] and len(o["ladder"]) == 3)
               + ") | ladder_choice.json, ladder_study.json: `bash studies/run_all.sh ladder` |")
+    # the same answers on the default ladder, from the studies that timed them
+    ls, rf = load("ladder_study.json"), load("ladders_refit.json")
+    fp, vs = load("first_peak_answer_v1.5.json"), load("critical_ladder_late_hill_l16-20-24.json")
+    timed_default = False
+    if ls and rf and fp and vs:
+        from gelparticles.errorbar import DEFAULT_LADDER
+        lad = [int(x) for x in DEFAULT_LADDER.split(",")]
+        row = next((r for r in ls["rows"] if r["velocity_nd"] == 1.5 and r["ladder"] == lad), None)
+        bar = next((r for r in rf["peak_force"] if r["velocity_nd"] == 1.5 and r["ladder"] == lad), None)
+        cv = next((r for r in rf["critical_velocity"] if r["file"] == "critical_ladder_late_hill_l16-20-24.json"), None)
+        if row and bar and cv and fp["ladder"] == lad:
+            timed_default = True
+            print(f"| time to an answer with its error bar on the default ladder ({DEFAULT_LADDER}, 2 cores) | "
+                  f"F_m at V/Vc = 1.5 with a +-{100 * bar['uncertainty_fraction']:.1f} % bar in {row['wall_s']:.0f} s; "
+                  f"its first peak alone (`--until first-peak`, {fp['replicas']} seeds a rung) +-"
+                  f"{100 * fp['uncertainty_fraction']:.1f} % in {fp['wall_s']:.0f} s; V*/Vc (late-hill rule) +-"
+                  f"{cv['uncertainty']:.3f} in {vs['wall_s'] / 60:.1f} min | ladder_study.json, ladders_refit.json, "
+                  "first_peak_answer_v1.5.json, critical_ladder_late_hill_l16-20-24.json: `bash studies/run_all.sh "
+                  f"ladder critical_ladder_late_hill_default`, `{fp['command']}` |")
     t = load("time_to_answer.json")
-    if t and "ladder" in t:
+    if t and "ladder" in t and not timed_default:     # the bench's own record, where the studies' is missing
         rungs = ", ".join(str(r) for r in t["ladder"])
         u = t["critical_velocity_uncertainty_nd"]
         print(f"| time to an answer with its error bar ({t['workers']} cores, resolutions {rungs}) | "
@@ -876,23 +895,6 @@ def headline():
               + (f"V*/Vc (late-hill rule) with a +-{u:.2f} bar in {t['critical_velocity_wall_s'] / 60:.1f} min"
                  if u is not None else f"V*/Vc not bracketed at resolution {t['critical_velocity_open_at']}")
               + f" | time_to_answer.json: `gelparticles bench --time-to-answer --ladder {','.join(map(str, t['ladder']))} --json` |")
-    # the same answers on the default ladder, from the studies that timed them
-    ls, rf = load("ladder_study.json"), load("ladders_refit.json")
-    fp, vs = load("first_peak_answer_v1.5.json"), load("critical_ladder_late_hill_l16-20-24.json")
-    if ls and rf and fp and vs:
-        from gelparticles.errorbar import DEFAULT_LADDER
-        lad = [int(x) for x in DEFAULT_LADDER.split(",")]
-        row = next((r for r in ls["rows"] if r["velocity_nd"] == 1.5 and r["ladder"] == lad), None)
-        bar = next((r for r in rf["peak_force"] if r["velocity_nd"] == 1.5 and r["ladder"] == lad), None)
-        cv = next((r for r in rf["critical_velocity"] if r["file"] == "critical_ladder_late_hill_l16-20-24.json"), None)
-        if row and bar and cv and fp["ladder"] == lad:
-            print(f"| time to an answer with its error bar on the default ladder ({DEFAULT_LADDER}, 2 cores) | "
-                  f"F_m at V/Vc = 1.5 with a +-{100 * bar['uncertainty_fraction']:.1f} % bar in {row['wall_s']:.0f} s; "
-                  f"its first peak alone (`--until first-peak`, {fp['replicas']} seeds a rung) +-"
-                  f"{100 * fp['uncertainty_fraction']:.1f} % in {fp['wall_s']:.0f} s; V*/Vc (late-hill rule) +-"
-                  f"{cv['uncertainty']:.3f} in {vs['wall_s'] / 60:.1f} min | ladder_study.json, ladders_refit.json, "
-                  "first_peak_answer_v1.5.json, critical_ladder_late_hill_l16-20-24.json: `bash studies/run_all.sh "
-                  f"ladder critical_ladder_late_hill_default`, `{fp['command']}` |")
     mb = load("measured_bound_c16_v1.5.json")
     fail = load("measured_bound_c14_v0.88.json")
     if mb:
