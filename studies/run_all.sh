@@ -45,7 +45,8 @@ critical_ladder_late_hill_replicas_default() { log "critical ladder, late-hill r
   python studies/late_hill_stop.py out/critical_ladder_lh_rep2_l16-20-24/res16_seed0; }
 critical_ladder_late_hill_fine_default() { log "critical ladder, late-hill rule, the default ladder, brackets <= 0.015, timed"
   python studies/timed_json.py --json docs/data/critical_ladder_late_hill_l16-20-24_b0.015.json -- gelparticles sweep $S \
-      --find-critical --error-bar --rule late-hill --bracket 0.015 --workers 2 --out out/critical_ladder_lh_l16-20-24_b0.015 --json; }
+      --find-critical --error-bar --rule late-hill --bracket 0.015 --workers 2 --out out/critical_ladder_lh_l16-20-24_b0.015 --json
+  python studies/scaling_model.py; }
 critical_ladder_late_hill_default() { log "critical ladder, late-hill rule, the default ladder, timed"
   python studies/timed_json.py --json docs/data/critical_ladder_late_hill_l16-20-24.json -- gelparticles sweep $S \
       --find-critical --error-bar --rule late-hill --workers 2 --out out/critical_ladder_lh_l16-20-24 --json; }

@@ -1100,6 +1100,22 @@ def bench_impact():
               f"{r['particle_steps_per_s']:.3g} | {r['build_s']:.2f} | {r['wall_s']:.2f} |")
 
 
+def scaling_model():
+    """The V* ladder's bisection replayed on more cores (studies/scaling_model.py): a model."""
+    d = load("scaling_model.json")
+    if not d:
+        return
+    print("| ladder (brackets) | cores | runs | waves | modelled wall [s] | recorded wall [s] | half brackets at 16 / 20 / 24 |")
+    print("|---|---|---|---|---|---|---|")
+    for r in d["rows"]:
+        rec = (f"{r['recorded_wall_s']:.0f} ({r['recorded_runs']} runs"
+               + (", the same speeds" if r.get("same_speeds_as_recorded") else "") + ")") \
+            if r["cores"] == r["recorded_cores"] else "—"
+        hb = " / ".join(f"{v:.4f}" for v in r["by_resolution"].values())
+        print(f"| {r['ladder']} ({r['bracket']:g}) | {r['cores']} | {r['runs']} | {r['waves']} | "
+              f"{r['modelled_wall_s']:.0f} | {rec} | {hb} |")
+
+
 def dask_sweep():
     """The same sweep locally and on a local Dask cluster (studies/dask_sweep.py)."""
     d = load("dask_sweep.json")
@@ -1169,7 +1185,7 @@ if __name__ == "__main__":
                       ("pancake_v3", pancake_v3), ("shipped", shipped), ("maps", maps),
                       ("physics_facts", physics_facts), ("step_cost", step_cost),
                       ("physics_ranges", physics_ranges), ("estimator_benchmark", estimator_benchmark),
-                      ("graph_chunks", graph_chunks), ("seed_spread", seed_spread), ("threads", threads), ("profile", profile), ("bench_impact", bench_impact), ("bench_shells", bench_shells), ("bench_impact_lammps", bench_impact_lammps), ("dask_sweep", dask_sweep),
+                      ("graph_chunks", graph_chunks), ("seed_spread", seed_spread), ("threads", threads), ("profile", profile), ("bench_impact", bench_impact), ("bench_shells", bench_shells), ("bench_impact_lammps", bench_impact_lammps), ("dask_sweep", dask_sweep), ("scaling_model", scaling_model),
                       ("ab_vs_main", lambda: (ab_vs_main(), print(), ab_vs_main("ab_vs_main.json"))),
                       ("critical_ladder", lambda: (critical_ladder(), print(), critical_ladder("critical_ladder_late_hill.json"),
                                                    print(), critical_ladder("critical_ladder_late_hill_replicas2.json"),
