@@ -274,7 +274,8 @@ def fit(h, phi, resolutions=None, noise=None) -> dict:
     (phi_0 of the chosen fit), "uncertainty" (U, absolute, phi's unit), "observed_order" (the free
     fit's p; None with two rungs or a failed free fit), "fit" (which fit set the bar: "free",
     "p=1", "p=2", "1+2" or "two rungs"), "safety_factor", "standard_deviation", "data_range",
-    "trend", "dropped" (resolutions left out as outside the asymptotic range), "resolutions"}."""
+    "trend", "dropped" (resolutions left out as outside the asymptotic range), "range_cap" (the
+    bar is 1.25 max|phi_i - phi_j|: three rungs, an order outside GOOD_ORDER), "resolutions"}."""
     h, phi, nz = _sorted(h, phi, noise)
     if len(h) < 2:
         raise ValueError("an error bar needs at least two resolutions")
@@ -296,7 +297,7 @@ def fit(h, phi, resolutions=None, noise=None) -> dict:
         est = {"extrapolated": float(phi[0] + (phi[0] - phi[1]) / (r - 1.0)), "uncertainty": float(u),
                "fit": "two rungs", "observed_order": None, "order_on_bound": False, "fit_order": 1.0,
                "safety_factor": SAFETY_POOR, "standard_deviation": 0.0,
-               "data_range": float(abs(phi[1] - phi[0]))}
+               "data_range": float(abs(phi[1] - phi[0])), "range_cap": False}
     else:
         est = _estimate(h, phi, nz)
         if len(h) >= 4 and not _well_behaved(est["observed_order"]):

@@ -8,25 +8,22 @@ nothing and passes its exit status on.
 """
 from __future__ import annotations
 
-import argparse
 import json
 import shlex
 import subprocess
 import sys
 from pathlib import Path
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
 
 def main(argv=None):
-    argv = list(sys.argv[1:] if argv is None else argv)
-    if "--" not in argv:
-        print("repeat_json: give the command after --", file=sys.stderr)
+    from timed_json import command_args
+    parsed = command_args(argv, "repeat_json", __doc__.split("\n")[0],
+                          extra=[("--times", {"type": int, "default": 3})])
+    if parsed is None:
         return 2
-    cut = argv.index("--")
-    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    p.add_argument("--times", type=int, default=3)
-    p.add_argument("--json", required=True)
-    a = p.parse_args(argv[:cut])
-    cmd = argv[cut + 1:]
+    a, cmd = parsed
     runs = []
     for _ in range(max(1, a.times)):
         pr = subprocess.run(cmd, stdout=subprocess.PIPE, text=True)

@@ -18,16 +18,26 @@ import time
 from pathlib import Path
 
 
-def main(argv=None):
+def command_args(argv, name: str, description: str, extra=()):
+    """(options, command) from ``OPTIONS -- COMMAND...``: ``--json F`` required, ``extra`` more
+    (name, add_argument keywords); None where no ``--`` is given (said on stderr)."""
     argv = list(sys.argv[1:] if argv is None else argv)
     if "--" not in argv:
-        print("timed_json: give the command after --", file=sys.stderr)
-        return 2
+        print(f"{name}: give the command after --", file=sys.stderr)
+        return None
     cut = argv.index("--")
-    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    p = argparse.ArgumentParser(description=description)
     p.add_argument("--json", required=True)
-    a = p.parse_args(argv[:cut])
-    cmd = argv[cut + 1:]
+    for flag, kw in extra:
+        p.add_argument(flag, **kw)
+    return p.parse_args(argv[:cut]), argv[cut + 1:]
+
+
+def main(argv=None):
+    parsed = command_args(argv, "timed_json", __doc__.split("\n")[0])
+    if parsed is None:
+        return 2
+    a, cmd = parsed
     t0 = time.perf_counter()
     pr = subprocess.run(cmd, stdout=subprocess.PIPE, text=True)
     wall = time.perf_counter() - t0

@@ -264,7 +264,7 @@ def test_three_rungs_outside_good_order_take_the_fixed_order_bar_capped_by_the_r
     assert b["observed_order"] == pytest.approx(3.0, rel=1e-4)
     assert b["uncertainty"] == pytest.approx(3 * err, rel=1e-4) and b["fit"] == "free"
     # the recorded F_m ladder at V/Vc 1.0 on 12/16/20 (docs/data/ladder_study.json): the free
-    # order 7.9 would give a bar of 0.3 % of F_m; the p = 2 fit's bar, under the range cap, holds
+    # order 7.9 would give a bar of 0.4 % of F_m; the p = 2 fit's bar, under the range cap, holds
     # the FE continuum 3.575 (docs/data/pancake_round.json) 2.3 % below the finest rung
     phi = np.array([3.9226, 3.6804, 3.6571])
     b = fit(h, phi, res)
