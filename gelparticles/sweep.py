@@ -337,6 +337,69 @@ def has_two(row, rule: str = "peaks") -> bool:
     return row.get("classification") == "double"
 
 
+#: half-width [V/Vc] beyond the final bracket of the runs a late-hill crossing is fitted to
+CROSSING_WINDOW = 0.06
+
+
+def _late_hill_excess(row) -> float | None:
+    """A completed run's late-hill depth above its bar (late_hill_prominence - late_hill_bar,
+    fractions of max F), None where the run has none."""
+    if row.get("status", "completed") != "completed" or row.get("late_hill_prominence") is None:
+        return None
+    bar = row.get("late_hill_bar")
+    return float(row["late_hill_prominence"]) - (LATE_HILL_BAR if bar is None else float(bar))
+
+
+def crossing_fit(rows, window: float = CROSSING_WINDOW) -> dict | None:
+    """Where the late hill's depth crosses its bar, from the depths themselves rather than their
+    sign: a least-squares line g = a + b (V - mean V) through the excess g = depth - bar of every
+    completed run within ``window`` (V/Vc) of the lowest change of sign, and its root
+    V0 = mean V - a / b.
+
+    The depth is continuous in V, so the root is known far better than the bracket it lies in; its
+    standard deviation is the delta method's, s sqrt(q), with the line's residual standard
+    deviation s (``dof`` = runs - 2 degrees of freedom) and q = 1 / (n b^2) + a^2 / (b^4 Sxx).
+
+    Returns {"velocity_nd" (V0), "uncertainty_nd" (s sqrt(q) scaled by t_0.975(dof) / 1.96, so that
+    twice it is a 95 % interval with so few runs; None with dof 0), "runs", "dof", "ssr" (the
+    residuals' sum of squares), "leverage" (q), "slope" (b, per V/Vc), "window_nd"}, or None where no
+    change of sign, fewer than three runs in the window, a depth that does not rise with V, or a
+    root outside the speeds of the runs it is fitted to."""
+    pts = sorted((float(r["velocity_nd"]), g) for r in rows if (g := _late_hill_excess(r)) is not None)
+    lows = [i for i in range(len(pts) - 1) if pts[i][1] < 0.0 <= pts[i + 1][1]]
+    if not lows:
+        return None
+    lo, hi = pts[lows[0]][0], pts[lows[0] + 1][0]
+    sel = [(v, g) for v, g in pts if lo - window - 1e-9 <= v <= hi + window + 1e-9]
+    n = len(sel)
+    if n < 3:
+        return None
+    x = np.array([v for v, _ in sel])
+    y = np.array([g for _, g in sel])
+    xc = x - x.mean()
+    sxx = float(xc @ xc)
+    b = float(xc @ y) / sxx
+    a = float(y.mean())
+    v0 = float(x.mean() - a / b)
+    if not b > 0.0 or not x.min() <= v0 <= x.max():      # a falling depth, or a root the runs do not span
+        return None
+    ssr = float(np.sum((y - a - b * xc) ** 2))
+    dof = n - 2
+    q = 1.0 / (n * b * b) + a * a / (b ** 4 * sxx)
+    return {"velocity_nd": v0, "uncertainty_nd": crossing_sd(ssr, dof, q),
+            "runs": n, "dof": dof, "ssr": ssr, "leverage": float(q), "slope": b, "window_nd": float(window)}
+
+
+def crossing_sd(ssr: float, dof: int, q: float) -> float | None:
+    """A crossing's standard deviation from a residual sum of squares ``ssr`` over ``dof`` degrees
+    of freedom and its leverage ``q`` (crossing_fit): s sqrt(q), scaled by t_0.975(dof) / 1.96
+    (Student's t for so few runs). None with dof 0."""
+    if dof < 1:
+        return None
+    from scipy.stats import t
+    return float(math.sqrt(ssr / dof * q) * t.ppf(0.975, dof) / 1.959963984540054)
+
+
 def find_critical(scene_text: str, velocities, out_dir: Path, scene_name: str, overrides=(), workers=1,
                   scheduler=None, refine: int = 4, progress=False, base_point=None,
                   width: float | None = None, on_row=None, rule: str = "peaks") -> dict:
@@ -346,9 +409,11 @@ def find_critical(scene_text: str, velocities, out_dir: Path, scene_name: str, o
     ``width`` (V/Vc).
 
     Returns {"critical_velocity_nd", "critical_velocity_uncertainty_nd", "shoulder_velocity_nd",
-    "bracket_nd", "runs"}; the critical velocity is the centre of the final bracket and its
-    uncertainty half the bracket's width. If no run is double, or the lowest is, the bracket is open
-    and the critical velocity is None."""
+    "bracket_nd", "runs", "crossing"}; the critical velocity is the centre of the final bracket and
+    its uncertainty half the bracket's width. If no run is double, or the lowest is, the bracket is
+    open and the critical velocity is None. With the late-hill rule, ``crossing`` is where the late
+    hill's depth crosses its bar, fitted to the depths near the bracket (crossing_fit; None with
+    the peaks rule, whose verdict is not a continuous quantity)."""
     if rule not in RULES:
         raise ValueError(f"rule = {rule!r}: choose from {RULES}")
     base_point = base_point or {}
@@ -396,6 +461,8 @@ def find_critical(scene_text: str, velocities, out_dir: Path, scene_name: str, o
     out["not_counted_nd"] = [r["velocity_nd"] for r in rows if r.get("status", "completed") != "completed"]
     out["rule"] = rule
     out["monotone_in_velocity"] = len(out["crossings_nd"]) <= 1
+    # the late hill's depth is continuous in V: where it crosses its bar is fitted (crossing_fit)
+    out["crossing"] = crossing_fit(rows) if rule == "late-hill" and br else None
     return out
 
 
@@ -414,8 +481,10 @@ def critical_ladder(scene_text: str, velocities, out_dir: Path, scene_name: str,
     ``width`` wide, then V*(h) fitted like any ladder quantity (gelparticles.errorbar.fit).
 
     Returns {"critical_velocity_nd" (finest rung's V*), "critical_velocity_uncertainty_nd" (u: the
-    fit's uncertainty plus the widest bracket half-width, so both the discretisation and the
-    bisection are in it), "extrapolated_nd", "trend", "observed_order", "by_resolution" ({N:
+    fit's uncertainty, plus the widest bracket half-width where the rungs are their brackets'
+    centres, so both the discretisation and the bisection are in it; critical_fit), "rung_value"
+    ("crossing" with the late-hill rule: each rung's V* where its late hill's depth crosses the bar,
+    crossing_fit), "extrapolated_nd", "trend", "observed_order", "by_resolution" ({N:
     find_critical's result without its runs}), "monotone_in_velocity" (at every rung),
     "crossings_by_resolution", "runs" (all, each with its resolution), "resolutions", "rule"}.
     Where a rung finds no bracket, the V* entries are None and ``open_at`` names the rung.
@@ -462,7 +531,8 @@ def critical_ladder(scene_text: str, velocities, out_dir: Path, scene_name: str,
                      "bracket_nd": [min(o["bracket_nd"][0] for o in outs if o["bracket_nd"]),
                                     max(o["bracket_nd"][1] for o in outs if o["bracket_nd"])] if ok else None,
                      "monotone_in_velocity": all(o["monotone_in_velocity"] for o in outs),
-                     "crossings_nd": [c for o in outs for c in o["crossings_nd"]]}
+                     "crossings_nd": [c for o in outs for c in o["crossings_nd"]],
+                     "crossing_by_seed": [o.get("crossing") for o in outs]}
         if by[r]["critical_velocity_nd"] is None:
             break
         v_prev = by[r]["critical_velocity_nd"]
@@ -481,28 +551,61 @@ def critical_ladder(scene_text: str, velocities, out_dir: Path, scene_name: str,
     return result
 
 
+def rung_crossings(b: dict) -> list:
+    """The late-hill crossings (crossing_fit) of a V* ladder's rung ``b`` (critical_ladder's
+    ``by_resolution`` entry), one a seed; [None] where it has none."""
+    if "crossing_by_seed" in b:
+        return list(b["crossing_by_seed"])
+    return [b.get("crossing")]
+
+
 def critical_fit(by, res, radius: float, replicas: int = 1) -> dict:
     """V*(h) fitted over the rungs ``res`` of a V* ladder: ``by`` {resolution: that rung's
     --find-critical keys, with ``replica_values`` where replicas > 1}, ``radius`` [m] (h = radius /
-    resolution). Returns the ladder's V* keys (``critical_velocity_nd``, its uncertainty: the fit's
-    plus the widest half bracket, ...)."""
+    resolution). Returns the ladder's V* keys (``critical_velocity_nd``, its uncertainty, ...).
+
+    Where every rung (and seed) has a late-hill crossing (crossing_fit), the rungs' values are the
+    crossings (``rung_value`` "crossing"): their lines' residuals pooled over every rung and seed
+    give each its standard deviation (crossing_sd), which is the rung's noise in the fit, with the
+    seeds' spread where the rungs were replicated; the uncertainty is the fit's. Otherwise each
+    rung is its bracket's centre (``rung_value`` "bracket centre"), its noise the bracket's half
+    width / sqrt(3), and the uncertainty the fit's plus the widest half bracket."""
     from .errorbar import fit
     h = [radius / r for r in res]
-    vs = [by[r]["critical_velocity_nd"] for r in res]
-    # each rung's V* is a bracket: its half width / sqrt(3) is the standard deviation of a value
-    # anywhere in it, the data's own noise, which decides the trend and floors the fit's scatter
     halves = [by[r]["critical_velocity_uncertainty_nd"] for r in res]
-    noise = [w / math.sqrt(3.0) for w in halves]
-    if replicas > 1:       # the seeds' spread, pooled over the rungs, for a mean of `replicas`
-        _, seed_noise = replica_noise([by[r]["replica_values"] for r in res])
-        noise = [math.hypot(a, b / math.sqrt(replicas)) for a, b in zip(seed_noise, noise)]
-    bar = fit(h, vs, res, noise=noise)
     half = max(halves)
-    return {"critical_velocity_nd": bar["value"], "critical_velocity_uncertainty_nd": bar["uncertainty"] + half,
+    cross = {r: rung_crossings(by[r]) for r in res}
+    pooled_dof = sum(c["dof"] for r in res for c in cross[r] if c is not None)
+    use_crossing = all(c is not None for r in res for c in cross[r]) and pooled_dof >= 1
+    extra = {}
+    if use_crossing:
+        ssr = sum(c["ssr"] for r in res for c in cross[r])
+        vals_k = [[c["velocity_nd"] for c in cross[r]] for r in res]
+        vs = [float(np.mean(v)) for v in vals_k]
+        sds = [[crossing_sd(ssr, pooled_dof, c["leverage"]) for c in cross[r]] for r in res]
+        noise = [math.sqrt(sum(u * u for u in su)) / len(su) for su in sds]
+        if replicas > 1:       # the seeds' spread, pooled over the rungs, for a mean of `replicas`
+            _, seed_noise = replica_noise(vals_k)
+            noise = [math.hypot(a, b) for a, b in zip(seed_noise, noise)]
+        added = 0.0
+        extra = {"crossing_nd": vs, "crossing_values_nd": vals_k, "crossing_sd_nd": sds,
+                 "crossing_pooled_dof": int(pooled_dof)}
+    else:
+        vs = [by[r]["critical_velocity_nd"] for r in res]
+        # each rung's V* is a bracket: its half width / sqrt(3) is the standard deviation of a value
+        # anywhere in it, the data's own noise, which decides the trend and floors the fit's scatter
+        noise = [w / math.sqrt(3.0) for w in halves]
+        if replicas > 1:       # the seeds' spread, pooled over the rungs, for a mean of `replicas`
+            _, seed_noise = replica_noise([by[r]["replica_values"] for r in res])
+            noise = [math.hypot(a, b / math.sqrt(replicas)) for a, b in zip(seed_noise, noise)]
+        added = half
+    bar = fit(h, vs, res, noise=noise)
+    return {"critical_velocity_nd": bar["value"], "critical_velocity_uncertainty_nd": bar["uncertainty"] + added,
             "extrapolated_nd": bar["extrapolated"], "trend": bar["trend"],
             "observed_order": bar["observed_order"], "discretisation_uncertainty_nd": bar["uncertainty"],
             "bracket_half_width_nd": half, "fit": bar["fit"], "centre": bar["centre"],
-            "dropped": bar["dropped"], "replicas": int(replicas), "noise_nd": bar.get("noise")}
+            "dropped": bar["dropped"], "replicas": int(replicas), "noise_nd": bar.get("noise"),
+            "rung_value": "crossing" if use_crossing else "bracket centre", **extra}
 
 
 #: the quantities a resolution ladder fits (``run --error-bar``), with how each is read off a

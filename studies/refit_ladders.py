@@ -6,7 +6,9 @@ is repeated, only the bars are recomputed from each rung's recorded value.
 Inputs: docs/data/ladder_study.json (F_m of run --error-bar at V/Vc 0.26-2.56 on each recorded ladder,
 with the continuum where it exists) and the recorded V* ladders, docs/data/critical_ladder*.json
 (V* at each rung with its bisection bracket, refitted by the package's own gelparticles.sweep.critical_fit:
-each bracket's half width / sqrt(3) as noise, with the seeds' spread where the rungs were replicated).
+with the late-hill rule each rung's crossing, fitted to its recorded runs' late-hill depths
+(gelparticles.sweep.crossing_fit); with the peaks rule each bracket's centre, its half width / sqrt(3)
+as noise; with the seeds' spread where the rungs were replicated).
 """
 from __future__ import annotations
 
@@ -53,7 +55,7 @@ def main(argv=None):
             "old_uncertainty": r["uncertainty_nd"], "reference_nd": ref, "reference_caveat": why,
             "holds_reference": (abs(b["value"] - ref) <= b["uncertainty"]) if ref else None,
             "finest_error": (b["value"] - ref) / ref if ref else None})
-    from gelparticles.sweep import critical_fit
+    from gelparticles.sweep import critical_fit, crossing_fit
     for name in ("critical_ladder.json", "critical_ladder_late_hill.json", "critical_ladder_late_hill_replicas2.json",
                  "critical_ladder_l16-20-24.json", "critical_ladder_late_hill_l16-20-24.json",
                  "critical_ladder_late_hill_replicas2_l16-20-24.json", "critical_ladder_late_hill_l16-20-24_b0.015.json"):
@@ -62,6 +64,12 @@ def main(argv=None):
         d = json.loads((D / name).read_text())
         by = {int(k): v for k, v in d["by_resolution"].items()}
         res = sorted(by)
+        if "late hill" in (d.get("rule") or ""):       # each rung's (and seed's) crossing, from its runs
+            for r in res:
+                seeds = by[r].get("seeds") if "replica_values" in by[r] else [None]
+                cs = [crossing_fit([x for x in d["runs"] if int(x["resolution"]) == r and x.get("swept_seed") == sd])
+                      for sd in seeds]
+                by[r] = dict(by[r], **({"crossing_by_seed": cs} if "replica_values" in by[r] else {"crossing": cs[0]}))
         row = {"file": name, "rule": d.get("rule"), "ladder": res,
                "values": [by[k]["critical_velocity_nd"] for k in res],
                "half_brackets": [by[k]["critical_velocity_uncertainty_nd"] for k in res],
@@ -74,7 +82,10 @@ def main(argv=None):
             row.update({"value": b["critical_velocity_nd"], "uncertainty": b["critical_velocity_uncertainty_nd"],
                         "discretisation_uncertainty": b["discretisation_uncertainty_nd"],
                         "bracket_half_width": b["bracket_half_width_nd"], "fit": b["fit"], "trend": b["trend"],
-                        "observed_order": b["observed_order"], "extrapolated": b["extrapolated_nd"]})
+                        "observed_order": b["observed_order"], "extrapolated": b["extrapolated_nd"],
+                        "rung_value": b["rung_value"], "crossings": b.get("crossing_nd"),
+                        "crossing_values": b.get("crossing_values_nd"), "crossing_sd": b.get("crossing_sd_nd"),
+                        "noise": b["noise_nd"]})
         out["critical_velocity"].append(row)
     Path(a.json).write_text(json.dumps(out, indent=1) + "\n")
     return 0

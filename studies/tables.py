@@ -164,6 +164,46 @@ TIMED_ANSWERS = [("first_peak_answer_v1.5.json", "first peak"), ("first_peak_ans
                  ("critical_ladder_late_hill_l16-20-24_b0.015.json", "V*")]
 
 
+def _by_rung(name: str, d: dict) -> str:
+    """A V* ladder's rungs in words: the late-hill crossings where the re-fit read them
+    (ladders_refit.json), else the brackets' centres as recorded."""
+    rf = {r["file"]: r for r in (load("ladders_refit.json") or {}).get("critical_velocity", [])}.get(name, {})
+    if rf.get("rung_value") == "crossing":
+        return "crossings: " + "; ".join(
+            f"{v:.3f} at {r}" + (" (seeds: " + ", ".join(f"{x:.3f}" for x in xs) + ")" if len(xs) > 1 else "")
+            for r, v, xs in zip(rf["ladder"], rf["crossings"], rf["crossing_values"]))
+    return "; ".join(f"{b['critical_velocity_nd']:.3f} at {r}" if b.get("critical_velocity_nd") is not None
+                     else f"none at {r}" for r, b in d["by_resolution"].items())
+
+
+def crossing_study():
+    """Each rung's V* from the late hill's depth (studies/crossing_study.py)."""
+    d = load("crossing_study.json")
+    if not d:
+        return
+    w = f"{d['window_nd']:g}"
+    print("The same lattice bisected twice (brackets 0.04 and 0.015, seed 0):\n")
+    print("| resolution | bracket centres | change | crossings | change | the crossings' standard deviations |")
+    print("|---|---|---|---|---|---|")
+    for t in d["twice"]:
+        print(f"| {t['resolution']} | {t['bracket_centres_nd'][0]:.4f} / {t['bracket_centres_nd'][1]:.4f} | "
+              f"{t['bracket_centre_change_nd']:+.4f} | {t['crossings_nd'][0]:.4f} / {t['crossings_nd'][1]:.4f} | "
+              f"{t['crossing_change_nd']:+.4f} | {t['crossing_pooled_sd_nd'][0]:.4f} / {t['crossing_pooled_sd_nd'][1]:.4f} |")
+    print("\nEvery rung of every recorded late-hill ladder, the crossing at each window (V/Vc beyond the bracket; "
+          f"the package's is {w}), the runs it is fitted to in brackets:\n")
+    ws = d["windows_nd"]
+    print("| ladder | resolution | seed | bracket | " + " | ".join(f"crossing, window {x:g}" for x in ws)
+          + " | standard deviation (pooled) | depth's slope per V/Vc |")
+    print("|---|---|---|---|" + "---|" * len(ws) + "---|---|")
+    for lad in d["ladders"]:
+        for r in lad["rungs"]:
+            cells = [f"{r['crossing_nd'][f'{x:g}']:.4f} ({r['crossing_runs'][f'{x:g}']})"
+                     if r["crossing_nd"][f"{x:g}"] is not None else "—" for x in ws]
+            print(f"| {lad['file']} | {r['resolution']} | {'—' if r['seed'] is None else r['seed']} | "
+                  f"{r['bracket_nd'][0]:.4f}-{r['bracket_nd'][1]:.4f} | " + " | ".join(cells)
+                  + f" | {f(r['crossing_pooled_sd_nd'], '{:.4f}')} | {f(r['slope_per_v'], '{:.2f}')} |")
+
+
 def answers():
     """Answers with their bars and what they cost (studies/first_peak_answer.py, studies/timed_json.py),
     two workers on two otherwise idle cores, every run afresh."""
@@ -186,9 +226,9 @@ def answers():
             rf = {r["file"]: r for r in (load("ladders_refit.json") or {}).get("critical_velocity", [])}.get(name, {})
             if rf.get("value") is not None:     # the recorded rungs with the current estimator
                 v, u = rf["value"], rf["uncertainty"]
-            by = "; ".join(f"{b['critical_velocity_nd']:.3f} at {r}" if b.get("critical_velocity_nd") is not None
-                           else f"none at {r}" for r, b in d["by_resolution"].items())
-            answer = f"{v:.3f} +- {u:.3f} ({d['trend']}; {by}) | {u:.3f}" if v is not None else \
+            by = _by_rung(name, d)
+            trend = rf.get("trend") or d["trend"]
+            answer = f"{v:.3f} +- {u:.3f} ({trend}; {by}) | {u:.3f}" if v is not None else \
                 f"not bracketed at resolution {d.get('open_at')} ({by}) | —"
             cmd = d.get("command", "").split()
             extra = f" --bracket {cmd[cmd.index('--bracket') + 1]}" if "--bracket" in cmd else ""
@@ -571,10 +611,15 @@ def critical_ladder(name="critical_ladder.json"):
     rf = {r["file"]: r for r in (load("ladders_refit.json") or {}).get("critical_velocity", [])}.get(name, {})
     if cv is not None and rf.get("value") is not None:
         order = f", free order {rf['observed_order']:.2g}" if rf.get("observed_order") is not None else ""
-        print(f"V*/Vc = **{rf['value']:.3f} +- {rf['uncertainty']:.3f}** (centred on the finest rung's bracket; "
+        crossing = rf.get("rung_value") == "crossing"
+        print(f"V*/Vc = **{rf['value']:.3f} +- {rf['uncertainty']:.3f}** (centred on the finest rung's "
+              f"{'late-hill crossing' if crossing else 'bracket'}; "
               f"extrapolated {rf['extrapolated']:.3f}, {rf['trend']}{order}, fit {rf['fit']}; the bar: "
-              f"{rf['discretisation_uncertainty']:.3f} discretisation + {rf['bracket_half_width']:.3f} half-bracket; "
-              f"re-fitted from the recorded rungs with the current estimator, ladders_refit.json; as recorded: "
+              + (f"the fit's, with the rungs' noise {', '.join(f'{x:.4f}' for x in rf['noise'][::-1])} (the crossings' "
+                 "standard deviations" + (", with the seeds' spread" if rf.get("replicas", 1) > 1 else "") + "); "
+                 if crossing else
+                 f"{rf['discretisation_uncertainty']:.3f} discretisation + {rf['bracket_half_width']:.3f} half-bracket; ")
+              + f"re-fitted from the recorded rungs with the current estimator, ladders_refit.json; as recorded: "
               f"{cv:.3f} +- {d['critical_velocity_uncertainty_nd']:.3f}, {d['reliability']})\n")
     elif cv is not None:
         order = f", observed order {d['observed_order']:.2g}" if d.get("observed_order") is not None else ""
@@ -584,14 +629,19 @@ def critical_ladder(name="critical_ladder.json"):
               f"{d['reliability_note']}\n")
     else:
         print(f"V*/Vc not bracketed at resolution {d.get('open_at')}; {d.get('reliability')}: {d.get('reliability_note')}\n")
-    print("| resolution | V*/Vc | bracket | runs | every change of the verdict | monotone in V/Vc |")
-    print("|---|---|---|---|---|---|")
+    cross = {}
+    if rf.get("rung_value") == "crossing":
+        cross = {str(r): xs for r, xs in zip(rf["ladder"], rf["crossing_values"])}
+    print("| resolution | V*/Vc (bracket centre) | late hill's crossing | bracket | runs | every change of the verdict | "
+          "monotone in V/Vc |")
+    print("|---|---|---|---|---|---|---|")
     for r, b in d["by_resolution"].items():
         n = sum(1 for x in d["runs"] if int(x["resolution"]) == int(r))
         br = b.get("bracket_nd")
         seeds = (" (seeds: " + ", ".join(f"{v:.3f}" if v is not None else "—" for v in b["replica_values"]) + ")"
                  if b.get("replica_values") else "")
-        print(f"| {r} | {f(b.get('critical_velocity_nd'), '{:.3f}')}{seeds} | "
+        cr = ", ".join(f"{x:.4f}" for x in cross[r]) if r in cross else "—"
+        print(f"| {r} | {f(b.get('critical_velocity_nd'), '{:.3f}')}{seeds} | {cr} | "
               + (f"{br[0]:.3f}-{br[1]:.3f}" if br else "—") + f" | {n} | "
               + ("; ".join(f"{a:.3f}-{c:.3f}" for a, c in b.get("crossings_nd", [])) or "—")
               + f" | {'yes' if b.get('monotone_in_velocity') else 'no'} |")
@@ -726,8 +776,7 @@ def headline():
     ladders = [(n, d, cmd) for n, d, cmd in ladders if d]
     refit = {r["file"]: r for r in (load("ladders_refit.json") or {}).get("critical_velocity", [])}
     for n, lad, cmd in ladders:
-        by = "; ".join(f"{b['critical_velocity_nd']:.3f} at {r}" if b.get("critical_velocity_nd") is not None
-                       else f"none at {r}" for r, b in lad["by_resolution"].items())
+        by = _by_rung(n, lad)
         rf = refit.get(n, {})
         if rf.get("value") is not None:      # the recorded rungs, re-fitted with the current estimator
             head = (f"{rf['value']:.3f} +- {rf['uncertainty']:.3f} (fit {rf['fit']}, re-fitted from the recorded rungs: "
@@ -1185,7 +1234,7 @@ if __name__ == "__main__":
                       ("pancake_v3", pancake_v3), ("shipped", shipped), ("maps", maps),
                       ("physics_facts", physics_facts), ("step_cost", step_cost),
                       ("physics_ranges", physics_ranges), ("estimator_benchmark", estimator_benchmark),
-                      ("graph_chunks", graph_chunks), ("seed_spread", seed_spread), ("threads", threads), ("profile", profile), ("bench_impact", bench_impact), ("bench_shells", bench_shells), ("bench_impact_lammps", bench_impact_lammps), ("dask_sweep", dask_sweep), ("scaling_model", scaling_model),
+                      ("graph_chunks", graph_chunks), ("seed_spread", seed_spread), ("threads", threads), ("profile", profile), ("bench_impact", bench_impact), ("bench_shells", bench_shells), ("bench_impact_lammps", bench_impact_lammps), ("dask_sweep", dask_sweep), ("scaling_model", scaling_model), ("crossing_study", crossing_study),
                       ("ab_vs_main", lambda: (ab_vs_main(), print(), ab_vs_main("ab_vs_main.json"))),
                       ("critical_ladder", lambda: (critical_ladder(), print(), critical_ladder("critical_ladder_late_hill.json"),
                                                    print(), critical_ladder("critical_ladder_late_hill_replicas2.json"),

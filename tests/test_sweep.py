@@ -1,5 +1,6 @@
 """Sweeps: summary table, resumption, parallel and Dask paths, critical-velocity bisection."""
 import csv
+import math
 import json
 import subprocess
 import sys
@@ -337,3 +338,65 @@ def test_critical_ladder_with_replicas_takes_the_seeds_spread(monkeypatch, tmp_p
         assert (tmp_path / f"res{r}_seed0").is_dir() and (tmp_path / f"res{r}_seed1").is_dir()
     assert abs(out["critical_velocity_nd"] - 1.10) <= out["critical_velocity_uncertainty_nd"]
     assert min(out["noise_nd"]) > 0.01          # the seeds' spread (0.02 either side), of a mean of 2
+
+
+def _rough_depth(v, v_star, slope=0.5):
+    # a late hill's depth that rises through the 0.05 bar at v_star, with a deterministic roughness
+    # of +-0.002 (a lattice's, ~ the recorded residuals of 0.001-0.004): nothing is random
+    return 0.05 + slope * (v - v_star) + 0.002 * math.sin(4000.0 * v)
+
+
+def test_the_late_hill_crossing_is_fitted_to_the_depths(monkeypatch, tmp_path):
+    # depth = 0.05 + 0.5 (V - 1.1): the line through the depths near the bracket crosses the bar at
+    # 1.1 exactly (to rounding), where the bracket only says within its half width
+    def fake(text, pts, *a, **k):
+        return [{"velocity_nd": p["velocity_nd"], "status": "completed",
+                 "late_hill_prominence": 0.05 + 0.5 * (p["velocity_nd"] - 1.1)} for p in pts]
+    monkeypatch.setattr(sweep, "execute", fake)
+    out = sweep.find_critical("", [0.5, 0.8, 1.05, 1.5], tmp_path, "x", workers=2, width=0.04, rule="late-hill")
+    c = out["crossing"]
+    assert abs(c["velocity_nd"] - 1.1) < 1e-9 and c["runs"] >= 3 and abs(c["slope"] - 0.5) < 1e-9
+    assert c["uncertainty_nd"] == pytest.approx(0.0, abs=1e-9)
+    assert out["critical_velocity_uncertainty_nd"] > 5e-3      # the bracket's half width
+    # with the roughness the root's standard deviation holds it: |V0 - 1.1| <= 2 sd, and the sd is
+    # the size the roughness gives (0.002 / 0.5 = 0.004 in V, over >= 3 runs), not the bracket's
+    def rough(text, pts, *a, **k):
+        return [{"velocity_nd": p["velocity_nd"], "status": "completed",
+                 "late_hill_prominence": _rough_depth(p["velocity_nd"], 1.1)} for p in pts]
+    monkeypatch.setattr(sweep, "execute", rough)
+    c = sweep.find_critical("", [0.5, 0.8, 1.05, 1.5], tmp_path, "y", workers=2, width=0.04, rule="late-hill")["crossing"]
+    assert abs(c["velocity_nd"] - 1.1) <= 2.0 * c["uncertainty_nd"] and 0.0 < c["uncertainty_nd"] < 0.02
+    # no crossing with the peaks rule (a class has no depth), with too few runs near the change,
+    # with a depth that falls as V rises, or with a root beyond the runs' speeds (a rough line)
+    assert sweep.crossing_fit([{"velocity_nd": 1.0, "late_hill_prominence": 0.0},
+                               {"velocity_nd": 1.2, "late_hill_prominence": 0.1}]) is None
+    assert sweep.crossing_fit([{"velocity_nd": v, "late_hill_prominence": d} for v, d in
+                               ((1.0, 0.04), (1.02, 0.06), (1.04, 0.03))]) is None
+    assert sweep.crossing_fit([{"velocity_nd": v, "late_hill_prominence": d} for v, d in
+                               ((1.0, 0.049), (1.02, 0.0505), (1.04, 0.0492))]) is None
+
+
+def test_a_late_hill_ladder_fits_the_crossings(monkeypatch, tmp_path):
+    # V*(h) = 1.10 + 0.4 (h/R)^2 at resolutions 6, 8, 12, each rung's depth rough (+-0.002): the
+    # ladder's rungs are the crossings, each with its pooled standard deviation as noise; the bar
+    # holds 1.10 and, with no half bracket added, is narrower than the bracket-centre ladder's
+    R = 0.025
+    true = {r: 1.10 + 0.4 / r ** 2 for r in (6, 8, 12)}
+
+    def fake(text, pts, *a, **k):
+        return [{"velocity_nd": p["velocity_nd"], "resolution": p["resolution"], "status": "completed",
+                 "late_hill_prominence": _rough_depth(p["velocity_nd"], true[p["resolution"]])} for p in pts]
+    monkeypatch.setattr(sweep, "execute", fake)
+    out = sweep.critical_ladder("", [0.5, 0.8, 1.1, 1.5], tmp_path, "x", [6, 8, 12], R, workers=2, width=0.04,
+                                rule="late-hill")
+    assert out["rung_value"] == "crossing" and out["crossing_pooled_dof"] >= 3
+    for r, v in zip(out["resolutions"], out["crossing_nd"]):
+        sd = out["by_resolution"][r]["crossing"]["uncertainty_nd"]
+        assert abs(v - true[r]) <= 0.01 and (sd is None or abs(v - true[r]) <= 2 * sd + 1e-12)
+    v, u = out["critical_velocity_nd"], out["critical_velocity_uncertainty_nd"]
+    assert v == out["crossing_nd"][-1] and abs(v - 1.10) <= u
+    assert u == out["discretisation_uncertainty_nd"]
+    # the same rungs read as their brackets' centres (the peaks rule's way) take the half bracket too
+    by = {r: {k: b for k, b in out["by_resolution"][r].items() if k != "crossing"} for r in out["resolutions"]}
+    old = sweep.critical_fit(by, out["resolutions"], R)
+    assert old["rung_value"] == "bracket centre" and u < old["critical_velocity_uncertainty_nd"]

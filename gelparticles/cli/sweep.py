@@ -87,7 +87,8 @@ def _ladder_reliability(crit: dict) -> dict:
         return {"reliability": "indicative", "reliability_note": "; ".join(why) + _not_counted(skipped)}
     return {"reliability": "converged", "reliability_note": (
         f"every rung bisects a count monotone in V/Vc and the bar is within +-{CONVERGED_CRITICAL_BAR} (the "
-        "discretisation error and the widest bracket)" + _not_counted(skipped))}
+        "discretisation error" + ("" if crit.get("rung_value") == "crossing" else " and the widest bracket") + ")"
+        + _not_counted(skipped))}
 
 
 def cmd_sweep(args) -> int:
@@ -210,22 +211,30 @@ def cmd_sweep(args) -> int:
         if cv is not None:
             order = f", order {out['observed_order']:.2g}" if out["observed_order"] is not None else ""
             print(f"critical V*/Vc (simulation, resolutions {rungs}, {out['rule']}): {cv:.4g} +- "
-                  f"{out['critical_velocity_uncertainty_nd']:.2g} (centred on the finest rung's bracket; extrapolated "
+                  f"{out['critical_velocity_uncertainty_nd']:.2g} (centred on the finest rung's "
+                  f"{'crossing' if out.get('rung_value') == 'crossing' else 'bracket'}; extrapolated "
                   f"{out['extrapolated_nd']:.4g}, {out['trend']}{order}, fit {out.get('fit')}); "
                   f"{out['reliability']}: {out['reliability_note']}")
         else:
             print(f"critical V*/Vc (simulation, resolutions {rungs}): not bracketed at resolution {out['open_at']}; "
                   f"{out['reliability']}: {out['reliability_note']}")
+        cross = dict(zip(out["resolutions"], out.get("crossing_nd") or []))
         for r, b in out["by_resolution"].items():
             v = b["critical_velocity_nd"]
-            print(f"  resolution {r}: " + (f"{v:.4g} +- {b['critical_velocity_uncertainty_nd']:.2g}" if v else "not bracketed")
+            c = cross.get(int(r))
+            print(f"  resolution {r}: " + (f"bracket {b['bracket_nd'][0]:.4g}-{b['bracket_nd'][1]:.4g}" if v else "not bracketed")
+                  + (f", late hill's crossing {c:.4g}" if c is not None else "")
                   + ("" if b["monotone_in_velocity"] else "; not monotone in V/Vc, changes between "
                      + ", ".join(f"{a:.4g} and {c:.4g}" for a, c in b["crossings_nd"])))
     elif args.find_critical:
         cv = out["critical_velocity_nd"]
         rule = "5 % rule" if args.rule == "peaks" else "late hill >= 5 %"
+        cr = out.get("crossing")
         print(f"critical V*/Vc (simulation, resolution {res[0] or scene.lattice.resolution}, {rule}): "
               + (f"{cv:.4g} +- {out['critical_velocity_uncertainty_nd']:.2g}" if cv else "not bracketed")
+              + (f" (the late hill's depth crosses the bar at {cr['velocity_nd']:.4g}"
+                 + (f" +- {cr['uncertainty_nd']:.2g}" if cr["uncertainty_nd"] is not None else "")
+                 + f", fitted to {cr['runs']} runs)" if cr else "")
               + f"; {out['reliability']}: {out['reliability_note']}")
         if not out["monotone_in_velocity"]:
             print("  the peak count is not monotone in V/Vc: it changes between "
