@@ -1170,7 +1170,9 @@ def dask_sweep():
     d = load("dask_sweep.json")
     if not d:
         return
-    print(f"Resolution {d['resolution']}, V/Vc {', '.join(f'{v:g}' for v in d['velocities'])}, {d['cores']} cores:\n")
+    k = len(d["layouts"][0].get("walls_s", [0]))
+    print(f"Resolution {d['resolution']}, V/Vc {', '.join(f'{v:g}' for v in d['velocities'])}, {d['cores']} cores"
+          + (f", the min of {k} sweeps a layout" if k > 1 else "") + ":\n")
     print("| layout | Dask worker processes | run.threads | wall [s] | against local | largest F_m change |")
     print("|---|---|---|---|---|---|")
     names = {"local": "local processes (`--workers` = the cores)", "dask_2x1_threads1": "Dask, one process a core",
@@ -1178,6 +1180,16 @@ def dask_sweep():
     for r in d["layouts"]:
         print(f"| {names.get(r['layout'], r['layout'])} | {r['dask_workers'] or '-'} | {r['run_threads']} | "
               f"{r['wall_s']:.1f} | {r['wall_ratio_to_local']:.2f}x | {r['largest_peak_force_change_to_local']:.1e} |")
+    lad = d.get("ladder")
+    if lad:
+        print(f"\n`{lad['command']}` (V/Vc = {lad['velocity_nd']:g}), {d['cores']} cores:\n")
+        print("| layout | wall min / median [s] | F_m +- U [Fc] |")
+        print("|---|---|---|")
+        what = {"local": f"`--workers {d['cores']}`", "dask": f"`--scheduler`, a local cluster of {d['cores']} processes"}
+        for r in lad["layouts"]:
+            ws = sorted(r.get("walls_s", [r["wall_s"]]))
+            print(f"| {what.get(r['layout'], r['layout'])} | {ws[0]:.1f} / {ws[len(ws) // 2]:.1f} | {r['peak_force_nd']:.4f} +- "
+                  f"{r['peak_force_uncertainty_nd']:.4f} |")
 
 
 def threads():

@@ -400,3 +400,47 @@ def test_a_late_hill_ladder_fits_the_crossings(monkeypatch, tmp_path):
     by = {r: {k: b for k, b in out["by_resolution"][r].items() if k != "crossing"} for r in out["resolutions"]}
     old = sweep.critical_fit(by, out["resolutions"], R)
     assert old["rung_value"] == "bracket centre" and u < old["critical_velocity_uncertainty_nd"]
+
+
+@pytest.mark.slow
+def test_run_error_bar_on_a_dask_cluster(tmp_path):
+    # `run --error-bar --scheduler ADDRESS`: the ladder's runs go to the cluster's workers and give
+    # the same rows as on local processes (one thread a run either way: run.threads = 1)
+    distributed = pytest.importorskip("dask.distributed")
+    base = [*CLI, "run", "scenes/fig2c_A10B4_3.0ms.toml", "--error-bar", "--resolution", "3,4", "--json",
+            "--set", "run.threads=1"]
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cl:
+        p = subprocess.run([*base, "--scheduler", cl.scheduler_address, "--out", str(tmp_path / "d.h5")],
+                           capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    q = subprocess.run([*base, "--workers", "2", "--out", str(tmp_path / "l.h5")], capture_output=True, text=True)
+    assert q.returncode == 0, q.stderr
+    d, loc = json.loads(p.stdout), json.loads(q.stdout)
+    assert sorted(r["resolution"] for r in d["runs"]) == [3, 4]
+    assert all(r["status"] == "completed" for r in d["runs"])
+    assert d["error_bar"]["peak_force_nd"]["value"] == loc["error_bar"]["peak_force_nd"]["value"]
+    assert len(list((tmp_path / "d_ladder").glob("*.h5"))) == 2
+
+
+def test_a_scheduler_that_does_not_answer_is_refused_in_one_line(tmp_path, monkeypatch, capsys):
+    # --scheduler is checked before any folder is made: no Dask extra, or nothing listening at the
+    # address, is a one-line error naming the flag and the address, exit status 2
+    from gelparticles import cli
+    from gelparticles.cli import common
+    monkeypatch.setattr(common, "SCHEDULER_TIMEOUT_S", 1)
+    scene = "scenes/fig2c_A10B4_3.0ms.toml"
+    for argv in (["sweep", scene, "--velocity-ratio", "0.5", "--out", str(tmp_path / "s")],
+                 ["run", scene, "--error-bar", "--resolution", "3,4", "--out", str(tmp_path / "r.h5")]):
+        pytest.importorskip("dask.distributed")
+        assert cli.main([*argv, "--scheduler", "tcp://127.0.0.1:9"]) == 2
+        err = capsys.readouterr().err.strip().splitlines()
+        assert len(err) == 1 and "--scheduler tcp://127.0.0.1:9" in err[0], err
+        monkeypatch.setitem(sys.modules, "dask.distributed", None)       # the extra not installed
+        assert cli.main([*argv, "--scheduler", "tcp://127.0.0.1:9"]) == 2
+        err = capsys.readouterr().err.strip().splitlines()
+        assert len(err) == 1 and "pip install 'gelparticles[dask]'" in err[0], err
+        monkeypatch.delitem(sys.modules, "dask.distributed")
+    assert not list(tmp_path.iterdir())
+    # a single run has nothing to hand out: --workers and --scheduler are refused without --error-bar
+    assert cli.main(["run", scene, "--workers", "2"]) == 2
+    assert "--workers 2: only with --error-bar" in capsys.readouterr().err

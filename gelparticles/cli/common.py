@@ -175,6 +175,26 @@ _workers = _count("processes")
 _replicas = _count("replicas")
 
 
+#: seconds ``check_scheduler`` waits for a Dask scheduler to answer
+SCHEDULER_TIMEOUT_S = 10
+
+
+def check_scheduler(address: str | None) -> None:
+    """Before any run: the Dask extra is installed and a scheduler answers at ``address`` (a
+    CLIError naming it and the reason if not). None: nothing to check."""
+    if not address:
+        return
+    try:
+        from dask.distributed import Client
+    except ImportError:
+        raise CLIError(f"--scheduler {address}: needs the optional Dask extra (pip install 'gelparticles[dask]')") from None
+    try:
+        Client(address, timeout=SCHEDULER_TIMEOUT_S).close()
+    except Exception as err:      # noqa: BLE001 - any failure to connect is reported in one line
+        why = str(err).splitlines()[0] if str(err) else type(err).__name__
+        raise CLIError(f"--scheduler {address}: no Dask scheduler answers there within {SCHEDULER_TIMEOUT_S} s ({why})") from None
+
+
 def writable_folder(path, what: str) -> Path:
     """Check, before any work, that files can be written in the folder ``path`` (made only when the
     first file is written): a CLIError naming it and the reason if not."""

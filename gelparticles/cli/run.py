@@ -9,7 +9,8 @@ from .. import jsonout, signals
 from ..scene import Scene
 from ..errorbar import DEFAULT_LADDER
 from ..result import UNTIL
-from .common import CLIError, _list, _load_scene, _replicas, _units_flag, _with_unit, _workers, scene_hash, writable_path
+from .common import (CLIError, _list, _load_scene, _replicas, _units_flag, _with_unit, _workers, check_scheduler,
+                     scene_hash, writable_path)
 
 
 def _run_file(scene: Scene, args) -> str:
@@ -70,6 +71,7 @@ def cmd_error_bar(args, scene) -> int:
     for r in res:     # every rung and replica is checked before any runs
         for sd in seeds:
             check_size(scene.with_overrides([f"lattice.resolution={r}", f"lattice.seed={sd}"]))
+    check_scheduler(args.scheduler)       # before the folder is claimed: a refusal leaves nothing behind
     main = Path(_run_file(scene, args))
     folder = main.with_name(main.stem + "_ladder")
     text = scene.source_text
@@ -83,7 +85,8 @@ def cmd_error_bar(args, scene) -> int:
     if not args.json:
         print(f"{scene.name}: {len(res) * k} runs: resolutions {', '.join(map(str, res))}"
               + (f" x {k} replicas at lattice.seed {seeds[0]}-{seeds[-1]}" if k > 1 else ""), flush=True)
-    out = sweep.run_ladder(text, scene, res, folder, extra, workers=args.workers or 1, replicas=k, until=args.until)
+    out = sweep.run_ladder(text, scene, res, folder, extra, workers=args.workers or 1, scheduler=args.scheduler,
+                           replicas=k, until=args.until)
     main_q = "first_peak_force_nd" if args.until == "first-peak" else "peak_force_nd"
     bars, counts, fm = out["error_bar"], out["n_peaks_by_resolution"], out["error_bar"][main_q]
     rel, note = out["reliability"], out["reliability_note"]
@@ -121,6 +124,10 @@ def cmd_run(args) -> int:
         raise CLIError("--resolution: only with --error-bar (a single run takes lattice.resolution)")
     if args.replicas:
         raise CLIError("--replicas: only with --error-bar (a single run takes lattice.seed)")
+    if args.workers:
+        raise CLIError(f"--workers {args.workers}: only with --error-bar (a single run takes run.threads)")
+    if args.scheduler:
+        raise CLIError(f"--scheduler {args.scheduler}: only with --error-bar (a single run runs here)")
     est = check_size(scene)          # refused here, before the solver is even loaded, if too large
     from ..build import WAVE_SPEED_WARN, build
     from ..result import SUMMARY_KEYS, absent_lines
@@ -246,6 +253,8 @@ def add_parser(sub):
                    help="run a resolution ladder and fit each quantity against h: value +- discretisation error")
     r.add_argument("--resolution", help=f"with --error-bar: the ladder, a comma list (default {DEFAULT_LADDER})")
     r.add_argument("--workers", type=_workers, help="with --error-bar: parallel processes (default 1)")
+    r.add_argument("--scheduler", metavar="ADDRESS",
+                   help="with --error-bar: run the ladder's runs on the Dask cluster at ADDRESS (optional extra 'dask')")
     r.add_argument("--until", choices=UNTIL, default="rebound",
                    help="stop once the answer is known: 'rebound' (the whole impact, the default) or 'first-peak' "
                         "(once the first peak is final: first_peak_force_nd; the whole-impact figures absent)")

@@ -11,7 +11,8 @@ from .. import jsonout, signals
 from ..errorbar import CRITICAL_GRID_ND, DEFAULT_LADDER
 from ..paper import EXPERIMENT_CROSSOVER_ND, EXPERIMENT_SECOND_PEAK_ND
 from ..scene import Scene
-from .common import CLIError, _list, _replicas, _scene_text, _speed_flags, _speeds, _workers, writable_folder, writable_path
+from .common import (CLIError, _list, _replicas, _scene_text, _speed_flags, _speeds, _workers, check_scheduler,
+                     writable_folder, writable_path)
 
 
 SWEEP_HEADER = (f"{'V/Vc':>8} {'class':>8} {'peaks':>5} {'F_m/Fc':>8} {'t_c':>6} {'alpha_min':>9} "
@@ -144,6 +145,7 @@ def cmd_sweep(args) -> int:
         raise CLIError(f"--until {args.until}: " + ("--find-critical needs each run's whole rebound (its rules read "
                                                    "the second hill)" if args.find_critical
                                                    else f"the scene sets run.duration = {scene.run.duration} s; give one"))
+    check_scheduler(args.scheduler)
     # every flag is checked: only now is the folder claimed (made, its sweep.json written)
     try:
         sweep.claim_folder(out_dir, text, args.set or [], swept, overwrite=args.overwrite)
