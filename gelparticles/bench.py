@@ -262,7 +262,11 @@ def time_to_answer(workers: int | None = None, error_bar: bool = True, ladder: s
     out.update({"critical_velocity_rule": c["rule"], "critical_velocity_nd": c["critical_velocity_nd"],
                 "critical_velocity_uncertainty_nd": c["critical_velocity_uncertainty_nd"],
                 "critical_velocity_extrapolated_nd": c["extrapolated_nd"],
-                "critical_velocity_by_resolution": {r: b["critical_velocity_nd"] for r, b in c["by_resolution"].items()},
+                # each rung's value as the fit read it: the late hill's crossing, else the bracket's centre
+                "critical_velocity_by_resolution": (dict(zip(c["resolutions"], c["crossing_nd"]))
+                                                    if c.get("rung_value") == "crossing" else
+                                                    {r: b["critical_velocity_nd"] for r, b in c["by_resolution"].items()}),
+                "critical_velocity_rung_value": c.get("rung_value"),
                 "critical_velocity_open_at": c["open_at"], "critical_velocity_runs": len(c["runs"]),
                 "critical_velocity_monotone_in_velocity": c["monotone_in_velocity"]})
     return out

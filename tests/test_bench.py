@@ -12,6 +12,26 @@ def test_time_to_answer_runs_both_ladders():
     assert (out["critical_velocity_nd"] is None) == (out["critical_velocity_open_at"] is not None)
 
 
+def test_time_to_answer_reports_the_rungs_as_the_fit_read_them(monkeypatch):
+    # a late-hill ladder's rungs are its crossings (sweep.critical_fit): the bench reports those,
+    # the finest being the answer's centre, and says so; the bisection is a synthetic depth
+    # 0.05 + 0.5 (V - V*(h)) with V*(h) = 1.10 + 0.4 (h/R)^2 (no simulation)
+    import math
+
+    from gelparticles import sweep
+    true = {r: 1.10 + 0.4 / r ** 2 for r in (6, 8)}
+
+    def fake(text, pts, *a, **k):
+        return [{"velocity_nd": p["velocity_nd"], "resolution": p["resolution"], "status": "completed",
+                 "late_hill_prominence": 0.05 + 0.5 * (p["velocity_nd"] - true[p["resolution"]])
+                 + 0.002 * math.sin(4000.0 * p["velocity_nd"])} for p in pts]
+    monkeypatch.setattr(sweep, "execute", fake)
+    out = bench.time_to_answer(workers=2, error_bar=False, ladder="6,8")
+    assert out["critical_velocity_rung_value"] == "crossing"
+    assert out["critical_velocity_by_resolution"][8] == out["critical_velocity_nd"]
+    assert all(abs(out["critical_velocity_by_resolution"][r] - true[r]) < 0.01 for r in (6, 8))
+
+
 def test_profile_accounts_for_the_step():
     p = bench.profile_case(4, repeats=1, calls=2)
     names = [r["piece"] for r in p["pieces"]]
