@@ -21,7 +21,7 @@ from pathlib import Path
 D = Path(__file__).resolve().parent.parent / "docs" / "data"
 FILES = ("critical_ladder_late_hill.json", "critical_ladder_late_hill_replicas2.json",
          "critical_ladder_late_hill_l16-20-24.json", "critical_ladder_late_hill_replicas2_l16-20-24.json",
-         "critical_ladder_late_hill_l16-20-24_b0.015.json")
+         "critical_ladder_late_hill_l16-20-24_b0.015.json", "critical_ladder_late_hill_l20-24-27.json")
 WINDOWS = (0.03, 0.06, 0.10)
 #: the same lattice (seed 0) bisected to two bracket widths
 TWICE = ("critical_ladder_late_hill_l16-20-24.json", "critical_ladder_late_hill_l16-20-24_b0.015.json")

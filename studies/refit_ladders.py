@@ -58,7 +58,7 @@ def main(argv=None):
     from gelparticles.sweep import critical_fit, crossing_fit
     for name in ("critical_ladder.json", "critical_ladder_late_hill.json", "critical_ladder_late_hill_replicas2.json",
                  "critical_ladder_l16-20-24.json", "critical_ladder_late_hill_l16-20-24.json",
-                 "critical_ladder_late_hill_replicas2_l16-20-24.json", "critical_ladder_late_hill_l16-20-24_b0.015.json"):
+                 "critical_ladder_late_hill_replicas2_l16-20-24.json", "critical_ladder_late_hill_l16-20-24_b0.015.json", "critical_ladder_late_hill_l20-24-27.json"):
         if not (D / name).exists():
             continue
         d = json.loads((D / name).read_text())

@@ -47,9 +47,9 @@ critical_ladder_late_hill_fine_default() { log "critical ladder, late-hill rule,
   python studies/timed_json.py --json docs/data/critical_ladder_late_hill_l16-20-24_b0.015.json -- gelparticles sweep $S \
       --find-critical --error-bar --rule late-hill --bracket 0.015 --workers 2 --out out/critical_ladder_lh_l16-20-24_b0.015 --json
   python studies/scaling_model.py; }
-critical_ladder_late_hill_fine_rungs() { log "critical ladder, late-hill rule, rungs 20, 24, 28, timed"
-  python studies/timed_json.py --json docs/data/critical_ladder_late_hill_l20-24-28.json -- gelparticles sweep $S \
-      --find-critical --error-bar --rule late-hill --resolution 20,24,28 --workers 2 --out out/critical_ladder_lh_l20-24-28 --json; }
+critical_ladder_late_hill_fine_rungs() { log "critical ladder, late-hill rule, rungs 20, 24, 27, timed"
+  python studies/timed_json.py --json docs/data/critical_ladder_late_hill_l20-24-27.json -- gelparticles sweep $S \
+      --find-critical --error-bar --rule late-hill --resolution 20,24,27 --workers 2 --out out/critical_ladder_lh_l20-24-27 --json; }
 critical_ladder_late_hill_default() { log "critical ladder, late-hill rule, the default ladder, timed"
   python studies/timed_json.py --json docs/data/critical_ladder_late_hill_l16-20-24.json -- gelparticles sweep $S \
       --find-critical --error-bar --rule late-hill --workers 2 --out out/critical_ladder_lh_l16-20-24 --json; }

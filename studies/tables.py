@@ -161,7 +161,8 @@ SHARED_CORES = {"critical_ladder_late_hill_replicas2_l16-20-24.json"}
 #: the timed answers recorded after time_to_answer.json: (file, what it is)
 TIMED_ANSWERS = [("first_peak_answer_v1.5.json", "first peak"), ("first_peak_answer_v1.5_l20-24-27.json", "first peak"),
                  ("critical_ladder_late_hill_l16-20-24.json", "V*"),
-                 ("critical_ladder_late_hill_l16-20-24_b0.015.json", "V*")]
+                 ("critical_ladder_late_hill_l16-20-24_b0.015.json", "V*"),
+                 ("critical_ladder_late_hill_l20-24-27.json", "V*")]
 
 
 def _by_rung(name: str, d: dict) -> str:
@@ -772,7 +773,9 @@ def headline():
                                                  ("critical_ladder_late_hill_replicas2_l16-20-24.json",
                                                   "critical_ladder_late_hill_replicas_default"),
                                                  ("critical_ladder_late_hill_l16-20-24_b0.015.json",
-                                                  "critical_ladder_late_hill_fine_default"))]
+                                                  "critical_ladder_late_hill_fine_default"),
+                                                 ("critical_ladder_late_hill_l20-24-27.json",
+                                                  "critical_ladder_late_hill_fine_rungs"))]
     ladders = [(n, d, cmd) for n, d, cmd in ladders if d]
     refit = {r["file"]: r for r in (load("ladders_refit.json") or {}).get("critical_velocity", [])}
     for n, lad, cmd in ladders:
@@ -1253,6 +1256,7 @@ if __name__ == "__main__":
                                                    print(), critical_ladder("critical_ladder_l16-20-24.json"),
                                                    print(), critical_ladder("critical_ladder_late_hill_l16-20-24.json"),
                                                    print(), critical_ladder("critical_ladder_late_hill_replicas2_l16-20-24.json"),
-                                                   print(), critical_ladder("critical_ladder_late_hill_l16-20-24_b0.015.json")))):
+                                                   print(), critical_ladder("critical_ladder_late_hill_l16-20-24_b0.015.json"),
+                                                   print(), critical_ladder("critical_ladder_late_hill_l20-24-27.json")))):
         print(f"\n<!-- {title} -->")
         fn()

@@ -145,6 +145,13 @@ def cmd_sweep(args) -> int:
         raise CLIError(f"--until {args.until}: " + ("--find-critical needs each run's whole rebound (its rules read "
                                                    "the second hill)" if args.find_critical
                                                    else f"the scene sets run.duration = {scene.run.duration} s; give one"))
+    # every run's size, step count and (measured) bond weights, at every rung and seed: a ladder is
+    # refused now, not when its finest rung starts
+    from ..sizing import check_size
+    seeds = [None] if replicas <= 1 else [scene.lattice.seed + i for i in range(replicas)]
+    for r, n, g, sd, v in [(r, n, g, sd, v) for r in res for n in nus for g in gels for sd in seeds for v in vels]:
+        check_size(Scene.from_toml_text(text, (args.set or []) + sweep.point_overrides(
+            {"velocity_nd": v, "resolution": r, "nu": n, "gel": g, "seed": sd}), origin=origin))
     check_scheduler(args.scheduler)
     # every flag is checked: only now is the folder claimed (made, its sweep.json written)
     try:
