@@ -9,7 +9,8 @@ late-hill depths of the runs within the window of the bracket, and its root) at 
 (the package's CROSSING_WINDOW) and 0.10 V/Vc, with the crossing's own standard deviation and the
 one pooled over the ladder (gelparticles.sweep.crossing_sd). Then the rungs that were bisected twice
 on the same lattice (brackets 0.04 and 0.015, seed 0): how far apart their bracket centres and their
-crossings land, against the crossings' standard deviations.
+crossings land, against the crossings' standard deviations; and every distinct bisection of the same
+lattice (seed 0) at each resolution, from whatever starts its ladder gave it.
 """
 from __future__ import annotations
 
@@ -44,7 +45,8 @@ def rungs(d: dict) -> list[dict]:
                 break
         cs = {f"{w:g}": crossing_fit(runs, w) for w in WINDOWS}
         main = crossing_fit(runs, CROSSING_WINDOW)
-        rows.append({"resolution": r, "seed": sd, "runs": len(runs), "bracket_nd": [lo, hi],
+        rows.append({"resolution": r, "seed": sd, "runs": len(runs),
+                     "velocities_nd": sorted(round(float(x["velocity_nd"]), 6) for x in runs), "bracket_nd": [lo, hi],
                      "bracket_centre_nd": 0.5 * (lo + hi), "bracket_half_width_nd": 0.5 * (hi - lo),
                      "crossing_nd": {w: (c["velocity_nd"] if c else None) for w, c in cs.items()},
                      "crossing_runs": {w: (c["runs"] if c else None) for w, c in cs.items()},
@@ -85,6 +87,27 @@ def main(argv=None):
                 "crossings_nd": [x["crossing_nd"][w], y["crossing_nd"][w]],
                 "crossing_change_nd": y["crossing_nd"][w] - x["crossing_nd"][w],
                 "crossing_pooled_sd_nd": [x["crossing_pooled_sd_nd"], y["crossing_pooled_sd_nd"]]})
+    # every distinct bisection of the default lattice (seed 0) at each resolution, whatever its starts
+    # (a ladder that ran the same speeds on it made the same runs, and counts once)
+    same, seen = {}, set()
+    for name, rows in by_file.items():
+        for x in rows:
+            key = (x["resolution"], tuple(x["velocities_nd"]))
+            if x["seed"] in (None, 0) and key not in seen:
+                seen.add(key)
+                same.setdefault(x["resolution"], []).append({
+                    "file": name, "crossing_nd": x["crossing_nd"][f"{CROSSING_WINDOW:g}"],
+                    "crossing_pooled_sd_nd": x["crossing_pooled_sd_nd"], "bracket_centre_nd": x["bracket_centre_nd"]})
+    out["same_lattice"] = []
+    for r in sorted(same):
+        xs = [y for y in same[r] if y["crossing_nd"] is not None]
+        if len(xs) < 2:
+            continue
+        cs = [y["crossing_nd"] for y in xs]
+        bc = [y["bracket_centre_nd"] for y in xs]
+        out["same_lattice"].append({"resolution": r, "bisections": xs, "crossing_range_nd": max(cs) - min(cs),
+                                    "bracket_centre_range_nd": max(bc) - min(bc),
+                                    "largest_sd_nd": max(y["crossing_pooled_sd_nd"] for y in xs)})
     Path(a.json).write_text(json.dumps(out, indent=1) + "\n")
     for t in out["twice"]:
         print(f"resolution {t['resolution']}: bracket centres {t['bracket_centres_nd'][0]:.4f} / "

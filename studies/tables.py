@@ -190,6 +190,15 @@ def crossing_study():
         print(f"| {t['resolution']} | {t['bracket_centres_nd'][0]:.4f} / {t['bracket_centres_nd'][1]:.4f} | "
               f"{t['bracket_centre_change_nd']:+.4f} | {t['crossings_nd'][0]:.4f} / {t['crossings_nd'][1]:.4f} | "
               f"{t['crossing_change_nd']:+.4f} | {t['crossing_pooled_sd_nd'][0]:.4f} / {t['crossing_pooled_sd_nd'][1]:.4f} |")
+    if d.get("same_lattice"):
+        print("\nEvery distinct bisection of the same lattice (seed 0) at a resolution, from whatever starts its ladder "
+              "gave it (the same speeds are the same runs, counted once):\n")
+        print("| resolution | bisections | crossings | their range | bracket centres' range | largest standard deviation |")
+        print("|---|---|---|---|---|---|")
+        for t in d["same_lattice"]:
+            print(f"| {t['resolution']} | {len(t['bisections'])} | "
+                  + " / ".join(f"{b['crossing_nd']:.4f}" for b in t["bisections"])
+                  + f" | {t['crossing_range_nd']:.4f} | {t['bracket_centre_range_nd']:.4f} | {t['largest_sd_nd']:.4f} |")
     print("\nEvery rung of every recorded late-hill ladder, the crossing at each window (V/Vc beyond the bracket; "
           f"the package's is {w}), the runs it is fitted to in brackets:\n")
     ws = d["windows_nd"]

@@ -444,3 +444,16 @@ def test_a_scheduler_that_does_not_answer_is_refused_in_one_line(tmp_path, monke
     # a single run has nothing to hand out: --workers and --scheduler are refused without --error-bar
     assert cli.main(["run", scene, "--workers", "2"]) == 2
     assert "--workers 2: only with --error-bar" in capsys.readouterr().err
+
+
+def test_a_ladder_is_refused_before_its_first_run_where_a_rung_would_be(tmp_path, capsys):
+    # resolution 28 at lattice.seed 0 has a negative bond weight (gelparticles/data/bond_weights.json):
+    # a ladder that holds it is refused in one line before any folder is made, not after its coarser
+    # rungs have run
+    from gelparticles import cli
+    out = tmp_path / "v"
+    assert cli.main(["sweep", "scenes/fig2c_A10B4_3.0ms.toml", "--find-critical", "--error-bar", "--rule", "late-hill",
+                     "--resolution", "20,24,28", "--out", str(out)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "bond weight" in err[0] and "resolution 28" in err[0], err
+    assert not out.exists()
