@@ -57,6 +57,8 @@ def rungs(d: dict) -> list[dict]:
         f = x.pop("_fit")
         x["crossing_pooled_sd_nd"] = crossing_sd(ssr, dof, f["leverage"]) if f else None
         x["slope_per_v"] = f["slope"] if f else None
+        # the depth's roughness about its line (fractions of max F), where the line has a residual
+        x["depth_residual_sd"] = (f["ssr"] / f["dof"]) ** 0.5 if f and f["dof"] > 0 else None
     return rows
 
 

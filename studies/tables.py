@@ -203,15 +203,16 @@ def crossing_study():
           f"the package's is {w}), the runs it is fitted to in brackets:\n")
     ws = d["windows_nd"]
     print("| ladder | resolution | seed | bracket | " + " | ".join(f"crossing, window {x:g}" for x in ws)
-          + " | standard deviation (pooled) | depth's slope per V/Vc |")
-    print("|---|---|---|---|" + "---|" * len(ws) + "---|---|")
+          + " | standard deviation (pooled) | depth's slope per V/Vc | depth's residual sd |")
+    print("|---|---|---|---|" + "---|" * len(ws) + "---|---|---|")
     for lad in d["ladders"]:
         for r in lad["rungs"]:
             cells = [f"{r['crossing_nd'][f'{x:g}']:.4f} ({r['crossing_runs'][f'{x:g}']})"
                      if r["crossing_nd"][f"{x:g}"] is not None else "—" for x in ws]
             print(f"| {lad['file']} | {r['resolution']} | {'—' if r['seed'] is None else r['seed']} | "
                   f"{r['bracket_nd'][0]:.4f}-{r['bracket_nd'][1]:.4f} | " + " | ".join(cells)
-                  + f" | {f(r['crossing_pooled_sd_nd'], '{:.4f}')} | {f(r['slope_per_v'], '{:.2f}')} |")
+                  + f" | {f(r['crossing_pooled_sd_nd'], '{:.4f}')} | {f(r['slope_per_v'], '{:.2f}')} | "
+                  f"{f(r.get('depth_residual_sd'), '{:.4f}')} |")
 
 
 def answers():
