@@ -350,6 +350,20 @@ def _late_hill_excess(row) -> float | None:
     return float(row["late_hill_prominence"]) - (LATE_HILL_BAR if bar is None else float(bar))
 
 
+def late_hill_excesses(rows) -> list[tuple[float, float]]:
+    """(V/Vc, late-hill depth - bar) of every completed run that has a depth, sorted by V."""
+    return sorted((float(r["velocity_nd"]), g) for r in rows if (g := _late_hill_excess(r)) is not None)
+
+
+def late_hill_bracket(pts) -> tuple[float, float] | None:
+    """The lowest change of sign of ``pts`` (late_hill_excesses): the neighbouring speeds between
+    which the depth first reaches its bar, or None."""
+    for (v0, g0), (v1, g1) in zip(pts[:-1], pts[1:]):
+        if g0 < 0.0 <= g1:
+            return v0, v1
+    return None
+
+
 def crossing_fit(rows, window: float = CROSSING_WINDOW) -> dict | None:
     """Where the late hill's depth crosses its bar, from the depths themselves rather than their
     sign: a least-squares line g = a + b (V - mean V) through the excess g = depth - bar of every
@@ -365,11 +379,11 @@ def crossing_fit(rows, window: float = CROSSING_WINDOW) -> dict | None:
     residuals' sum of squares), "leverage" (q), "slope" (b, per V/Vc), "window_nd"}, or None where no
     change of sign, fewer than three runs in the window, a depth that does not rise with V, or a
     root outside the speeds of the runs it is fitted to."""
-    pts = sorted((float(r["velocity_nd"]), g) for r in rows if (g := _late_hill_excess(r)) is not None)
-    lows = [i for i in range(len(pts) - 1) if pts[i][1] < 0.0 <= pts[i + 1][1]]
-    if not lows:
+    pts = late_hill_excesses(rows)
+    br = late_hill_bracket(pts)
+    if br is None:
         return None
-    lo, hi = pts[lows[0]][0], pts[lows[0] + 1][0]
+    lo, hi = br
     sel = [(v, g) for v, g in pts if lo - window - 1e-9 <= v <= hi + window + 1e-9]
     n = len(sel)
     if n < 3:
@@ -380,8 +394,10 @@ def crossing_fit(rows, window: float = CROSSING_WINDOW) -> dict | None:
     sxx = float(xc @ xc)
     b = float(xc @ y) / sxx
     a = float(y.mean())
+    if not b > 0.0:                  # a depth that does not rise with V has no crossing to fit
+        return None
     v0 = float(x.mean() - a / b)
-    if not b > 0.0 or not x.min() <= v0 <= x.max():      # a falling depth, or a root the runs do not span
+    if not x.min() <= v0 <= x.max():      # a root the runs do not span
         return None
     ssr = float(np.sum((y - a - b * xc) ** 2))
     dof = n - 2
@@ -396,8 +412,8 @@ def crossing_sd(ssr: float, dof: int, q: float) -> float | None:
     (Student's t for so few runs). None with dof 0."""
     if dof < 1:
         return None
-    from scipy.stats import t
-    return float(math.sqrt(ssr / dof * q) * t.ppf(0.975, dof) / 1.959963984540054)
+    from scipy.stats import norm, t
+    return float(math.sqrt(ssr / dof * q) * t.ppf(0.975, dof) / norm.ppf(0.975))
 
 
 def find_critical(scene_text: str, velocities, out_dir: Path, scene_name: str, overrides=(), workers=1,

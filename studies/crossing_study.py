@@ -29,20 +29,14 @@ TWICE = ("critical_ladder_late_hill_l16-20-24.json", "critical_ladder_late_hill_
 
 
 def rungs(d: dict) -> list[dict]:
-    from gelparticles.sweep import CROSSING_WINDOW, crossing_fit, crossing_sd
+    from gelparticles.sweep import CROSSING_WINDOW, crossing_fit, crossing_sd, late_hill_bracket, late_hill_excesses
     groups = {}
     for x in d["runs"]:
         groups.setdefault((int(x["resolution"]), x.get("swept_seed")), []).append(x)
     rows = []
     for (r, sd), runs in sorted(groups.items(), key=lambda kv: (kv[0][0], kv[0][1] or 0)):
         b = d["by_resolution"][str(r)]
-        lo = hi = None
-        pts = sorted((x["velocity_nd"], x["late_hill_prominence"] - x.get("late_hill_bar", 0.05)) for x in runs
-                     if x.get("status", "completed") == "completed")
-        for (v0, g0), (v1, g1) in zip(pts[:-1], pts[1:]):
-            if g0 < 0 <= g1:
-                lo, hi = v0, v1
-                break
+        lo, hi = late_hill_bracket(late_hill_excesses(runs))
         cs = {f"{w:g}": crossing_fit(runs, w) for w in WINDOWS}
         main = crossing_fit(runs, CROSSING_WINDOW)
         rows.append({"resolution": r, "seed": sd, "runs": len(runs),

@@ -22,6 +22,7 @@ the wall time of each and the F_m bar each gives.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import sys
 import tempfile
@@ -92,19 +93,13 @@ def ladder_layouts(rungs: str, cores: int, repeats: int = 1) -> dict:
     for name in ("local", "dask"):
         walls = []
         for _ in range(repeats):
-            with tempfile.TemporaryDirectory() as d:
-                out = ["--out", str(Path(d) / "fig2c.h5")]
-                if name == "local":
-                    t0 = time.perf_counter()
-                    p = subprocess.run([*cmd, *out, "--workers", str(cores)], capture_output=True, text=True)
-                    walls.append(time.perf_counter() - t0)
-                else:
-                    with LocalCluster(n_workers=cores, threads_per_worker=1, processes=True,
-                                      dashboard_address=None) as cl:
-                        t0 = time.perf_counter()
-                        p = subprocess.run([*cmd, *out, "--scheduler", cl.scheduler_address], capture_output=True,
-                                           text=True)
-                        walls.append(time.perf_counter() - t0)
+            cluster = (LocalCluster(n_workers=cores, threads_per_worker=1, processes=True, dashboard_address=None)
+                       if name == "dask" else contextlib.nullcontext())
+            with tempfile.TemporaryDirectory() as d, cluster as cl:
+                where = ["--workers", str(cores)] if cl is None else ["--scheduler", cl.scheduler_address]
+                t0 = time.perf_counter()        # the cluster's start is not timed, its hand-over of each run is
+                p = subprocess.run([*cmd, "--out", str(Path(d) / "fig2c.h5"), *where], capture_output=True, text=True)
+                walls.append(time.perf_counter() - t0)
             if p.returncode != 0:
                 raise SystemExit(f"{name}: {p.stderr.strip().splitlines()[-1]}")
         fm = json.loads(p.stdout)["error_bar"]["peak_force_nd"]

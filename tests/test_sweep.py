@@ -374,6 +374,8 @@ def test_the_late_hill_crossing_is_fitted_to_the_depths(monkeypatch, tmp_path):
                                ((1.0, 0.04), (1.02, 0.06), (1.04, 0.03))]) is None
     assert sweep.crossing_fit([{"velocity_nd": v, "late_hill_prominence": d} for v, d in
                                ((1.0, 0.049), (1.02, 0.0505), (1.04, 0.0492))]) is None
+    assert sweep.crossing_fit([{"velocity_nd": v, "late_hill_prominence": d} for v, d in     # a flat line
+                               ((1.0, 0.04), (1.02, 0.06), (1.04, 0.04))]) is None
 
 
 def test_a_late_hill_ladder_fits_the_crossings(monkeypatch, tmp_path):

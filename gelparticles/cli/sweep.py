@@ -1,8 +1,8 @@
 """`gelparticles sweep`: one run per impact speed; the V*/Vc bisection. Its parser (``add_parser``) and its handler."""
 from __future__ import annotations
 
+import itertools
 import math
-
 import os
 import sys
 from pathlib import Path
@@ -102,10 +102,6 @@ def cmd_sweep(args) -> int:
     res = _list(args.resolution, int, "--resolution")
     nus = _list(args.nu, float, "--nu")
     gels = _list(args.gel, str, "--gel")
-    # validate every swept value before running anything
-    for r, n, g in [(r, n, g) for r in res for n in nus for g in gels]:
-        Scene.from_toml_text(text, (args.set or []) + sweep.point_overrides(
-            {"velocity_nd": vels[0], "resolution": r, "nu": n, "gel": g}), origin=origin)
     out_dir = writable_folder(args.out or Path("out") / f"sweep_{scene.name}", "--out")
     replicas = args.replicas or 1
     if replicas > 1 and not (args.find_critical and args.error_bar):
@@ -145,13 +141,13 @@ def cmd_sweep(args) -> int:
         raise CLIError(f"--until {args.until}: " + ("--find-critical needs each run's whole rebound (its rules read "
                                                    "the second hill)" if args.find_critical
                                                    else f"the scene sets run.duration = {scene.run.duration} s; give one"))
-    # every run's size, step count and (measured) bond weights, at every rung and seed: a ladder is
-    # refused now, not when its finest rung starts
+    # every swept value, and every run's size, step count and (measured) bond weights at every rung
+    # and seed, before anything runs: a ladder is refused now, not when its finest rung starts
     from ..sizing import check_size
     seeds = [None] if replicas <= 1 else [scene.lattice.seed + i for i in range(replicas)]
-    for r, n, g, sd, v in [(r, n, g, sd, v) for r in res for n in nus for g in gels for sd in seeds for v in vels]:
-        check_size(Scene.from_toml_text(text, (args.set or []) + sweep.point_overrides(
-            {"velocity_nd": v, "resolution": r, "nu": n, "gel": g, "seed": sd}), origin=origin))
+    for r, n, g, sd, v in itertools.product(res, nus, gels, seeds, vels):
+        check_size(scene.with_overrides(sweep.point_overrides(
+            {"velocity_nd": v, "resolution": r, "nu": n, "gel": g, "seed": sd})))
     check_scheduler(args.scheduler)
     # every flag is checked: only now is the folder claimed (made, its sweep.json written)
     try:
